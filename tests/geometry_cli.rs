@@ -31,6 +31,8 @@ fn tables_writes_summary_and_csvs() {
         "chamber_volume_max_mm3",
         "chamber_volume_min_mm3",
         "kinematic_flow_nonuniformity",
+        "displacement_single_flank_cm3",
+        "kinematic_flow_nonuniformity_single_flank",
     ] {
         assert!(
             json[key].as_f64().is_some_and(f64::is_finite),
@@ -42,6 +44,9 @@ fn tables_writes_summary_and_csvs() {
         .as_f64()
         .unwrap();
     assert!(d > f && d < 1.08 * f, "{d} vs {f}");
+    // The pockets between driving contacts reproduce the single-flank formula (DESIGN 3.5).
+    let dsf = json["displacement_single_flank_cm3"].as_f64().unwrap();
+    assert!((dsf / f - 1.0).abs() < 0.015, "{dsf} vs {f}");
     let q = std::fs::read_to_string(dir.join("kinematic_flow.csv")).unwrap();
     let mut lines = q.lines();
     assert_eq!(lines.next(), Some("phi_deg,q_kin_m3_per_rad"));

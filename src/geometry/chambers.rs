@@ -20,12 +20,45 @@
 //!   outside the edge), which gives the force and moment coefficients, and the groove
 //!   wetted lengths.
 //!
-//! Backlash: the coast-side gap is a cut like any other link (of length ~ j cos alpha), so
-//! the pocket under a tooth is the same chamber with or without backlash and the table
-//! displacement z (Vmax - Vmin) stays a few per cent above the single-flank formula in both
-//! cases; with backlash the pocket and its neighbour across the gap exchange fluid through
-//! that mesh connection, which is where the formula's lower delivery comes from. Merging
-//! them instead would need a switch on the gap width, the discontinuity DESIGN 3.5 forbids.
+//! Backlash (single-flank contact). G drives, so the N tooth inside a G tooth space
+//! touches G on its outlet side and faces the next G tooth across the backlash gap on its
+//! inlet side; the links of the chain alternate driving contact, gap, driving contact, ...
+//! The region between two driving contacts is G chamber k and N chamber k + o (o from
+//! [`super::kinematics::coast_partner`]) joined through the gap. The gap is cut like any
+//! other link, at its throat: between two involute coast flanks the minimum-distance
+//! segment lies on the coast line of action and its length is the normal backlash
+//! j cos(alpha_wt) (asserted in tests/geometry_backlash.rs). That is where the cut belongs:
+//! with rigid walls and incompressible fluid the flow through the throat is minus the rate
+//! of change of the volume bounded by the walls and the throat, so the lumped model
+//! throttles the exchange at the right place and with the right area.
+//!
+//! Derivation of what the tables then give (equal gears, per unit width, per radian): a
+//! gear surface sweeps (rho_2^2 - rho_1^2)/2 between two of its points at radii rho_1,
+//! rho_2, and for a point at distance s from the pitch point rho_G^2 + rho_N^2 =
+//! 2 (r_w^2 + s^2). So the pocket between driving contacts at s1 and s2 = s1 - p_bt
+//! changes at the rate s1^2 - s2^2 (up to sign), G chamber k alone (driving contact at s1,
+//! throat at the coast point c) at s1^2 - c^2, N chamber k + o at c^2 - s2^2. The pocket is
+//! smallest with the contacts at +-p_bt/2 (the throat then at the pitch point), G chamber k
+//! at |s1| = |c|, N chamber k + o at |s2| = |c|: the three minima fall at different angles,
+//! so z (Vmax - Vmin)_G + z (Vmax - Vmin)_N exceeds z (Smax - Smin), S the pocket volume,
+//! by about as much as with dual-flank contact (reference spur section +4.85 % on the
+//! formula at zero backlash, +5.03 % at 0.05 mm, +5.61 % at 0.2 mm).
+//! The single-flank formula 2 pi b (r_a^2 - r_w^2 - p_bt^2/12) is z (Smax - Smin): the
+//! pocket vented as one volume at its own minimum, i.e. a gap that offers no resistance
+//! ([`super::kinematics::single_flank_displacement`]: +0.68 % to +0.69 % on the formula
+//! from 0 to 0.2 mm). For the chamber minima to coincide with the pocket's, the boundary between
+//! the two chambers would have to pass fluid at the rate r_w^2 + (p_bt/2)^2 when the
+//! pocket is smallest, like a cut p_bt/2 from the pitch point, while the throat sits at
+//! the pitch point: such a boundary lies far outside the gap, cannot become the contact as
+//! j -> 0 without a blend on the gap width, and would tell the hydraulics that no fluid
+//! crosses the throat while b omega p_bt^2/4 does (about 60 cm3/s at 1500 rev/min on the
+//! reference section: of order 50 bar across a 0.05 mm gap if nothing else vented it). The
+//! hydraulic model with these tables decides how single-flank the pump behaves: at 2 bar
+//! and 1500 rev/min the simulated delivery per revolution of the reference pump made spur
+//! (beta = 0) is 16.14 cm3 at zero backlash (D of the tables 16.21), 15.98 at 0.05 mm,
+//! 15.29 at 0.2 mm (single-flank displacement 15.13, formula 15.02). Pockets are never
+//! merged: that would need a switch on the gap width, the discontinuity DESIGN 3.5
+//! forbids.
 
 use super::gear::GearPair;
 use super::poly::{self, Body, RingPoint, P2};

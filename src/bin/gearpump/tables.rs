@@ -1,7 +1,10 @@
 //! `gearpump tables`: build the surface tables of a pump, print a summary, write
 //! `summary.json`, one CSV per table family, and optionally plots and an animation.
 
-use gearpump::geometry::kinematics::{integral, kinematic_flow, nonuniformity};
+use gearpump::geometry::kinematics::{
+    integral, kinematic_flow, kinematic_flow_single_flank, nonuniformity,
+    single_flank_displacement,
+};
 use gearpump::geometry::*;
 use gearpump::PumpDefinition;
 use plotters::prelude::*;
@@ -29,6 +32,9 @@ struct Summary {
     displacement_cm3: f64,
     displacement_single_flank_formula_cm3: f64,
     displacement_upper_bound_cm3: f64,
+    /// z (Smax - Smin) of the pockets between driving contacts (each G chamber with the N
+    /// chamber across its backlash gap): the displacement with an unrestricted gap.
+    displacement_single_flank_cm3: f64,
     center_distance_mm: f64,
     backlash_mm: f64,
     tip_radius_mm: f64,
@@ -43,6 +49,8 @@ struct Summary {
     chamber_volume_min_mm3: f64,
     kinematic_flow_nonuniformity: f64,
     kinematic_flow_nonuniformity_single_flank_formula: f64,
+    /// Non-uniformity of the kinematic delivery of those pockets.
+    kinematic_flow_nonuniformity_single_flank: f64,
     kinematic_displacement_cm3: f64,
 }
 
@@ -64,6 +72,7 @@ pub fn run(o: Options) -> Result<(), String> {
         displacement_cm3: tables.displacement_m3 * 1e6,
         displacement_single_flank_formula_cm3: pair.displacement_single_flank_formula() * 1e6,
         displacement_upper_bound_cm3: pair.displacement_upper_bound() * 1e6,
+        displacement_single_flank_cm3: single_flank_displacement(&tables) * 1e6,
         center_distance_mm: s.center_distance_m * 1e3,
         backlash_mm: pair.backlash * 1e3,
         tip_radius_mm: s.tip_radius_m * 1e3,
@@ -79,6 +88,9 @@ pub fn run(o: Options) -> Result<(), String> {
         kinematic_flow_nonuniformity: nonuniformity(&q),
         kinematic_flow_nonuniformity_single_flank_formula: pair
             .nonuniformity_single_flank_formula(),
+        kinematic_flow_nonuniformity_single_flank: nonuniformity(&kinematic_flow_single_flank(
+            &tables,
+        )),
         kinematic_displacement_cm3: integral(&q, tables.dphi) * 1e6,
     };
     let json = serde_json::to_string_pretty(&summary).expect("summary serialises");
@@ -110,6 +122,12 @@ pub fn run(o: Options) -> Result<(), String> {
             summary.displacement_cm3,
             (summary.displacement_cm3 / summary.displacement_single_flank_formula_cm3 - 1.0) * 100.0,
             summary.displacement_single_flank_formula_cm3
+        );
+        println!(
+            "  single-flank pockets (chamber pairs across the backlash gap): displacement {:.4} cm3/rev ({:+.2} %), kinematic non-uniformity {:.4}",
+            summary.displacement_single_flank_cm3,
+            (summary.displacement_single_flank_cm3 / summary.displacement_single_flank_formula_cm3 - 1.0) * 100.0,
+            summary.kinematic_flow_nonuniformity_single_flank
         );
         println!(
             "  centre distance {:.4} mm, backlash {:.3} mm, tip/root/base radius {:.4}/{:.4}/{:.4} mm",
