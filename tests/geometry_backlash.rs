@@ -116,7 +116,12 @@ fn backlash_gap_is_cut_at_its_throat() {
     let base = geometry_common::reference().pump;
     let mut cases: Vec<(String, gearpump::PumpDefinition)> = [0.02, 0.05, 0.2]
         .into_iter()
-        .map(|j| (format!("reference section, {j} mm"), with_backlash(base.clone(), j)))
+        .map(|j| {
+            (
+                format!("reference section, {j} mm"),
+                with_backlash(base.clone(), j),
+            )
+        })
         .collect();
     cases.push((
         "spur z12 backlash 0.06".into(),

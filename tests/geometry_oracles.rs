@@ -339,7 +339,8 @@ fn displacement_bounds_and_kinematic_integral() {
                     case.name
                 );
                 // Chamber swings count the trapped pocket's swing: a few per cent above the
-                // single-flank formula (with backlash too, see the report of this module).
+                // single-flank formula, with backlash too (the gap is cut at its throat; the
+                // pockets between driving contacts give the formula: geometry_backlash.rs).
                 assert!(
                     (0.02..0.08).contains(&excess),
                     "{}: excess {excess}",
@@ -397,6 +398,15 @@ fn measured_ripple_figures() {
     // Order of magnitude, and below the formula: the chamber-based delivery counts the
     // trapped pocket's shrinkage while the formula lets it flow back through the gap.
     assert!(delta > 0.1 * mk && delta < mk);
+    // Counting each pocket between driving contacts as one volume (the gap without
+    // resistance, the formula's assumption) gives the formula's figure (5 %, asserted for
+    // more backlash values in geometry_backlash.rs).
+    let pocket = nonuniformity(&kinematic_flow_single_flank(&t));
+    println!(
+        "{}: single-flank pockets: non-uniformity {pocket:.4}",
+        c.name
+    );
+    assert!((pocket / mk - 1.0).abs() < 0.05);
 
     // Helical: below its spur section, first harmonic ratio near |sin(pi eb)/(pi eb)|.
     for case in geometry_common::cases()
@@ -413,6 +423,19 @@ fn measured_ripple_figures() {
         println!(
             "{}: non-uniformity helical {:.4} vs section {:.4}; first harmonic ratio {ratio:.3} vs |sinc| {ideal:.3} (eps_beta {eb:.3})",
             case.name, nonuniformity(&hel), nonuniformity(&spur)
+        );
+        // The same with single-flank pockets: a 3D pocket vents as a whole (printed only).
+        let pocket = |t: &SurfaceTables| kinematic_flow_single_flank(t);
+        let (hp, sp) = (
+            pocket(&build_tables(&case.pump, DPHI).unwrap()),
+            pocket(&spur_section(&case.pump)),
+        );
+        println!(
+            "{}: single-flank pockets: first harmonic ratio {:.3}, non-uniformity helical {:.4} vs section {:.4}",
+            case.name,
+            harmonic_amplitude(&hp, z) / harmonic_amplitude(&sp, z),
+            nonuniformity(&hp),
+            nonuniformity(&sp)
         );
         // Direction only: the chamber-based q_kin mixes the slices of a 3D chamber, so its
         // harmonics do not follow the ideal per-slice venting (values printed above).

@@ -98,10 +98,7 @@ pub fn kinematic_flow_single_flank(t: &SurfaceTables) -> Vec<f64> {
     let z = t.summary.teeth;
     let m = n / z;
     let o = coast_partner(t);
-    let (dg, dn) = (
-        &t.drive.dvolume_dphi.values,
-        &t.driven.dvolume_dphi.values,
-    );
+    let (dg, dn) = (&t.drive.dvolume_dphi.values, &t.driven.dvolume_dphi.values);
     (0..n)
         .map(|i| {
             (0..z)

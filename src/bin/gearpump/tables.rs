@@ -2,8 +2,7 @@
 //! `summary.json`, one CSV per table family, and optionally plots and an animation.
 
 use gearpump::geometry::kinematics::{
-    integral, kinematic_flow, kinematic_flow_single_flank, nonuniformity,
-    single_flank_displacement,
+    integral, kinematic_flow, kinematic_flow_single_flank, nonuniformity, single_flank_displacement,
 };
 use gearpump::geometry::*;
 use gearpump::PumpDefinition;
