@@ -123,7 +123,7 @@ pub fn run(o: Options) -> Result<(), String> {
             summary.displacement_single_flank_formula_cm3
         );
         println!(
-            "  single-flank pockets (chamber pairs across the backlash gap): displacement {:.4} cm3/rev ({:+.2} %), kinematic non-uniformity {:.4}",
+            "  pockets between driving contacts (single flank): displacement {:.4} cm3/rev ({:+.2} %), kinematic non-uniformity {:.4}",
             summary.displacement_single_flank_cm3,
             (summary.displacement_single_flank_cm3 / summary.displacement_single_flank_formula_cm3 - 1.0) * 100.0,
             summary.kinematic_flow_nonuniformity_single_flank
