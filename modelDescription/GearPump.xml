@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="GearPump" guid="{7ad2a270-1c4f-5576-a8b5-7506a51273c1}" description="External gear pump, lumped parameters per tooth-space volume: gearpump reference pump (helical, 14.5 cm3/rev) (z = 12)" version="0.1.0" generationTool="gearpump 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="GearPump" guid="{076bbc50-cbe7-5e08-9899-f1dc559a452e}" description="External gear pump, lumped parameters per tooth-space volume: gearpump reference pump (helical, 14.5 cm3/rev) (z = 12)" version="0.1.0" generationTool="gearpump 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="GearPump" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -41,6 +41,9 @@
     </Unit>
     <Unit name="1">
       <BaseUnit/>
+    </Unit>
+    <Unit name="N">
+      <BaseUnit kg="1" m="1" s="-2"/>
     </Unit>
   </UnitDefinitions>
   <LogCategories>
@@ -167,6 +170,135 @@
     <ScalarVariable name="pN[12]" valueReference="2011" description="Pressure of tooth-space volume 12 of the driven gear" causality="output" variability="continuous" initial="calculated">
       <Real unit="Pa" displayUnit="bar"/>
     </ScalarVariable>
+    <ScalarVariable name="G.F_x" valueReference="30" description="Net radial force on the driving gear G, x component (fixed frame: x along the line of centres from G to N, y towards the outlet), at the communication point: pressure, friction and contact (Eq. 67-68); the load its two journal bearings carry together" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="G.F_y" valueReference="31" description="Net radial force on the driving gear G, y component (fixed frame: x along the line of centres from G to N, y towards the outlet), at the communication point: pressure, friction and contact (Eq. 67-68); the load its two journal bearings carry together" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="G.F_z" valueReference="34" description="Net axial force on the driving gear G at the communication point (Eq. 69), + towards the rear plate; 0 for spur gears" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="N.F_x" valueReference="32" description="Net radial force on the driven gear N, x component (fixed frame: x along the line of centres from G to N, y towards the outlet), at the communication point: pressure, friction and contact (Eq. 67-68); the load its two journal bearings carry together" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="N.F_y" valueReference="33" description="Net radial force on the driven gear N, y component (fixed frame: x along the line of centres from G to N, y towards the outlet), at the communication point: pressure, friction and contact (Eq. 67-68); the load its two journal bearings carry together" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="N.F_z" valueReference="35" description="Net axial force on the driven gear N at the communication point (Eq. 69), + towards the rear plate; 0 for spur gears" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="contact.F" valueReference="36" description="Teeth contact force along the transverse line of action at the communication point (Eq. 63), positive when G drives N" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="shaft.tau_pressure" valueReference="37" description="Pressure part of the shaft torque at the communication point (Eq. 12-13; shaft.tau minus the friction of the gaps)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="G.centre.x" valueReference="38" description="Offset of the driving gear G&apos;s centre from its bore centre, x component (fixed frame: x along the line of centres from G to N, y towards the outlet); 0 with fixed centres (micromotion = false)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m" displayUnit="um"/>
+    </ScalarVariable>
+    <ScalarVariable name="G.centre.y" valueReference="39" description="Offset of the driving gear G&apos;s centre from its bore centre, y component (fixed frame: x along the line of centres from G to N, y towards the outlet); 0 with fixed centres (micromotion = false)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m" displayUnit="um"/>
+    </ScalarVariable>
+    <ScalarVariable name="N.centre.x" valueReference="40" description="Offset of the driven gear N&apos;s centre from its bore centre, x component (fixed frame: x along the line of centres from G to N, y towards the outlet); 0 with fixed centres (micromotion = false)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m" displayUnit="um"/>
+    </ScalarVariable>
+    <ScalarVariable name="N.centre.y" valueReference="41" description="Offset of the driven gear N&apos;s centre from its bore centre, y component (fixed frame: x along the line of centres from G to N, y towards the outlet); 0 with fixed centres (micromotion = false)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m" displayUnit="um"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_mean" valueReference="50" description="Mean shaft torque (Eq. 12-13; neglected: EHL friction of the teeth contact, bearing friction, churning, gear inertia), of the last completed revolution (0 before the first)" causality="output" variability="discrete" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_pressure_mean" valueReference="51" description="Mean pressure part of the shaft torque, of the last completed revolution (0 before the first)" causality="output" variability="discrete" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_friction_mean" valueReference="52" description="Mean friction part of the shaft torque (tip, side and radial gaps, Eq. 29-41), of the last completed revolution (0 before the first)" causality="output" variability="discrete" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_hm" valueReference="53" description="Hydromechanical efficiency (p_out - p_in) D / (2 pi tau_mean), of the last completed revolution (0 before the first)" causality="output" variability="discrete" initial="calculated">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_total" valueReference="54" description="Total efficiency (p_out - p_in) Q_mean / (tau_mean omega), of the last completed revolution (0 before the first)" causality="output" variability="discrete" initial="calculated">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="contact.F_mean" valueReference="55" description="Mean teeth contact force along the line of action (Eq. 63), of the last completed revolution (0 before the first)" causality="output" variability="discrete" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="Q_suction_mean" valueReference="56" description="Mean suction flow, of the last completed revolution (0 before the first)" causality="output" variability="discrete" initial="calculated">
+      <Real unit="m3/s" displayUnit="l/min"/>
+    </ScalarVariable>
+    <ScalarVariable name="p_chamber_min" valueReference="57" description="Lowest chamber pressure, of the last completed revolution (0 before the first)" causality="output" variability="discrete" initial="calculated">
+      <Real unit="Pa" displayUnit="bar"/>
+    </ScalarVariable>
+    <ScalarVariable name="mass_balance_error" valueReference="58" description="Mass balance (m_in - m_out - m_drain - change of stored mass) / m_out, of the last completed revolution (0 before the first)" causality="output" variability="discrete" initial="calculated">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="displacement" valueReference="59" description="Geometric displacement per revolution of the surface tables (theoretical flow = displacement * shaft.w / (2 pi))" causality="output" variability="discrete" initial="calculated">
+      <Real unit="m3" displayUnit="cm3"/>
+    </ScalarVariable>
+    <ScalarVariable name="G.bearing.F" valueReference="60" description="Mean load on each of the two journal bearings of the driving gear G, of the last completed revolution (0 before the first)" causality="output" variability="discrete" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="G.bearing.angle" valueReference="61" description="Direction of the mean load on the bearings of the driving gear G, from +x towards +y (fixed frame: x along the line of centres from G to N, y towards the outlet), of the last completed revolution (0 before the first)" causality="output" variability="discrete" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <ScalarVariable name="G.bearing.eccentricity" valueReference="62" description="Eccentricity ratio of the bearings of the driving gear G under the mean load (steady Reynolds table); eccentricity 1 and film 0 when no film carries it (bearing.carried = false), of the last completed revolution (0 before the first)" causality="output" variability="discrete" initial="calculated">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="G.bearing.attitude" valueReference="63" description="Attitude angle of the bearings of the driving gear G under the mean load (steady Reynolds table); eccentricity 1 and film 0 when no film carries it (bearing.carried = false), of the last completed revolution (0 before the first)" causality="output" variability="discrete" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <ScalarVariable name="G.bearing.h_min" valueReference="64" description="Minimum film thickness of the bearings of the driving gear G under the mean load (steady Reynolds table); eccentricity 1 and film 0 when no film carries it (bearing.carried = false), of the last completed revolution (0 before the first)" causality="output" variability="discrete" initial="calculated">
+      <Real unit="m" displayUnit="um"/>
+    </ScalarVariable>
+    <ScalarVariable name="G.F_z_mean" valueReference="65" description="Mean axial force on the driving gear G (Eq. 69), + towards the rear plate, of the last completed revolution (0 before the first)" causality="output" variability="discrete" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="N.bearing.F" valueReference="70" description="Mean load on each of the two journal bearings of the driven gear N, of the last completed revolution (0 before the first)" causality="output" variability="discrete" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="N.bearing.angle" valueReference="71" description="Direction of the mean load on the bearings of the driven gear N, from +x towards +y (fixed frame: x along the line of centres from G to N, y towards the outlet), of the last completed revolution (0 before the first)" causality="output" variability="discrete" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <ScalarVariable name="N.bearing.eccentricity" valueReference="72" description="Eccentricity ratio of the bearings of the driven gear N under the mean load (steady Reynolds table); eccentricity 1 and film 0 when no film carries it (bearing.carried = false), of the last completed revolution (0 before the first)" causality="output" variability="discrete" initial="calculated">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="N.bearing.attitude" valueReference="73" description="Attitude angle of the bearings of the driven gear N under the mean load (steady Reynolds table); eccentricity 1 and film 0 when no film carries it (bearing.carried = false), of the last completed revolution (0 before the first)" causality="output" variability="discrete" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <ScalarVariable name="N.bearing.h_min" valueReference="74" description="Minimum film thickness of the bearings of the driven gear N under the mean load (steady Reynolds table); eccentricity 1 and film 0 when no film carries it (bearing.carried = false), of the last completed revolution (0 before the first)" causality="output" variability="discrete" initial="calculated">
+      <Real unit="m" displayUnit="um"/>
+    </ScalarVariable>
+    <ScalarVariable name="N.F_z_mean" valueReference="75" description="Mean axial force on the driven gear N (Eq. 69), + towards the rear plate, of the last completed revolution (0 before the first)" causality="output" variability="discrete" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="revolutions" valueReference="30" description="Completed revolutions since the start (saturates at 2^31 - 1)" causality="output" variability="discrete" initial="calculated">
+      <Integer/>
+    </ScalarVariable>
+    <ScalarVariable name="micromotion.iterations" valueReference="31" description="Centre updates made by the micromotion loop at initialisation (0 with micromotion = false)" causality="output" variability="discrete" initial="calculated">
+      <Integer/>
+    </ScalarVariable>
+    <ScalarVariable name="solver.steps" valueReference="32" description="Accepted BDF steps of this instance since initialisation was left (the micromotion loop of the initialisation not included; not rolled back by fmi2SetFMUstate)" causality="output" variability="discrete" initial="calculated">
+      <Integer/>
+    </ScalarVariable>
+    <ScalarVariable name="solver.rhs_evaluations" valueReference="33" description="Right-hand-side evaluations of this instance since initialisation was left (the micromotion loop of the initialisation not included; not rolled back by fmi2SetFMUstate)" causality="output" variability="discrete" initial="calculated">
+      <Integer/>
+    </ScalarVariable>
+    <ScalarVariable name="solver.jacobian_evaluations" valueReference="34" description="Jacobian evaluations of this instance since initialisation was left (the micromotion loop of the initialisation not included; not rolled back by fmi2SetFMUstate)" causality="output" variability="discrete" initial="calculated">
+      <Integer/>
+    </ScalarVariable>
+    <ScalarVariable name="solver.error_test_failures" valueReference="35" description="Steps rejected by the error test of this instance since initialisation was left (the micromotion loop of the initialisation not included; not rolled back by fmi2SetFMUstate)" causality="output" variability="discrete" initial="calculated">
+      <Integer/>
+    </ScalarVariable>
+    <ScalarVariable name="micromotion.converged" valueReference="30" description="The micromotion loop at initialisation ended with a centre move below 0.1 um (false with micromotion = false)" causality="output" variability="discrete" initial="calculated">
+      <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="G.bearing.carried" valueReference="31" description="A film carries the mean load of the last completed revolution on the bearings of G (eccentricity ratio &lt;= 0.995); false before the first revolution" causality="output" variability="discrete" initial="calculated">
+      <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="N.bearing.carried" valueReference="32" description="A film carries the mean load of the last completed revolution on the bearings of N (eccentricity ratio &lt;= 0.995); false before the first revolution" causality="output" variability="discrete" initial="calculated">
+      <Boolean/>
+    </ScalarVariable>
     <ScalarVariable name="fluid.rho" valueReference="100" description="Liquid density at atmospheric pressure" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg/m3" start="851.0"/>
     </ScalarVariable>
@@ -207,6 +339,9 @@
       <Real unit="rad" displayUnit="deg" start="0.004363323129985824"/>
     </ScalarVariable>
     <ScalarVariable name="inputs.linear" valueReference="1" description="false: inputs are held over a communication step; true: they move linearly from their previous values to the new ones over the step (one-step lag)" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="micromotion" valueReference="2" description="false: gear centres fixed at the bore centres; true: fmi2ExitInitializationMode converges the micromotion loop (thesis Figure 8) at the initial inputs, then the centres follow the journal centres under each revolution&apos;s mean loads with a first-order lag of one revolution" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="false"/>
     </ScalarVariable>
     <ScalarVariable name="pumpFile" valueReference="1" description="Pump definition file (TOML, path or file:// URI); empty = resources/pump.toml. Must have 12 teeth like the packaged pump" causality="parameter" variability="fixed" initial="exact">
@@ -250,6 +385,49 @@
       <Unknown index="36"/>
       <Unknown index="37"/>
       <Unknown index="38"/>
+      <Unknown index="39"/>
+      <Unknown index="40"/>
+      <Unknown index="41"/>
+      <Unknown index="42"/>
+      <Unknown index="43"/>
+      <Unknown index="44"/>
+      <Unknown index="45"/>
+      <Unknown index="46"/>
+      <Unknown index="47"/>
+      <Unknown index="48"/>
+      <Unknown index="49"/>
+      <Unknown index="50"/>
+      <Unknown index="51"/>
+      <Unknown index="52"/>
+      <Unknown index="53"/>
+      <Unknown index="54"/>
+      <Unknown index="55"/>
+      <Unknown index="56"/>
+      <Unknown index="57"/>
+      <Unknown index="58"/>
+      <Unknown index="59"/>
+      <Unknown index="60"/>
+      <Unknown index="61"/>
+      <Unknown index="62"/>
+      <Unknown index="63"/>
+      <Unknown index="64"/>
+      <Unknown index="65"/>
+      <Unknown index="66"/>
+      <Unknown index="67"/>
+      <Unknown index="68"/>
+      <Unknown index="69"/>
+      <Unknown index="70"/>
+      <Unknown index="71"/>
+      <Unknown index="72"/>
+      <Unknown index="73"/>
+      <Unknown index="74"/>
+      <Unknown index="75"/>
+      <Unknown index="76"/>
+      <Unknown index="77"/>
+      <Unknown index="78"/>
+      <Unknown index="79"/>
+      <Unknown index="80"/>
+      <Unknown index="81"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="4"/>
@@ -287,6 +465,49 @@
       <Unknown index="36"/>
       <Unknown index="37"/>
       <Unknown index="38"/>
+      <Unknown index="39"/>
+      <Unknown index="40"/>
+      <Unknown index="41"/>
+      <Unknown index="42"/>
+      <Unknown index="43"/>
+      <Unknown index="44"/>
+      <Unknown index="45"/>
+      <Unknown index="46"/>
+      <Unknown index="47"/>
+      <Unknown index="48"/>
+      <Unknown index="49"/>
+      <Unknown index="50"/>
+      <Unknown index="51"/>
+      <Unknown index="52"/>
+      <Unknown index="53"/>
+      <Unknown index="54"/>
+      <Unknown index="55"/>
+      <Unknown index="56"/>
+      <Unknown index="57"/>
+      <Unknown index="58"/>
+      <Unknown index="59"/>
+      <Unknown index="60"/>
+      <Unknown index="61"/>
+      <Unknown index="62"/>
+      <Unknown index="63"/>
+      <Unknown index="64"/>
+      <Unknown index="65"/>
+      <Unknown index="66"/>
+      <Unknown index="67"/>
+      <Unknown index="68"/>
+      <Unknown index="69"/>
+      <Unknown index="70"/>
+      <Unknown index="71"/>
+      <Unknown index="72"/>
+      <Unknown index="73"/>
+      <Unknown index="74"/>
+      <Unknown index="75"/>
+      <Unknown index="76"/>
+      <Unknown index="77"/>
+      <Unknown index="78"/>
+      <Unknown index="79"/>
+      <Unknown index="80"/>
+      <Unknown index="81"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

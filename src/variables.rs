@@ -171,6 +171,7 @@ pub const UNITS: &[UnitDefinition] = &[
     unit("m", 0, 1, 0, 0, &[("um", 1e6, 0.0)]),
     unit("1/Pa", -1, 1, 2, 0, &[("1/bar", 1e5, 0.0)]),
     unit("1", 0, 0, 0, 0, &[]),
+    unit("N", 1, 1, -2, 0, &[]),
 ];
 
 /// Model-level facts printed into the description and checked at instantiation.
@@ -264,8 +265,56 @@ pub mod vr {
     pub const PN0: u32 = 2000;
     /// Boolean parameter `inputs.linear`.
     pub const INPUTS_LINEAR: u32 = 1;
+    /// Boolean parameter `micromotion`.
+    pub const MICROMOTION: u32 = 2;
     /// String parameter `pumpFile`.
     pub const PUMP_FILE: u32 = 1;
+
+    // Mechanics outputs (Real): instantaneous, at the communication point.
+    pub const G_FX: u32 = 30;
+    pub const G_FY: u32 = 31;
+    pub const N_FX: u32 = 32;
+    pub const N_FY: u32 = 33;
+    pub const G_FZ: u32 = 34;
+    pub const N_FZ: u32 = 35;
+    pub const CONTACT_F: u32 = 36;
+    pub const SHAFT_TAU_PRESSURE: u32 = 37;
+    pub const G_CENTRE_X: u32 = 38;
+    pub const G_CENTRE_Y: u32 = 39;
+    pub const N_CENTRE_X: u32 = 40;
+    pub const N_CENTRE_Y: u32 = 41;
+    // Mechanics and flow outputs (Real) of the last completed revolution.
+    pub const TAU_MEAN: u32 = 50;
+    pub const TAU_PRESSURE_MEAN: u32 = 51;
+    pub const TAU_FRICTION_MEAN: u32 = 52;
+    pub const ETA_HM: u32 = 53;
+    pub const ETA_TOTAL: u32 = 54;
+    pub const CONTACT_F_MEAN: u32 = 55;
+    pub const Q_SUCTION_MEAN: u32 = 56;
+    pub const P_CHAMBER_MIN: u32 = 57;
+    pub const MASS_BALANCE_ERROR: u32 = 58;
+    pub const DISPLACEMENT: u32 = 59;
+    /// Bearing outputs of G: `G_BEARING + k`, of N: `N_BEARING + k`, k one of the
+    /// `BEARING_*` offsets.
+    pub const G_BEARING: u32 = 60;
+    pub const N_BEARING: u32 = 70;
+    pub const BEARING_LOAD: u32 = 0;
+    pub const BEARING_ANGLE: u32 = 1;
+    pub const BEARING_ECCENTRICITY: u32 = 2;
+    pub const BEARING_ATTITUDE: u32 = 3;
+    pub const BEARING_H_MIN: u32 = 4;
+    pub const BEARING_AXIAL_MEAN: u32 = 5;
+    // Integer outputs.
+    pub const REVOLUTIONS: u32 = 30;
+    pub const MICROMOTION_ITERATIONS: u32 = 31;
+    pub const SOLVER_STEPS: u32 = 32;
+    pub const SOLVER_RHS: u32 = 33;
+    pub const SOLVER_JACOBIANS: u32 = 34;
+    pub const SOLVER_ERROR_TEST_FAILURES: u32 = 35;
+    // Boolean outputs.
+    pub const MICROMOTION_CONVERGED: u32 = 30;
+    pub const G_BEARING_CARRIED: u32 = 31;
+    pub const N_BEARING_CARRIED: u32 = 32;
 }
 
 /// What a Real parameter of the GearPump model sets: the pump definition (engineering
@@ -434,6 +483,166 @@ fn real(
     }
 }
 
+/// Outputs of the mechanics (issue 5 item 4) and of the last revolution beyond the flow
+/// statistics, with the Integer and Boolean outputs (micromotion, solver statistics).
+///
+/// The gear forces are given as fixed-frame (x, y) components of the net radial force on
+/// each gear (the load its two journal bearings carry together), not as magnitude and
+/// angle: components are continuous signals (an angle jumps by 2 pi across -x and is
+/// undefined at zero load), add linearly (a housing or structural model sums them) and
+/// can be filtered or transformed (FFT) directly. The magnitude and direction of the mean
+/// load per bearing are given per revolution, as for the bearing design.
+///
+/// The bearing operating point (eccentricity, attitude angle, minimum film) is that of the
+/// last revolution's mean load: the model places the journals by the steady Reynolds table
+/// under the revolution-averaged load (`mechanics::micromotion`), and applying that table to
+/// the instantaneous load would give an eccentricity the model's centres do not have
+/// (squeeze-film dynamics are not modelled).
+fn mechanics_outputs(v: &mut Vec<Variable>) {
+    use Causality::Output;
+    use Variability::{Continuous, Discrete};
+    let out = |vr, name: &str, var, unit, display, desc: String| Variable {
+        display_unit: display,
+        ..real(vr, name, Output, var, unit, desc)
+    };
+    let frame = "fixed frame: x along the line of centres from G to N, y towards the outlet";
+    for (gear, fx, fy, fz, long) in [
+        ("G", vr::G_FX, vr::G_FY, vr::G_FZ, "driving gear G"),
+        ("N", vr::N_FX, vr::N_FY, vr::N_FZ, "driven gear N"),
+    ] {
+        for (vr, axis) in [(fx, "x"), (fy, "y")] {
+            v.push(out(
+                vr,
+                &format!("{gear}.F_{axis}"),
+                Continuous,
+                "N",
+                None,
+                format!(
+                    "Net radial force on the {long}, {axis} component ({frame}), at the communication point: pressure, friction and contact (Eq. 67-68); the load its two journal bearings carry together"
+                ),
+            ));
+        }
+        v.push(out(
+            fz,
+            &format!("{gear}.F_z"),
+            Continuous,
+            "N",
+            None,
+            format!(
+                "Net axial force on the {long} at the communication point (Eq. 69), + towards the rear plate; 0 for spur gears"
+            ),
+        ));
+    }
+    v.push(out(
+        vr::CONTACT_F,
+        "contact.F",
+        Continuous,
+        "N",
+        None,
+        "Teeth contact force along the transverse line of action at the communication point (Eq. 63), positive when G drives N".into(),
+    ));
+    v.push(out(
+        vr::SHAFT_TAU_PRESSURE,
+        "shaft.tau_pressure",
+        Continuous,
+        "N.m",
+        None,
+        "Pressure part of the shaft torque at the communication point (Eq. 12-13; shaft.tau minus the friction of the gaps)".into(),
+    ));
+    for (gear, cx, cy, long) in [
+        ("G", vr::G_CENTRE_X, vr::G_CENTRE_Y, "driving gear G"),
+        ("N", vr::N_CENTRE_X, vr::N_CENTRE_Y, "driven gear N"),
+    ] {
+        for (vr, axis) in [(cx, "x"), (cy, "y")] {
+            v.push(out(
+                vr,
+                &format!("{gear}.centre.{axis}"),
+                Continuous,
+                "m",
+                Some("um"),
+                format!(
+                    "Offset of the {long}'s centre from its bore centre, {axis} component ({frame}); 0 with fixed centres (micromotion = false)"
+                ),
+            ));
+        }
+    }
+    let per_rev = "of the last completed revolution (0 before the first)";
+    for (vr, name, unit, display, what) in [
+        (vr::TAU_MEAN, "tau_mean", "N.m", None, "Mean shaft torque (Eq. 12-13; neglected: EHL friction of the teeth contact, bearing friction, churning, gear inertia)"),
+        (vr::TAU_PRESSURE_MEAN, "tau_pressure_mean", "N.m", None, "Mean pressure part of the shaft torque"),
+        (vr::TAU_FRICTION_MEAN, "tau_friction_mean", "N.m", None, "Mean friction part of the shaft torque (tip, side and radial gaps, Eq. 29-41)"),
+        (vr::ETA_HM, "eta_hm", "1", None, "Hydromechanical efficiency (p_out - p_in) D / (2 pi tau_mean)"),
+        (vr::ETA_TOTAL, "eta_total", "1", None, "Total efficiency (p_out - p_in) Q_mean / (tau_mean omega)"),
+        (vr::CONTACT_F_MEAN, "contact.F_mean", "N", None, "Mean teeth contact force along the line of action (Eq. 63)"),
+        (vr::Q_SUCTION_MEAN, "Q_suction_mean", "m3/s", Some("l/min"), "Mean suction flow"),
+        (vr::P_CHAMBER_MIN, "p_chamber_min", "Pa", Some("bar"), "Lowest chamber pressure"),
+        (vr::MASS_BALANCE_ERROR, "mass_balance_error", "1", None, "Mass balance (m_in - m_out - m_drain - change of stored mass) / m_out"),
+    ] {
+        v.push(out(vr, name, Discrete, unit, display, format!("{what}, {per_rev}")));
+    }
+    v.push(out(
+        vr::DISPLACEMENT,
+        "displacement",
+        Discrete,
+        "m3",
+        Some("cm3"),
+        "Geometric displacement per revolution of the surface tables (theoretical flow = displacement * shaft.w / (2 pi))".into(),
+    ));
+    for (gear, base, long) in [
+        ("G", vr::G_BEARING, "driving gear G"),
+        ("N", vr::N_BEARING, "driven gear N"),
+    ] {
+        let film = "under the mean load (steady Reynolds table); eccentricity 1 and film 0 when no film carries it (bearing.carried = false)";
+        for (k, name, unit, display, what) in [
+            (vr::BEARING_LOAD, "bearing.F", "N", None, format!("Mean load on each of the two journal bearings of the {long}")),
+            (vr::BEARING_ANGLE, "bearing.angle", "rad", Some("deg"), format!("Direction of the mean load on the bearings of the {long}, from +x towards +y ({frame})")),
+            (vr::BEARING_ECCENTRICITY, "bearing.eccentricity", "1", None, format!("Eccentricity ratio of the bearings of the {long} {film}")),
+            (vr::BEARING_ATTITUDE, "bearing.attitude", "rad", Some("deg"), format!("Attitude angle of the bearings of the {long} {film}")),
+            (vr::BEARING_H_MIN, "bearing.h_min", "m", Some("um"), format!("Minimum film thickness of the bearings of the {long} {film}")),
+            (vr::BEARING_AXIAL_MEAN, "F_z_mean", "N", None, format!("Mean axial force on the {long} (Eq. 69), + towards the rear plate")),
+        ] {
+            v.push(out(base + k, &format!("{gear}.{name}"), Discrete, unit, display, format!("{what}, {per_rev}")));
+        }
+    }
+    let discrete = |vr, name: &str, ty, desc: String| Variable {
+        vr,
+        name: name.into(),
+        ty,
+        causality: Output,
+        variability: Discrete,
+        initial: Some(Initial::Calculated),
+        start: None,
+        unit: None,
+        display_unit: None,
+        description: desc,
+    };
+    let work = "of this instance since initialisation was left (the micromotion loop of the initialisation not included; not rolled back by fmi2SetFMUstate)";
+    for (vr, name, desc) in [
+        (vr::REVOLUTIONS, "revolutions", "Completed revolutions since the start (saturates at 2^31 - 1)".to_string()),
+        (vr::MICROMOTION_ITERATIONS, "micromotion.iterations", "Centre updates made by the micromotion loop at initialisation (0 with micromotion = false)".to_string()),
+        (vr::SOLVER_STEPS, "solver.steps", format!("Accepted BDF steps {work}")),
+        (vr::SOLVER_RHS, "solver.rhs_evaluations", format!("Right-hand-side evaluations {work}")),
+        (vr::SOLVER_JACOBIANS, "solver.jacobian_evaluations", format!("Jacobian evaluations {work}")),
+        (vr::SOLVER_ERROR_TEST_FAILURES, "solver.error_test_failures", format!("Steps rejected by the error test {work}")),
+    ] {
+        v.push(discrete(vr, name, VarType::Integer, desc));
+    }
+    v.push(discrete(
+        vr::MICROMOTION_CONVERGED,
+        "micromotion.converged",
+        VarType::Boolean,
+        "The micromotion loop at initialisation ended with a centre move below 0.1 um (false with micromotion = false)".into(),
+    ));
+    for (vr, gear) in [(vr::G_BEARING_CARRIED, "G"), (vr::N_BEARING_CARRIED, "N")] {
+        v.push(discrete(
+            vr,
+            &format!("{gear}.bearing.carried"),
+            VarType::Boolean,
+            format!("A film carries the mean load of the last completed revolution on the bearings of {gear} (eccentricity ratio <= 0.995); false before the first revolution"),
+        ));
+    }
+}
+
 /// The variable table of the GearPump model for a pump definition.
 pub fn pump_model_info(pump: &PumpDefinition) -> ModelInfo {
     use Causality::*;
@@ -588,6 +797,7 @@ pub fn pump_model_info(pump: &PumpDefinition) -> ModelInfo {
             ),
         ));
     }
+    mechanics_outputs(&mut v);
     for p in PUMP_PARAMETERS {
         v.push(Variable {
             start: Some(Start::Real((p.get)(pump, &parameters))),
@@ -606,6 +816,18 @@ pub fn pump_model_info(pump: &PumpDefinition) -> ModelInfo {
         unit: None,
         display_unit: None,
         description: "false: inputs are held over a communication step; true: they move linearly from their previous values to the new ones over the step (one-step lag)".into(),
+    });
+    v.push(Variable {
+        vr: vr::MICROMOTION,
+        name: "micromotion".into(),
+        ty: VarType::Boolean,
+        causality: Parameter,
+        variability: Fixed,
+        initial: Some(Initial::Exact),
+        start: Some(Start::Boolean(false)),
+        unit: None,
+        display_unit: None,
+        description: "false: gear centres fixed at the bore centres; true: fmi2ExitInitializationMode converges the micromotion loop (thesis Figure 8) at the initial inputs, then the centres follow the journal centres under each revolution's mean loads with a first-order lag of one revolution".into(),
     });
     v.push(Variable {
         vr: vr::PUMP_FILE,

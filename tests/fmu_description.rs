@@ -38,8 +38,9 @@ fn description_parses_as_fmi2_with_the_table_and_model_structure() {
         .filter(|(_, v)| v.causality == Causality::Output)
         .map(|(i, _)| i + 1)
         .collect();
-    // 11 scalar outputs and the two chamber arrays of z = 12.
-    assert_eq!(outputs.len(), 11 + 2 * 12);
+    // 11 scalar flow outputs, the two chamber arrays of z = 12, and the mechanics: 34 Real,
+    // 6 Integer and 3 Boolean outputs.
+    assert_eq!(outputs.len(), 11 + 2 * 12 + 34 + 6 + 3);
     let listed: Vec<usize> = md
         .model_structure
         .outputs

@@ -18,12 +18,24 @@
 //! * Per-revolution outputs (`Q_mean`, `eta_v`, `flow_nonuniformity`, `p_chamber_max`) are 0
 //!   until the first revolution is complete.
 //! * After fmi2Discard the outputs keep the values of the last communication point.
+//! * `micromotion = true` builds the model with converged micromotion: leaving
+//!   initialisation runs the micromotion loop at the initial inputs
+//!   ([`PumpModel::initialise_micromotion`]: up to [`MICROMOTION_REVOLUTIONS`] revolutions
+//!   per iteration to a periodic steady state within [`MICROMOTION_STEADY_TOLERANCE`], as
+//!   `gearpump simulate --micromotion`), which costs wall time but no simulated time; then
+//!   the centres follow each completed revolution's mean loads with a first-order lag of one
+//!   revolution. It needs shaft.w > 0 at initialisation (else fmi2Error, logged).
+//! * Mechanics outputs: the instantaneous loads of the last communication point, the
+//!   present gear-centre offsets, and per last revolution the mean torque split,
+//!   efficiencies and bearing operating points (see `variables::mechanics_outputs`).
 #![forbid(unsafe_code)]
 
 use super::{FmuModel, StepOutcome};
 use crate::config::PumpDefinition;
 use crate::error::GeometryError;
 use crate::geometry::SurfaceTables;
+use crate::mechanics::micromotion::{MicromotionMode, MicromotionReport};
+use crate::solver::SolverStatistics;
 use crate::model::{Inputs, ModelParameters, PumpModel, PumpState};
 use crate::variables::{vr, ModelInfo, Start, VarType, PUMP_PARAMETERS};
 use serde::{Deserialize, Serialize};
@@ -53,7 +65,20 @@ struct Layer {
     inputs: Inputs,
     /// Initialisation has been left: the model runs.
     initialized: bool,
+    /// The Boolean parameter `micromotion`.
+    #[serde(default)]
+    micromotion: bool,
+    /// What the micromotion loop did when initialisation was left.
+    #[serde(default)]
+    micromotion_report: Option<MicromotionReport>,
 }
+
+/// Largest number of revolutions per iteration of the micromotion loop at initialisation
+/// (the default `--revs` of `gearpump simulate`).
+pub const MICROMOTION_REVOLUTIONS: u64 = 30;
+/// Periodic steady state of each iteration: relative change of the revolution-mean
+/// delivery flow (the default `--steady-tolerance` of `gearpump simulate`).
+pub const MICROMOTION_STEADY_TOLERANCE: f64 = 1e-4;
 
 struct Snapshot {
     layer: Layer,
@@ -100,6 +125,9 @@ pub struct PumpFmu {
     /// Settings the live model was built with.
     built: Option<Settings>,
     events: Vec<String>,
+    /// Solver statistics when initialisation was left (the statistics outputs count from
+    /// there).
+    statistics_base: SolverStatistics,
 }
 
 fn start_real(info: &ModelInfo, vr: u32) -> f64 {
@@ -134,6 +162,7 @@ impl PumpFmu {
             model: None,
             built: None,
             events: Vec::new(),
+            statistics_base: SolverStatistics::default(),
         }
     }
 
@@ -148,6 +177,8 @@ impl PumpFmu {
             time: 0.0,
             inputs,
             initialized: false,
+            micromotion: false,
+            micromotion_report: None,
         }
     }
 
@@ -161,7 +192,14 @@ impl PumpFmu {
             .file_definition
             .clone()
             .unwrap_or_else(|| self.packaged.clone());
-        let mut mp = ModelParameters::default();
+        let mut mp = ModelParameters {
+            micromotion: if layer.micromotion {
+                MicromotionMode::Converged
+            } else {
+                MicromotionMode::FixedCentres
+            },
+            ..Default::default()
+        };
         if let Some(t) = layer.tolerance {
             let candidate = ModelParameters {
                 rtol: t,
@@ -310,7 +348,55 @@ impl PumpFmu {
         let out = *model.outputs();
         let rev = model.last_revolution();
         let per_rev = |f: fn(&crate::model::RevolutionStats) -> f64| rev.map(f).unwrap_or(0.0);
+        let loads = &out.loads;
+        let centres = model.centre_offsets();
+        let bearing = |base: u32, k: u32| -> Option<f64> {
+            use crate::mechanics::micromotion::BEARINGS_PER_GEAR;
+            let gear = match base {
+                vr::G_BEARING => &rev?.loads.drive,
+                _ => &rev?.loads.driven,
+            };
+            let f = gear.force;
+            let film = gear.bearing;
+            Some(match k {
+                vr::BEARING_LOAD => f[0].hypot(f[1]) / BEARINGS_PER_GEAR,
+                vr::BEARING_ANGLE => f[1].atan2(f[0]),
+                // No film carries the load: the journal touches its bearing.
+                vr::BEARING_ECCENTRICITY => film.map_or(1.0, |b| b.eccentricity_ratio),
+                vr::BEARING_ATTITUDE => film.map_or(0.0, |b| b.attitude_angle),
+                vr::BEARING_H_MIN => film.map_or(0.0, |b| b.min_film_thickness),
+                _ => gear.axial_force,
+            })
+        };
         Ok(match vr {
+            vr::G_FX => loads.drive.total_force()[0],
+            vr::G_FY => loads.drive.total_force()[1],
+            vr::N_FX => loads.driven.total_force()[0],
+            vr::N_FY => loads.driven.total_force()[1],
+            vr::G_FZ => loads.drive.total_axial(),
+            vr::N_FZ => loads.driven.total_axial(),
+            vr::CONTACT_F => loads.contact_force,
+            vr::SHAFT_TAU_PRESSURE => out.pressure_torque,
+            vr::G_CENTRE_X => centres[0][0],
+            vr::G_CENTRE_Y => centres[0][1],
+            vr::N_CENTRE_X => centres[1][0],
+            vr::N_CENTRE_Y => centres[1][1],
+            vr::TAU_MEAN => per_rev(|r| r.mean_torque),
+            vr::TAU_PRESSURE_MEAN => per_rev(|r| r.loads.mean_pressure_torque),
+            vr::TAU_FRICTION_MEAN => per_rev(|r| r.loads.mean_friction_torque),
+            vr::ETA_HM => per_rev(|r| r.loads.hydromechanical_efficiency),
+            vr::ETA_TOTAL => per_rev(|r| r.loads.total_efficiency),
+            vr::CONTACT_F_MEAN => per_rev(|r| r.loads.mean_contact_force),
+            vr::Q_SUCTION_MEAN => per_rev(|r| r.mean_suction_flow),
+            vr::P_CHAMBER_MIN => per_rev(|r| r.min_chamber_pressure),
+            vr::MASS_BALANCE_ERROR => per_rev(|r| r.mass_balance_error),
+            vr::DISPLACEMENT => model.displacement(),
+            v if (vr::G_BEARING..=vr::G_BEARING + vr::BEARING_AXIAL_MEAN).contains(&v) => {
+                bearing(vr::G_BEARING, v - vr::G_BEARING).unwrap_or(0.0)
+            }
+            v if (vr::N_BEARING..=vr::N_BEARING + vr::BEARING_AXIAL_MEAN).contains(&v) => {
+                bearing(vr::N_BEARING, v - vr::N_BEARING).unwrap_or(0.0)
+            }
             vr::OUTLET_Q => out.delivery_flow,
             vr::INLET_Q => out.suction_flow,
             vr::OUTLET_Q_AVG => out.delivery_flow_avg,
@@ -330,6 +416,27 @@ impl PumpFmu {
             }
             _ => return Err(format!("value reference {vr} is not an output")),
         })
+    }
+
+    /// Integer outputs: counters, saturated to the i32 range.
+    fn integer_output(&mut self, vr: u32) -> Result<i32, String> {
+        let iterations = self.layer.micromotion_report.map_or(0, |r| r.iterations);
+        let base = self.statistics_base;
+        let model = self.model_ref()?;
+        let stats = model.statistics();
+        let since = |now: u64, then: u64| now.saturating_sub(then);
+        let count = match vr {
+            vr::REVOLUTIONS => model.completed_revolutions(),
+            vr::MICROMOTION_ITERATIONS => u64::from(iterations),
+            vr::SOLVER_STEPS => since(stats.steps, base.steps),
+            vr::SOLVER_RHS => since(stats.rhs_evaluations, base.rhs_evaluations),
+            vr::SOLVER_JACOBIANS => since(stats.jacobian_evaluations, base.jacobian_evaluations),
+            vr::SOLVER_ERROR_TEST_FAILURES => {
+                since(stats.error_test_failures, base.error_test_failures)
+            }
+            _ => return self.unknown("Integer", vr),
+        };
+        Ok(i32::try_from(count).unwrap_or(i32::MAX))
     }
 
     fn unknown<T>(&self, ty: &str, vr: u32) -> Result<T, String> {
@@ -365,7 +472,7 @@ impl FmuModel for PumpFmu {
     }
 
     fn get_integer(&mut self, vr: u32) -> Result<i32, String> {
-        self.unknown("Integer", vr)
+        self.integer_output(vr)
     }
 
     fn set_integer(&mut self, vr: u32, _: i32) -> Result<(), String> {
@@ -375,6 +482,21 @@ impl FmuModel for PumpFmu {
     fn get_boolean(&mut self, vr: u32) -> Result<bool, String> {
         match vr {
             vr::INPUTS_LINEAR => Ok(self.layer.linear),
+            vr::MICROMOTION => Ok(self.layer.micromotion),
+            vr::MICROMOTION_CONVERGED => {
+                Ok(self.layer.micromotion_report.is_some_and(|r| r.converged))
+            }
+            vr::G_BEARING_CARRIED | vr::N_BEARING_CARRIED => {
+                let model = self.model_ref()?;
+                Ok(model.last_revolution().is_some_and(|r| {
+                    let gear = if vr == vr::G_BEARING_CARRIED {
+                        &r.loads.drive
+                    } else {
+                        &r.loads.driven
+                    };
+                    gear.bearing.is_some()
+                }))
+            }
             _ => self.unknown("Boolean", vr),
         }
     }
@@ -383,6 +505,11 @@ impl FmuModel for PumpFmu {
         match vr {
             vr::INPUTS_LINEAR => {
                 self.layer.linear = value;
+                Ok(())
+            }
+            vr::MICROMOTION => {
+                // The model is rebuilt with the new mode (the settings differ).
+                self.layer.micromotion = value;
                 Ok(())
             }
             _ => self.unknown("Boolean", vr),
@@ -438,9 +565,32 @@ impl FmuModel for PumpFmu {
 
     fn exit_initialization(&mut self) -> Result<(), String> {
         let inputs = self.layer.inputs;
+        let micromotion = self.layer.micromotion;
         let model = self.ensure_model()?;
         let displacement = model.displacement();
         let rtol = model.parameters().rtol;
+        let report = if micromotion {
+            let start = std::time::Instant::now();
+            let report = model
+                .initialise_micromotion(MICROMOTION_REVOLUTIONS, MICROMOTION_STEADY_TOLERANCE)
+                .map_err(|e| format!("micromotion loop at the initial inputs: {e}"))?;
+            let um = |e: [f64; 2]| format!("({:.3}, {:.3}) um", e[0] * 1e6, e[1] * 1e6);
+            self.events.push(format!(
+                "micromotion loop at the initial inputs: {} centre updates, {}, last move {:.3} um, centres G {} and N {}, in {:.1} s",
+                report.iterations,
+                if report.converged { "converged" } else { "NOT converged" },
+                report.last_move * 1e6,
+                um(report.centre_offsets[0]),
+                um(report.centre_offsets[1]),
+                start.elapsed().as_secs_f64()
+            ));
+            Some(report)
+        } else {
+            None
+        };
+        let model = self.model.as_mut().expect("built above");
+        self.statistics_base = model.statistics();
+        self.layer.micromotion_report = report;
         self.layer.initialized = true;
         self.layer.time = self.layer.start_time;
         self.events.push(format!(
@@ -491,6 +641,7 @@ impl FmuModel for PumpFmu {
         self.layer = Self::initial_layer(self.start_inputs);
         self.model = None;
         self.built = None;
+        self.statistics_base = SolverStatistics::default();
         Ok(())
     }
 
