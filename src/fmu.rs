@@ -278,22 +278,85 @@ pub struct RunSettings {
     /// Simulated time [s] and communication step [s].
     pub duration: f64,
     pub step: f64,
+    /// The FMU's Boolean parameter `micromotion`.
+    pub micromotion: bool,
 }
 
-/// What a run reports: per-revolution outputs at the end, means over the run's last
-/// complete revolution, and the time series of `outlet.Q` at the communication points.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
-pub struct RunSummary {
-    pub steps: usize,
-    /// `Q_mean`, `eta_v`, `flow_nonuniformity`, `p_chamber_max` at the end of the run.
+/// Per-revolution outputs of one gear's bearings and its axial force, read at the end.
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
+pub struct GearEndValues {
+    /// `X.bearing.F` [N], `X.bearing.angle` [rad].
+    pub bearing_load: f64,
+    pub bearing_angle: f64,
+    /// `X.bearing.eccentricity`, `X.bearing.attitude` [rad], `X.bearing.h_min` [m];
+    /// meaningful when `carried`.
+    pub eccentricity_ratio: f64,
+    pub attitude_angle: f64,
+    pub min_film_thickness: f64,
+    /// `X.bearing.carried`.
+    pub carried: bool,
+    /// `X.F_z_mean` [N].
+    pub axial_force: f64,
+    /// `X.centre.x`, `X.centre.y` [m] (present offsets).
+    pub centre_offset: [f64; 2],
+}
+
+/// The FMU's outputs (and inputs, read back) at the end of a run: every quantity of
+/// `gearpump simulate`'s summary, read through fmi2GetReal/Integer/Boolean (SI units).
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize)]
+pub struct EndValues {
+    pub p_inlet: f64,
+    pub p_outlet: f64,
+    pub omega: f64,
+    pub micromotion: bool,
+    /// `Q_mean`, `Q_suction_mean` [m3/s], `eta_v`, `flow_nonuniformity`, `p_chamber_max`,
+    /// `p_chamber_min` [Pa], `mass_balance_error` of the last revolution.
     pub mean_delivery_flow: f64,
+    pub mean_suction_flow: f64,
     pub volumetric_efficiency: f64,
     pub flow_nonuniformity: f64,
     pub max_chamber_pressure: f64,
+    pub min_chamber_pressure: f64,
+    pub mass_balance_error: f64,
+    /// `tau_mean`, `tau_pressure_mean`, `tau_friction_mean` [N m], `eta_hm`, `eta_total`,
+    /// `contact.F_mean` [N].
+    pub mean_torque: f64,
+    pub mean_pressure_torque: f64,
+    pub mean_friction_torque: f64,
+    pub hydromechanical_efficiency: f64,
+    pub total_efficiency: f64,
+    pub mean_contact_force: f64,
+    /// `displacement` [m3].
+    pub displacement: f64,
+    /// G, N.
+    pub gears: [GearEndValues; 2],
+    /// `revolutions`, `micromotion.iterations`, `micromotion.converged`.
+    pub revolutions: i32,
+    pub micromotion_iterations: i32,
+    pub micromotion_converged: bool,
+    /// `solver.steps`, `solver.rhs_evaluations`, `solver.jacobian_evaluations`,
+    /// `solver.error_test_failures`.
+    pub steps: i32,
+    pub rhs_evaluations: i32,
+    pub jacobian_evaluations: i32,
+    pub error_test_failures: i32,
+}
+
+/// What a run reports: the outputs at the end, the mean of each completed revolution, and
+/// the time series of `outlet.Q` and `shaft.tau` at the communication points.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct RunSummary {
+    pub steps: usize,
+    pub end: EndValues,
+    /// `Q_mean` after each completed revolution, in order [m3/s].
+    pub revolution_means: Vec<f64>,
     /// Mean of `outlet.Q_avg` (the exact step average) over the whole run [m3/s].
     pub run_mean_delivery_flow: f64,
-    /// Delivered volume at the end [m3].
+    /// `outlet.V` at the end [m3].
     pub delivered_volume: f64,
+    /// Wall time of instantiation and initialisation (surface tables, micromotion loop) and
+    /// of the steps [s].
+    pub init_wall_time_s: f64,
     pub wall_time_s: f64,
     #[serde(skip)]
     pub time: Vec<f64>,
@@ -308,6 +371,7 @@ pub fn run_fmu(fmu_path: &Path, s: &RunSettings) -> Result<RunSummary, String> {
     use crate::variables::vr;
     use fmi::fmi2::import::Fmi2Import;
     use fmi::fmi2::instance::{CoSimulation, Common};
+    let started = std::time::Instant::now();
     let import: Fmi2Import = fmi::import::from_path(fmu_path)
         .map_err(|e| format!("cannot import {}: {e}", fmu_path.display()))?;
     let mut inst = import
@@ -321,21 +385,24 @@ pub fn run_fmu(fmu_path: &Path, s: &RunSettings) -> Result<RunSummary, String> {
         &[s.p_inlet, s.p_outlet, s.omega],
     )
     .map_err(|e| fail("fmi2SetReal", e))?;
+    inst.set_boolean(&[vr::MICROMOTION], &[i32::from(s.micromotion)])
+        .map_err(|e| fail("fmi2SetBoolean", e))?;
     inst.enter_initialization_mode()
         .map_err(|e| fail("fmi2EnterInitializationMode", e))?;
     inst.exit_initialization_mode()
         .map_err(|e| fail("fmi2ExitInitializationMode", e))?;
+    let init_wall_time_s = started.elapsed().as_secs_f64();
     let n = (s.duration / s.step).round().max(1.0) as usize;
-    let outs = [vr::OUTLET_Q, vr::OUTLET_Q_AVG, vr::SHAFT_TAU, vr::OUTLET_V];
-    let mut values = [0.0; 4];
+    let outs = [vr::OUTLET_Q, vr::OUTLET_Q_AVG, vr::SHAFT_TAU, vr::OUTLET_V, vr::Q_MEAN];
+    let mut values = [0.0; 5];
+    let mut revolutions = [0];
     let mut summary = RunSummary {
         steps: n,
-        mean_delivery_flow: 0.0,
-        volumetric_efficiency: 0.0,
-        flow_nonuniformity: 0.0,
-        max_chamber_pressure: 0.0,
+        end: EndValues::default(),
+        revolution_means: Vec::new(),
         run_mean_delivery_flow: 0.0,
         delivered_volume: 0.0,
+        init_wall_time_s,
         wall_time_s: 0.0,
         time: Vec::with_capacity(n),
         outlet_flow: Vec::with_capacity(n),
@@ -349,6 +416,11 @@ pub fn run_fmu(fmu_path: &Path, s: &RunSettings) -> Result<RunSummary, String> {
             .map_err(|e| fail(&format!("fmi2DoStep at t = {t}"), e))?;
         inst.get_real(&outs, &mut values)
             .map_err(|e| fail("fmi2GetReal", e))?;
+        inst.get_integer(&[vr::REVOLUTIONS], &mut revolutions)
+            .map_err(|e| fail("fmi2GetInteger", e))?;
+        if revolutions[0] as usize > summary.revolution_means.len() {
+            summary.revolution_means.push(values[4]);
+        }
         summary.time.push(t + s.step);
         summary.outlet_flow.push(values[0]);
         summary.torque.push(values[2]);
@@ -357,21 +429,115 @@ pub fn run_fmu(fmu_path: &Path, s: &RunSettings) -> Result<RunSummary, String> {
     summary.wall_time_s = start.elapsed().as_secs_f64();
     summary.run_mean_delivery_flow = sum_avg / n as f64;
     summary.delivered_volume = values[3];
-    let mut rev = [0.0; 4];
-    inst.get_real(
+
+    let mut real = |vrs: &[u32]| -> Result<Vec<f64>, String> {
+        let mut v = vec![0.0; vrs.len()];
+        inst.get_real(vrs, &mut v)
+            .map_err(|e| fail("fmi2GetReal", e))?;
+        Ok(v)
+    };
+    let r = real(&[
+        vr::INLET_P,
+        vr::OUTLET_P,
+        vr::SHAFT_W,
+        vr::Q_MEAN,
+        vr::Q_SUCTION_MEAN,
+        vr::ETA_V,
+        vr::FLOW_NONUNIFORMITY,
+        vr::P_CHAMBER_MAX,
+        vr::P_CHAMBER_MIN,
+        vr::MASS_BALANCE_ERROR,
+        vr::TAU_MEAN,
+        vr::TAU_PRESSURE_MEAN,
+        vr::TAU_FRICTION_MEAN,
+        vr::ETA_HM,
+        vr::ETA_TOTAL,
+        vr::CONTACT_F_MEAN,
+        vr::DISPLACEMENT,
+    ])?;
+    let mut gears = [GearEndValues::default(); 2];
+    for (g, (base, cx, cy)) in [
+        (vr::G_BEARING, vr::G_CENTRE_X, vr::G_CENTRE_Y),
+        (vr::N_BEARING, vr::N_CENTRE_X, vr::N_CENTRE_Y),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let b = real(&[
+            base + vr::BEARING_LOAD,
+            base + vr::BEARING_ANGLE,
+            base + vr::BEARING_ECCENTRICITY,
+            base + vr::BEARING_ATTITUDE,
+            base + vr::BEARING_H_MIN,
+            base + vr::BEARING_AXIAL_MEAN,
+            cx,
+            cy,
+        ])?;
+        gears[g] = GearEndValues {
+            bearing_load: b[0],
+            bearing_angle: b[1],
+            eccentricity_ratio: b[2],
+            attitude_angle: b[3],
+            min_film_thickness: b[4],
+            carried: false,
+            axial_force: b[5],
+            centre_offset: [b[6], b[7]],
+        };
+    }
+    let mut ints = [0; 6];
+    inst.get_integer(
         &[
-            vr::Q_MEAN,
-            vr::ETA_V,
-            vr::FLOW_NONUNIFORMITY,
-            vr::P_CHAMBER_MAX,
+            vr::REVOLUTIONS,
+            vr::MICROMOTION_ITERATIONS,
+            vr::SOLVER_STEPS,
+            vr::SOLVER_RHS,
+            vr::SOLVER_JACOBIANS,
+            vr::SOLVER_ERROR_TEST_FAILURES,
         ],
-        &mut rev,
+        &mut ints,
     )
-    .map_err(|e| fail("fmi2GetReal", e))?;
-    summary.mean_delivery_flow = rev[0];
-    summary.volumetric_efficiency = rev[1];
-    summary.flow_nonuniformity = rev[2];
-    summary.max_chamber_pressure = rev[3];
+    .map_err(|e| fail("fmi2GetInteger", e))?;
+    let mut bools = [0; 4];
+    inst.get_boolean(
+        &[
+            vr::MICROMOTION,
+            vr::MICROMOTION_CONVERGED,
+            vr::G_BEARING_CARRIED,
+            vr::N_BEARING_CARRIED,
+        ],
+        &mut bools,
+    )
+    .map_err(|e| fail("fmi2GetBoolean", e))?;
+    gears[0].carried = bools[2] != 0;
+    gears[1].carried = bools[3] != 0;
+    summary.end = EndValues {
+        p_inlet: r[0],
+        p_outlet: r[1],
+        omega: r[2],
+        micromotion: bools[0] != 0,
+        mean_delivery_flow: r[3],
+        mean_suction_flow: r[4],
+        volumetric_efficiency: r[5],
+        flow_nonuniformity: r[6],
+        max_chamber_pressure: r[7],
+        min_chamber_pressure: r[8],
+        mass_balance_error: r[9],
+        mean_torque: r[10],
+        mean_pressure_torque: r[11],
+        mean_friction_torque: r[12],
+        hydromechanical_efficiency: r[13],
+        total_efficiency: r[14],
+        mean_contact_force: r[15],
+        displacement: r[16],
+        gears,
+        revolutions: ints[0],
+        micromotion_iterations: ints[1],
+        micromotion_converged: bools[1] != 0,
+        steps: ints[2],
+        rhs_evaluations: ints[3],
+        jacobian_evaluations: ints[4],
+        error_test_failures: ints[5],
+    };
     inst.terminate().map_err(|e| fail("fmi2Terminate", e))?;
     Ok(summary)
 }

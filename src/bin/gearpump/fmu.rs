@@ -2,6 +2,7 @@
 //! through the FMI interface (the `fmi` crate imports it like any master would).
 
 use clap::Args;
+use crate::simulate::{print_human, PointReport, DEFAULT_STEADY_TOLERANCE};
 use gearpump::fmu::{default_library, package_pump_fmu, run_fmu, RunSettings};
 use std::f64::consts::TAU;
 use std::path::PathBuf;
@@ -40,7 +41,12 @@ pub struct FmuArgs {
     /// Communication step of the run [s].
     #[arg(long, default_value_t = 1e-4)]
     step_s: f64,
-    /// Print the run's summary as JSON (SI units, keys with the unit).
+    /// Set the FMU's parameter `micromotion`: the micromotion loop converges at
+    /// initialisation and the gear centres follow the mean loads (as `simulate --micromotion`).
+    #[arg(long)]
+    micromotion: bool,
+    /// Print the run's summary as JSON: the keys of `gearpump simulate --json`, plus the
+    /// run's own (fmu, duration_s, step_s, run means, wall times, real-time factor).
     #[arg(long)]
     json: bool,
 }
@@ -84,46 +90,47 @@ pub fn run(args: FmuArgs) -> Result<(), String> {
         omega: args.speed_rpm * TAU / 60.0,
         duration: args.duration_s,
         step: args.step_s,
+        micromotion: args.micromotion,
     };
     let s = run_fmu(&fmu, &settings)?;
+    let wall = s.init_wall_time_s + s.wall_time_s;
+    // The same summary as `gearpump simulate`, filled from the FMU's outputs.
+    let report = PointReport::from_fmu(&s, DEFAULT_STEADY_TOLERANCE, wall)?;
     let rtf = args.duration_s / s.wall_time_s;
     if args.json {
-        let v = serde_json::json!({
+        let mut v = serde_json::to_value(&report).map_err(|e| e.to_string())?;
+        let run = serde_json::json!({
             "fmu": fmu.display().to_string(),
-            "speed_rpm": args.speed_rpm,
-            "p_inlet_pa": settings.p_inlet,
-            "p_outlet_pa": settings.p_outlet,
             "duration_s": args.duration_s,
             "step_s": args.step_s,
-            "mean_delivery_flow_m3_s": s.mean_delivery_flow,
-            "run_mean_delivery_flow_m3_s": s.run_mean_delivery_flow,
-            "volumetric_efficiency": s.volumetric_efficiency,
-            "flow_nonuniformity": s.flow_nonuniformity,
-            "max_chamber_pressure_pa": s.max_chamber_pressure,
-            "delivered_volume_m3": s.delivered_volume,
-            "wall_time_s": s.wall_time_s,
+            "run_mean_delivery_flow_l_min": s.run_mean_delivery_flow * 6e4,
+            "delivered_volume_cm3": s.delivered_volume * 1e6,
+            "init_wall_time_s": s.init_wall_time_s,
+            "step_wall_time_s": s.wall_time_s,
             "real_time_factor": rtf,
         });
+        if let (Some(o), serde_json::Value::Object(extra)) = (v.as_object_mut(), run) {
+            o.extend(extra);
+        }
         println!(
             "{}",
-            serde_json::to_string_pretty(&v).expect("JSON of numbers")
+            serde_json::to_string_pretty(&v).map_err(|e| e.to_string())?
         );
     } else {
         println!("wrote {}", fmu.display());
         println!(
-            "ran it through FMI 2.0 Co-Simulation: {} rev/min, {} -> {} bar, {} s in steps of {} s",
-            args.speed_rpm, args.inlet_bar, args.outlet_bar, args.duration_s, args.step_s
+            "ran it through FMI 2.0 Co-Simulation: {} s in steps of {} s; the summary below is read from the FMU's outputs",
+            args.duration_s, args.step_s
         );
-        println!("  last revolution: mean delivery flow {:.4} L/min, volumetric efficiency {:.4}, flow non-uniformity {:.4}, peak chamber pressure {:.2} bar",
-            s.mean_delivery_flow * 60000.0, s.volumetric_efficiency, s.flow_nonuniformity, s.max_chamber_pressure * 1e-5);
+        print_human(&report);
         println!(
             "  whole run: mean delivery flow {:.4} L/min, delivered volume {:.3} cm3",
-            s.run_mean_delivery_flow * 60000.0,
+            s.run_mean_delivery_flow * 6e4,
             s.delivered_volume * 1e6
         );
         println!(
-            "  wall time {:.3} s: real-time factor (simulated / wall time) {:.3}",
-            s.wall_time_s, rtf
+            "  wall time: initialisation {:.3} s, steps {:.3} s: real-time factor (simulated / wall time of the steps) {:.3}",
+            s.init_wall_time_s, s.wall_time_s, rtf
         );
     }
     Ok(())

@@ -4,8 +4,11 @@
 use crate::plot::{line_chart, Series};
 use clap::Args;
 use gearpump::geometry::{build_tables, SurfaceTables};
-use gearpump::mechanics::micromotion::MicromotionMode;
-use gearpump::model::{GearMeanLoads, Inputs, ModelParameters, PumpModel, RevolutionStats};
+use gearpump::fmu::{GearEndValues, RunSummary};
+use gearpump::mechanics::micromotion::{MicromotionMode, MicromotionReport};
+use gearpump::model::{
+    GearMeanLoads, Inputs, ModelParameters, PumpModel, RevolutionStats, SteadyState,
+};
 use gearpump::PumpDefinition;
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
@@ -28,7 +31,7 @@ pub struct SolverArgs {
     pub dphi_deg: f64,
     /// Stop when the mean delivery flow of two consecutive revolutions differs by less than
     /// this (relative).
-    #[arg(long, default_value_t = 1e-4)]
+    #[arg(long, default_value_t = DEFAULT_STEADY_TOLERANCE)]
     pub steady_tolerance: f64,
     /// Place the gear centres where the journal bearings carry the revolution-averaged
     /// loads and iterate until they move less than 0.1 um (thesis Figure 8); without it the
@@ -68,7 +71,16 @@ pub struct SimulateArgs {
     pub solver: SolverArgs,
 }
 
-/// The result of one operating point, as printed by `simulate --json` and one row of `map`.
+/// Default of `--steady-tolerance`; `fmu --run` calls its run converged on the same test.
+pub const DEFAULT_STEADY_TOLERANCE: f64 = 1e-4;
+
+/// The terms of the shaft torque that the model leaves out (Eq. 12).
+pub const TORQUE_TERMS_NEGLECTED: &str =
+    "EHL friction of the teeth contact, bearing friction, churning losses (Eq. 12), gear inertia";
+
+/// The result of one operating point, as printed by `simulate --json` and one row of `map`;
+/// `fmu --run` fills it from the FMU's outputs ([`PointReport::from_fmu`]) and prints it
+/// with the same printer.
 #[derive(Debug, Clone, Serialize)]
 pub struct PointReport {
     pub speed_rpm: f64,
@@ -193,6 +205,28 @@ pub fn run_point(
         micromotion = Some(report);
     }
     let wall = start.elapsed().as_secs_f64();
+    let report = PointReport::from_model(&model, parameters, inputs, micromotion, steady, wall)?;
+    Ok((report, model))
+}
+
+fn micromotion_name(on: bool) -> &'static str {
+    if on {
+        "converged"
+    } else {
+        "fixed_centres"
+    }
+}
+
+impl PointReport {
+    /// The summary of a model run to its periodic steady state (`simulate`, `map`).
+    fn from_model(
+        model: &PumpModel,
+        parameters: &ModelParameters,
+        inputs: Inputs,
+        micromotion: Option<MicromotionReport>,
+        steady: SteadyState,
+        wall: f64,
+    ) -> Result<Self, String> {
     let rev: RevolutionStats = model
         .last_revolution()
         .cloned()
@@ -237,10 +271,7 @@ pub fn run_point(
         driven_axial_force_n: l.driven.axial_force,
         drive_centre_offset_um: offset_um(l.centre_offsets[0]),
         driven_centre_offset_um: offset_um(l.centre_offsets[1]),
-        micromotion: match parameters.micromotion {
-            MicromotionMode::FixedCentres => "fixed_centres",
-            MicromotionMode::Converged => "converged",
-        },
+        micromotion: micromotion_name(parameters.micromotion == MicromotionMode::Converged),
         micromotion_iterations: micromotion.map(|m| m.iterations).unwrap_or(0),
         micromotion_converged: micromotion.map(|m| m.converged).unwrap_or(false),
         bearing_error: l.bearing_error.clone(),
@@ -255,10 +286,89 @@ pub fn run_point(
         error_test_failures: stats.error_test_failures,
         displacement_cm3: d * 1e6,
         wall_time_s: wall,
-        torque_terms_neglected:
-            "EHL friction of the teeth contact, bearing friction, churning losses (Eq. 12), gear inertia",
+        torque_terms_neglected: TORQUE_TERMS_NEGLECTED,
     };
-    Ok((report, model))
+    Ok(report)
+    }
+
+    /// The summary of a co-simulation run of the FMU, from its outputs at the end (read
+    /// through FMI by [`gearpump::fmu::run_fmu`]). The run is called converged when the
+    /// means of its last two revolutions differ by less than `steady_tolerance`.
+    pub fn from_fmu(run: &RunSummary, steady_tolerance: f64, wall: f64) -> Result<Self, String> {
+        let e = &run.end;
+        if e.revolutions < 1 {
+            return Err(
+                "the FMU completed no revolution: run it longer (--duration-s) for the per-revolution summary"
+                    .into(),
+            );
+        }
+        let rpm = e.omega * 60.0 / TAU;
+        let revs = e.revolutions as u64;
+        let converged = match run.revolution_means.as_slice() {
+            [.., a, b] => ((b - a) / b).abs() < steady_tolerance,
+            _ => false,
+        };
+        let [g, n] = &e.gears;
+        let film = |x: &GearEndValues, v: f64| x.carried.then_some(v);
+        let mut bearing_error = None;
+        for (name, x) in [("G", g), ("N", n)] {
+            if !x.carried && bearing_error.is_none() {
+                bearing_error = Some(format!(
+                    "journal bearings of gear {name}: no film carries the mean load of {:.1} N per bearing (eccentricity ratio beyond 0.995)",
+                    x.bearing_load
+                ));
+            }
+        }
+        let um = |c: [f64; 2]| [c[0] * 1e6, c[1] * 1e6];
+        Ok(PointReport {
+            speed_rpm: rpm,
+            p_in_bar: e.p_inlet / 1e5,
+            p_out_bar: e.p_outlet / 1e5,
+            mean_delivery_flow_l_min: e.mean_delivery_flow * 6e4,
+            mean_suction_flow_l_min: e.mean_suction_flow * 6e4,
+            theoretical_flow_l_min: e.displacement * rpm * 1e3,
+            volumetric_efficiency: e.volumetric_efficiency,
+            flow_nonuniformity: e.flow_nonuniformity,
+            max_chamber_pressure_bar: e.max_chamber_pressure / 1e5,
+            min_chamber_pressure_bar: e.min_chamber_pressure / 1e5,
+            mean_torque_n_m: e.mean_torque,
+            mean_pressure_torque_n_m: e.mean_pressure_torque,
+            mean_friction_torque_n_m: e.mean_friction_torque,
+            hydromechanical_efficiency: e.hydromechanical_efficiency,
+            total_efficiency: e.total_efficiency,
+            mean_contact_force_n: e.mean_contact_force,
+            drive_bearing_load_n: g.bearing_load,
+            drive_bearing_load_angle_deg: g.bearing_angle.to_degrees(),
+            drive_eccentricity_ratio: film(g, g.eccentricity_ratio),
+            drive_attitude_angle_deg: film(g, g.attitude_angle.to_degrees()),
+            drive_min_film_thickness_um: film(g, g.min_film_thickness * 1e6),
+            drive_axial_force_n: g.axial_force,
+            driven_bearing_load_n: n.bearing_load,
+            driven_bearing_load_angle_deg: n.bearing_angle.to_degrees(),
+            driven_eccentricity_ratio: film(n, n.eccentricity_ratio),
+            driven_attitude_angle_deg: film(n, n.attitude_angle.to_degrees()),
+            driven_min_film_thickness_um: film(n, n.min_film_thickness * 1e6),
+            driven_axial_force_n: n.axial_force,
+            drive_centre_offset_um: um(g.centre_offset),
+            driven_centre_offset_um: um(n.centre_offset),
+            micromotion: micromotion_name(e.micromotion),
+            micromotion_iterations: e.micromotion_iterations.max(0) as u32,
+            micromotion_converged: e.micromotion_converged,
+            bearing_error,
+            mass_balance_error: e.mass_balance_error,
+            revolutions: revs,
+            converged,
+            steps: e.steps.max(0) as u64,
+            steps_per_revolution: e.steps as f64 / revs as f64,
+            rhs_evaluations: e.rhs_evaluations.max(0) as u64,
+            rhs_per_step: e.rhs_evaluations as f64 / e.steps.max(1) as f64,
+            jacobian_evaluations: e.jacobian_evaluations.max(0) as u64,
+            error_test_failures: e.error_test_failures.max(0) as u64,
+            displacement_cm3: e.displacement * 1e6,
+            wall_time_s: wall,
+            torque_terms_neglected: TORQUE_TERMS_NEGLECTED,
+        })
+    }
 }
 
 fn write_trace(path: &Path, model: &PumpModel) -> Result<(), String> {
@@ -478,7 +588,7 @@ pub fn print_human(r: &PointReport) {
         if r.converged {
             "periodic steady state"
         } else {
-            "stopped at --revs"
+            "not yet periodic"
         },
         r.steps,
         r.steps_per_revolution,
