@@ -64,3 +64,84 @@ fn fmu_command_errors_name_the_problem() {
         "{err}"
     );
 }
+
+fn json_of(args: &[&str]) -> serde_json::Value {
+    let o = gearpump().args(args).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    serde_json::from_slice(&o.stdout).unwrap()
+}
+
+/// `fmu --run` prints the summary of `simulate`, filled from the FMU's outputs read through
+/// FMI: every key of `simulate --json` is there, and at 1500 rev/min, 200 bar the
+/// per-revolution means agree with the model run directly to its periodic steady state to
+/// 1e-5 (measured 3e-7: the FMU's fourth revolution against simulate's third). The extremes
+/// of the revolution (flow non-uniformity, peak chamber pressure) depend on how the
+/// solver's steps fall on the mesh spikes, which the communication points every 1e-4 s
+/// change: within 10 % and 0.1 % (measured 5.4 %, 3e-5). The human summary has the same
+/// lines.
+#[test]
+fn fmu_run_prints_the_summary_of_simulate_from_the_fmu_outputs() {
+    let lib = default_library().unwrap();
+    let out = std::env::temp_dir().join(format!("gearpump-fmu-run-{}", std::process::id()));
+    let (out_s, lib_s) = (out.to_str().unwrap(), lib.to_str().unwrap());
+    let run_args = ["fmu", "--run", "--out", out_s, "--library", lib_s];
+    let sim_args = ["simulate", "--speed", "1500", "--p-out", "200"];
+    let run = json_of(&[&run_args[..], &["--json"]].concat());
+    let sim = json_of(&[&sim_args[..], &["--json"]].concat());
+    let run_only = [
+        "revolutions",
+        "converged",
+        "steps",
+        "steps_per_revolution",
+        "rhs_evaluations",
+        "rhs_per_step",
+        "jacobian_evaluations",
+        "error_test_failures",
+        "wall_time_s",
+        "mass_balance_error",
+    ];
+    for (key, expected) in sim.as_object().unwrap() {
+        let got = &run[key];
+        assert!(!got.is_null() || expected.is_null(), "`{key}` missing");
+        if run_only.contains(&key.as_str()) {
+            continue;
+        }
+        let tolerance = match key.as_str() {
+            "flow_nonuniformity" => 0.1,
+            "max_chamber_pressure_bar" => 1e-3,
+            _ => 1e-5,
+        };
+        match (expected.as_f64(), got.as_f64()) {
+            (Some(e), Some(g)) => assert!(
+                (g - e).abs() <= tolerance * e.abs().max(1e-3),
+                "`{key}`: fmu --run {g}, simulate {e}"
+            ),
+            _ => assert_eq!(got, expected, "`{key}`"),
+        }
+    }
+    assert!(run["revolutions"].as_u64().unwrap() >= 4);
+    assert!(run["steps"].as_u64().unwrap() > 0 && run["rhs_evaluations"].as_u64().unwrap() > 0);
+    assert!(run["mass_balance_error"].as_f64().unwrap().abs() < 1e-9);
+    assert!(run["real_time_factor"].as_f64().unwrap() > 0.0);
+
+    let text = |args: &[&str]| {
+        let o = gearpump().args(args).output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        String::from_utf8(o.stdout).unwrap()
+    };
+    let run_text = text(&run_args);
+    for line in text(&sim_args).lines() {
+        // The label: the words before the first number.
+        let label: String = line
+            .split_whitespace()
+            .take_while(|w| !w.starts_with(|c: char| c.is_ascii_digit() || c == '-'))
+            .collect::<Vec<_>>()
+            .join(" ");
+        assert!(
+            run_text
+                .lines()
+                .any(|l| l.split_whitespace().collect::<Vec<_>>().join(" ").starts_with(&label)),
+            "simulate's line `{line}` (label `{label}`) is missing from fmu --run:\n{run_text}"
+        );
+    }
+}
