@@ -56,5 +56,39 @@ def fmpy_run(fmu):
         start_values=start_values(),
         stop_time=STOP_TIME,
         output_interval=STEP,
-        output=["outlet.Q", "outlet.Q_avg", "Q_mean", "eta_v", "shaft.tau", "pG[1]"],
+        output=["outlet.Q", "outlet.Q_avg", "Q_mean", "eta_v", "shaft.tau", "pG[1]",
+                "G.F_x", "G.F_y", "contact.F", "tau_mean", "G.bearing.eccentricity",
+                "N.bearing.h_min", "solver.steps", "revolutions", "G.bearing.carried"],
+    )
+
+
+BACKLASH_MM = 0.1
+
+
+@pytest.fixture(scope="session")
+def backlash_pump_file(tmp_path_factory):
+    """The reference pump with 0.1 mm backlash (single-flank contact), same teeth: usable
+    as the FMU's `pumpFile`."""
+    import re
+
+    text = (ROOT / "resources" / "reference_pump.toml").read_text()
+    changed, count = re.subn(r"(?m)^backlash_mm\s*=\s*0\.0\b", f"backlash_mm = {BACKLASH_MM}", text)
+    assert count == 1, "the reference pump file has no `backlash_mm = 0.0` line"
+    path = tmp_path_factory.mktemp("pump") / "backlash.toml"
+    path.write_text(changed)
+    return path
+
+
+@pytest.fixture(scope="session")
+def fmpy_backlash_run(fmu, backlash_pump_file):
+    """The same co-simulation as fmpy_run with the backlash pump passed as `pumpFile`."""
+    from fmpy import simulate_fmu
+
+    return simulate_fmu(
+        str(fmu),
+        fmi_type="CoSimulation",
+        start_values={**start_values(), "pumpFile": str(backlash_pump_file)},
+        stop_time=STOP_TIME,
+        output_interval=STEP,
+        output=["outlet.Q", "Q_mean", "eta_v"],
     )

@@ -81,6 +81,17 @@ def test_mean_flows_agree_with_the_revolution_mean(fmpy_run):
     assert abs(q - q_mean) <= 5e-3 * q_mean, (q * 6e4, q_mean * 6e4)
 
 
+def flow_spectrum(result):
+    """Single-sided amplitude spectrum [m3/s] of outlet.Q over the last four revolutions
+    (48 ripple periods; Hann window, amplitude-corrected), with its frequencies."""
+    q = result["outlet.Q"]
+    n = int(round(4 * (60.0 / SPEED_RPM) / STEP))
+    tail = q[-n:] - np.mean(q[-n:])
+    window = np.hanning(n)
+    amplitude = 2.0 * np.abs(np.fft.rfft(tail * window)) / window.sum()
+    return np.fft.rfftfreq(n, d=STEP), amplitude
+
+
 def test_flow_ripple_fundamental_is_the_tooth_frequency(fmpy_run):
     """FFT of outlet.Q after the first revolution: the strongest line is a harmonic of the
     tooth-passing frequency z n / 60. For the reference pump (identical gears, zero
@@ -119,3 +130,51 @@ def test_libcosim_steps_the_fmu_to_the_same_mean_flow(fmu, fmpy_run):
     assert abs(out["mean_outlet_Q"] - q) <= 5e-3 * q, (out["mean_outlet_Q"] * 6e4, q * 6e4)
     q_mean = fmpy_run["Q_mean"][-1]
     assert abs(out["Q_mean"] - q_mean) <= 5e-3 * q_mean, (out["Q_mean"] * 6e4, q_mean * 6e4)
+
+
+def test_flow_ripple_of_a_pump_with_backlash_peaks_at_the_tooth_frequency(fmpy_backlash_run, fmpy_run):
+    """With 0.1 mm backlash (single-flank contact, `pumpFile`) the G <-> N symmetry that
+    cancels the odd harmonics is broken: the strongest line of the outlet.Q spectrum is at
+    z n / 60 = 300 Hz, above 1.5 times the line at 2 z n and 100 times the noise floor
+    (the median of the spectrum). Measured: 6.00 L/min at z n, 2.47 L/min at 2 z n, floor
+    0.0024 L/min; the reference pump: 0.0034 L/min at z n, 0.85 L/min at 2 z n."""
+    f_tooth = Z * SPEED_RPM / 60.0
+    freqs, a = flow_spectrum(fmpy_backlash_run)
+    i1 = int(round(f_tooth / freqs[1]))
+    assert abs(freqs[i1] - f_tooth) < 1e-9 * f_tooth
+    f_peak = freqs[1 + np.argmax(a[1:])]
+    assert abs(f_peak - f_tooth) <= freqs[1], (f_peak, f_tooth)
+    assert a[i1] > 1.5 * a[2 * i1], (a[i1] * 6e4, a[2 * i1] * 6e4)
+    floor = float(np.median(a[1:]))
+    assert a[i1] > 100 * floor, (a[i1] * 6e4, floor * 6e4)
+    # The same FMU with the packaged (dual-flank) pump: its z n line is below 1 % of 2 z n.
+    _, a_ref = flow_spectrum(fmpy_run)
+    assert a_ref[i1] < 0.01 * a_ref[2 * i1], (a_ref[i1] * 6e4, a_ref[2 * i1] * 6e4)
+    # And the backlash pump delivers less (the backlash opens the mesh): a different pump
+    # really was loaded.
+    assert fmpy_backlash_run["Q_mean"][-1] < 0.95 * fmpy_run["Q_mean"][-1]
+
+
+def test_mechanics_outputs_through_fmpy(fmpy_run, gearpump):
+    """fmpy records the Real, Integer and Boolean mechanics outputs; at the end of the run
+    the last revolution's mean torque, eccentricity of G and minimum film of N agree with
+    `gearpump simulate --json` (the model at its periodic steady state) to 1e-4 (measured
+    about 1e-7); the instantaneous force on G has the sign of the mean bearing load
+    direction of simulate (about -143 deg: F_x < 0, F_y < 0)."""
+    r = subprocess.run(
+        [str(gearpump), "simulate", "--speed", str(SPEED_RPM), "--p-out", str(P_OUT / 1e5),
+         "--p-in", str(P_IN / 1e5), "--json"],
+        capture_output=True, text=True, check=True,
+    )
+    sim = json.loads(r.stdout)
+    assert abs(fmpy_run["tau_mean"][-1] - sim["mean_torque_n_m"]) <= 1e-4 * sim["mean_torque_n_m"]
+    e = sim["drive_eccentricity_ratio"]
+    assert abs(fmpy_run["G.bearing.eccentricity"][-1] - e) <= 1e-4 * e
+    h = sim["driven_min_film_thickness_um"] * 1e-6
+    assert abs(fmpy_run["N.bearing.h_min"][-1] - h) <= 1e-4 * h
+    assert bool(fmpy_run["G.bearing.carried"][-1])
+    assert int(fmpy_run["revolutions"][-1]) >= 4
+    steps = np.asarray(fmpy_run["solver.steps"])
+    assert steps[-1] > 0 and np.all(np.diff(steps) >= 0)
+    assert np.all(fmpy_run["G.F_x"] < 0) and np.all(fmpy_run["G.F_y"] < 0)
+    assert np.all(fmpy_run["contact.F"] > 0)
