@@ -393,7 +393,13 @@ pub fn run_fmu(fmu_path: &Path, s: &RunSettings) -> Result<RunSummary, String> {
         .map_err(|e| fail("fmi2ExitInitializationMode", e))?;
     let init_wall_time_s = started.elapsed().as_secs_f64();
     let n = (s.duration / s.step).round().max(1.0) as usize;
-    let outs = [vr::OUTLET_Q, vr::OUTLET_Q_AVG, vr::SHAFT_TAU, vr::OUTLET_V, vr::Q_MEAN];
+    let outs = [
+        vr::OUTLET_Q,
+        vr::OUTLET_Q_AVG,
+        vr::SHAFT_TAU,
+        vr::OUTLET_V,
+        vr::Q_MEAN,
+    ];
     let mut values = [0.0; 5];
     let mut revolutions = [0];
     let mut summary = RunSummary {

@@ -138,9 +138,11 @@ fn fmu_run_prints_the_summary_of_simulate_from_the_fmu_outputs() {
             .collect::<Vec<_>>()
             .join(" ");
         assert!(
-            run_text
-                .lines()
-                .any(|l| l.split_whitespace().collect::<Vec<_>>().join(" ").starts_with(&label)),
+            run_text.lines().any(|l| l
+                .split_whitespace()
+                .collect::<Vec<_>>()
+                .join(" ")
+                .starts_with(&label)),
             "simulate's line `{line}` (label `{label}`) is missing from fmu --run:\n{run_text}"
         );
     }

@@ -256,10 +256,7 @@ fn converged_centres(child: std::process::Child) -> ([[f64; 2]; 2], u64) {
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     let c = |key: &str| {
         let a = v[key].as_array().unwrap();
-        [
-            a[0].as_f64().unwrap() * 1e-6,
-            a[1].as_f64().unwrap() * 1e-6,
-        ]
+        [a[0].as_f64().unwrap() * 1e-6, a[1].as_f64().unwrap() * 1e-6]
     };
     assert_eq!(v["micromotion_converged"], true);
     (
@@ -298,8 +295,8 @@ fn micromotion_converges_at_initialisation_and_follows_the_outlet_pressure() {
     );
     assert_eq!(converged, [true, true]);
     assert!((1..=10).contains(&iterations));
-    for g in 0..2 {
-        let r = fmu_200[g][0].hypot(fmu_200[g][1]);
+    for (g, c) in fmu_200.iter().enumerate() {
+        let r = c[0].hypot(c[1]);
         assert!(r > 5e-6, "gear {g} offset {r} m");
     }
     assert!(

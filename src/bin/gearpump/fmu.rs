@@ -1,8 +1,8 @@
 //! `gearpump fmu`: package the FMI 2.0 Co-Simulation FMU, and optionally run it once
 //! through the FMI interface (the `fmi` crate imports it like any master would).
 
-use clap::Args;
 use crate::simulate::{print_human, PointReport, DEFAULT_STEADY_TOLERANCE};
+use clap::Args;
 use gearpump::fmu::{default_library, package_pump_fmu, run_fmu, RunSettings};
 use std::f64::consts::TAU;
 use std::path::PathBuf;

@@ -3,8 +3,8 @@
 
 use crate::plot::{line_chart, Series};
 use clap::Args;
-use gearpump::geometry::{build_tables, SurfaceTables};
 use gearpump::fmu::{GearEndValues, RunSummary};
+use gearpump::geometry::{build_tables, SurfaceTables};
 use gearpump::mechanics::micromotion::{MicromotionMode, MicromotionReport};
 use gearpump::model::{
     GearMeanLoads, Inputs, ModelParameters, PumpModel, RevolutionStats, SteadyState,
@@ -227,68 +227,68 @@ impl PointReport {
         steady: SteadyState,
         wall: f64,
     ) -> Result<Self, String> {
-    let rev: RevolutionStats = model
-        .last_revolution()
-        .cloned()
-        .ok_or("no revolution was completed")?;
-    let stats = model.statistics();
-    let d = model.displacement();
-    let rpm = inputs.omega * 60.0 / TAU;
-    let l = &rev.loads;
-    let per_bearing = |g: &GearMeanLoads| {
-        g.force[0].hypot(g.force[1]) / gearpump::mechanics::micromotion::BEARINGS_PER_GEAR
-    };
-    let angle = |g: &GearMeanLoads| g.force[1].atan2(g.force[0]).to_degrees();
-    let offset_um = |e: [f64; 2]| [e[0] * 1e6, e[1] * 1e6];
-    let report = PointReport {
-        speed_rpm: rpm,
-        p_in_bar: inputs.p_inlet / 1e5,
-        p_out_bar: inputs.p_outlet / 1e5,
-        mean_delivery_flow_l_min: rev.mean_delivery_flow * 6e4,
-        mean_suction_flow_l_min: rev.mean_suction_flow * 6e4,
-        theoretical_flow_l_min: d * rpm * 1e3,
-        volumetric_efficiency: rev.volumetric_efficiency,
-        flow_nonuniformity: rev.flow_nonuniformity,
-        max_chamber_pressure_bar: rev.max_chamber_pressure / 1e5,
-        min_chamber_pressure_bar: rev.min_chamber_pressure / 1e5,
-        mean_torque_n_m: rev.mean_torque,
-        mean_pressure_torque_n_m: l.mean_pressure_torque,
-        mean_friction_torque_n_m: l.mean_friction_torque,
-        hydromechanical_efficiency: l.hydromechanical_efficiency,
-        total_efficiency: l.total_efficiency,
-        mean_contact_force_n: l.mean_contact_force,
-        drive_bearing_load_n: per_bearing(&l.drive),
-        drive_bearing_load_angle_deg: angle(&l.drive),
-        drive_eccentricity_ratio: l.drive.bearing.map(|b| b.eccentricity_ratio),
-        drive_attitude_angle_deg: l.drive.bearing.map(|b| b.attitude_angle.to_degrees()),
-        drive_min_film_thickness_um: l.drive.bearing.map(|b| b.min_film_thickness * 1e6),
-        drive_axial_force_n: l.drive.axial_force,
-        driven_bearing_load_n: per_bearing(&l.driven),
-        driven_bearing_load_angle_deg: angle(&l.driven),
-        driven_eccentricity_ratio: l.driven.bearing.map(|b| b.eccentricity_ratio),
-        driven_attitude_angle_deg: l.driven.bearing.map(|b| b.attitude_angle.to_degrees()),
-        driven_min_film_thickness_um: l.driven.bearing.map(|b| b.min_film_thickness * 1e6),
-        driven_axial_force_n: l.driven.axial_force,
-        drive_centre_offset_um: offset_um(l.centre_offsets[0]),
-        driven_centre_offset_um: offset_um(l.centre_offsets[1]),
-        micromotion: micromotion_name(parameters.micromotion == MicromotionMode::Converged),
-        micromotion_iterations: micromotion.map(|m| m.iterations).unwrap_or(0),
-        micromotion_converged: micromotion.map(|m| m.converged).unwrap_or(false),
-        bearing_error: l.bearing_error.clone(),
-        mass_balance_error: rev.mass_balance_error,
-        revolutions: steady.revolutions,
-        converged: steady.converged,
-        steps: stats.steps,
-        steps_per_revolution: stats.steps as f64 / steady.revolutions as f64,
-        rhs_evaluations: stats.rhs_evaluations,
-        rhs_per_step: stats.rhs_evaluations as f64 / stats.steps.max(1) as f64,
-        jacobian_evaluations: stats.jacobian_evaluations,
-        error_test_failures: stats.error_test_failures,
-        displacement_cm3: d * 1e6,
-        wall_time_s: wall,
-        torque_terms_neglected: TORQUE_TERMS_NEGLECTED,
-    };
-    Ok(report)
+        let rev: RevolutionStats = model
+            .last_revolution()
+            .cloned()
+            .ok_or("no revolution was completed")?;
+        let stats = model.statistics();
+        let d = model.displacement();
+        let rpm = inputs.omega * 60.0 / TAU;
+        let l = &rev.loads;
+        let per_bearing = |g: &GearMeanLoads| {
+            g.force[0].hypot(g.force[1]) / gearpump::mechanics::micromotion::BEARINGS_PER_GEAR
+        };
+        let angle = |g: &GearMeanLoads| g.force[1].atan2(g.force[0]).to_degrees();
+        let offset_um = |e: [f64; 2]| [e[0] * 1e6, e[1] * 1e6];
+        let report = PointReport {
+            speed_rpm: rpm,
+            p_in_bar: inputs.p_inlet / 1e5,
+            p_out_bar: inputs.p_outlet / 1e5,
+            mean_delivery_flow_l_min: rev.mean_delivery_flow * 6e4,
+            mean_suction_flow_l_min: rev.mean_suction_flow * 6e4,
+            theoretical_flow_l_min: d * rpm * 1e3,
+            volumetric_efficiency: rev.volumetric_efficiency,
+            flow_nonuniformity: rev.flow_nonuniformity,
+            max_chamber_pressure_bar: rev.max_chamber_pressure / 1e5,
+            min_chamber_pressure_bar: rev.min_chamber_pressure / 1e5,
+            mean_torque_n_m: rev.mean_torque,
+            mean_pressure_torque_n_m: l.mean_pressure_torque,
+            mean_friction_torque_n_m: l.mean_friction_torque,
+            hydromechanical_efficiency: l.hydromechanical_efficiency,
+            total_efficiency: l.total_efficiency,
+            mean_contact_force_n: l.mean_contact_force,
+            drive_bearing_load_n: per_bearing(&l.drive),
+            drive_bearing_load_angle_deg: angle(&l.drive),
+            drive_eccentricity_ratio: l.drive.bearing.map(|b| b.eccentricity_ratio),
+            drive_attitude_angle_deg: l.drive.bearing.map(|b| b.attitude_angle.to_degrees()),
+            drive_min_film_thickness_um: l.drive.bearing.map(|b| b.min_film_thickness * 1e6),
+            drive_axial_force_n: l.drive.axial_force,
+            driven_bearing_load_n: per_bearing(&l.driven),
+            driven_bearing_load_angle_deg: angle(&l.driven),
+            driven_eccentricity_ratio: l.driven.bearing.map(|b| b.eccentricity_ratio),
+            driven_attitude_angle_deg: l.driven.bearing.map(|b| b.attitude_angle.to_degrees()),
+            driven_min_film_thickness_um: l.driven.bearing.map(|b| b.min_film_thickness * 1e6),
+            driven_axial_force_n: l.driven.axial_force,
+            drive_centre_offset_um: offset_um(l.centre_offsets[0]),
+            driven_centre_offset_um: offset_um(l.centre_offsets[1]),
+            micromotion: micromotion_name(parameters.micromotion == MicromotionMode::Converged),
+            micromotion_iterations: micromotion.map(|m| m.iterations).unwrap_or(0),
+            micromotion_converged: micromotion.map(|m| m.converged).unwrap_or(false),
+            bearing_error: l.bearing_error.clone(),
+            mass_balance_error: rev.mass_balance_error,
+            revolutions: steady.revolutions,
+            converged: steady.converged,
+            steps: stats.steps,
+            steps_per_revolution: stats.steps as f64 / steady.revolutions as f64,
+            rhs_evaluations: stats.rhs_evaluations,
+            rhs_per_step: stats.rhs_evaluations as f64 / stats.steps.max(1) as f64,
+            jacobian_evaluations: stats.jacobian_evaluations,
+            error_test_failures: stats.error_test_failures,
+            displacement_cm3: d * 1e6,
+            wall_time_s: wall,
+            torque_terms_neglected: TORQUE_TERMS_NEGLECTED,
+        };
+        Ok(report)
     }
 
     /// The summary of a co-simulation run of the FMU, from its outputs at the end (read
@@ -588,7 +588,7 @@ pub fn print_human(r: &PointReport) {
         if r.converged {
             "periodic steady state"
         } else {
-            "not yet periodic"
+            "not yet periodic: run longer"
         },
         r.steps,
         r.steps_per_revolution,
