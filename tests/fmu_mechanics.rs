@@ -3,6 +3,7 @@
 
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
+use fmi::traits::FmiStatus;
 use gearpump::fmu::{default_library, package_pump_fmu};
 use gearpump::geometry::build_tables;
 use gearpump::mechanics::micromotion::BEARINGS_PER_GEAR;
@@ -316,7 +317,9 @@ fn micromotion_converges_at_initialisation_and_follows_the_outlet_pressure() {
         t += H;
     }
     assert!(distance(&centres(&mut inst), &fmu_200) < 0.2e-6);
-    // Then 100 bar for three revolutions.
+    // Then 100 bar for three revolutions (from a saved state, replayed below).
+    let saved = inst.get_fmu_state().unwrap();
+    let t_saved = t;
     inst.set_real(&[vr::OUTLET_P], &[100e5]).unwrap();
     let mut history = vec![centres(&mut inst)];
     for _ in 0..3 {
@@ -335,6 +338,41 @@ fn micromotion_converges_at_initialisation_and_follows_the_outlet_pressure() {
     assert!(distance(&fmu_200, &cli_100) > 2e-6, "the test needs a move");
     assert!(gap[1] < gap[0] && gap[2] < gap[1], "{gap:?}");
     assert!(gap[3] < 0.5 * gap[0] && gap[3] < gap[2], "{gap:?}");
+
+    // The FMU state carries the centres and the micromotion mode: rolled back, the first
+    // revolution at 100 bar is replayed bit for bit; serialized and restored in a fresh
+    // instance (instantiated without micromotion), it continues with micromotion and the
+    // loop's report.
+    inst.set_fmu_state(&saved).ok().unwrap();
+    let bytes = inst.serialize_fmu_state(&saved).unwrap();
+    inst.set_real(&[vr::OUTLET_P], &[100e5]).unwrap();
+    let mut t = t_saved;
+    for _ in 0..steps(1.0) {
+        inst.do_step(t, H, true).unwrap();
+        t += H;
+    }
+    assert_eq!(centres(&mut inst), history[1]);
+    let mut fresh = start(&import, "mech-micromotion-fresh", false, inputs(100e5));
+    let state = fresh.deserialize_fmu_state(&bytes).unwrap();
+    fresh.set_fmu_state(&state).ok().unwrap();
+    assert_eq!(centres(&mut fresh), history[0]);
+    assert_eq!(
+        booleans(&mut fresh, &[vr::MICROMOTION, vr::MICROMOTION_CONVERGED]),
+        [true, true]
+    );
+    assert_eq!(
+        integers(&mut fresh, &[vr::MICROMOTION_ITERATIONS])[0],
+        iterations
+    );
+    fresh.set_real(&[vr::OUTLET_P], &[100e5]).unwrap();
+    let mut t = t_saved;
+    for _ in 0..steps(1.0) {
+        fresh.do_step(t, H, true).unwrap();
+        t += H;
+    }
+    // A serialized state restarts the integrator: the same continuation to integration
+    // error (FMU README), here within 0.05 um of the in-memory one.
+    assert!(distance(&centres(&mut fresh), &history[1]) < 0.05e-6);
     inst.terminate().unwrap();
 }
 
