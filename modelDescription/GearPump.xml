@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="GearPump" guid="{7ad2a270-1c4f-5576-a8b5-7506a51273c1}" description="External gear pump, lumped parameters per tooth-space volume: gearpump reference pump (helical, 14.5 cm3/rev) (z = 12)" version="0.1.0" generationTool="gearpump 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="GearPump" guid="{c6e30775-cad7-52a9-ac3c-ab06e4f90e4e}" description="External gear pump, lumped parameters per tooth-space volume: gearpump reference pump (helical, 14.5 cm3/rev) (z = 12)" version="0.1.0" generationTool="gearpump 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="GearPump" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -42,6 +42,9 @@
     <Unit name="1">
       <BaseUnit/>
     </Unit>
+    <Unit name="Pa.s/m3">
+      <BaseUnit kg="1" m="-4" s="-1"/>
+    </Unit>
   </UnitDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Instantiation, parameters applied, tables built, revolutions"/>
@@ -61,6 +64,12 @@
     </ScalarVariable>
     <ScalarVariable name="shaft.w" valueReference="3" description="Driving-shaft speed, &gt;= 0 (reverse rotation is not modelled)" causality="input" variability="continuous">
       <Real unit="rad/s" displayUnit="rev/min" start="157.08"/>
+    </ScalarVariable>
+    <ScalarVariable name="outlet.c" valueReference="4" description="TLM wave variable of the line at the outlet (used when outlet.tlm): p_port = c + Zc Q" causality="input" variability="continuous">
+      <Real unit="Pa" displayUnit="bar" start="20000000.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="outlet.Zc" valueReference="5" description="TLM characteristic impedance of the line at the outlet (used when outlet.tlm), &gt; 0" causality="input" variability="continuous">
+      <Real unit="Pa.s/m3" start="12000000000.0"/>
     </ScalarVariable>
     <ScalarVariable name="outlet.Q" valueReference="10" description="Delivery flow into the outlet port at the communication point" causality="output" variability="continuous" initial="calculated">
       <Real unit="m3/s" displayUnit="l/min"/>
@@ -209,14 +218,15 @@
     <ScalarVariable name="inputs.linear" valueReference="1" description="false: inputs are held over a communication step; true: they move linearly from their previous values to the new ones over the step (one-step lag)" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="false"/>
     </ScalarVariable>
+    <ScalarVariable name="outlet.tlm" valueReference="3" description="false: the outlet port is at the pressure input outlet.p; true: transmission-line coupling, the outlet port is a control volume (initial pressure outlet.p) discharging Q = (p_port - outlet.c) / outlet.Zc into the line" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
+    </ScalarVariable>
     <ScalarVariable name="pumpFile" valueReference="1" description="Pump definition file (TOML, path or file:// URI); empty = resources/pump.toml. Must have 12 teeth like the packaged pump" causality="parameter" variability="fixed" initial="exact">
       <String start=""/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="4"/>
-      <Unknown index="5"/>
       <Unknown index="6"/>
       <Unknown index="7"/>
       <Unknown index="8"/>
@@ -250,10 +260,10 @@
       <Unknown index="36"/>
       <Unknown index="37"/>
       <Unknown index="38"/>
+      <Unknown index="39"/>
+      <Unknown index="40"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="4"/>
-      <Unknown index="5"/>
       <Unknown index="6"/>
       <Unknown index="7"/>
       <Unknown index="8"/>
@@ -287,6 +297,8 @@
       <Unknown index="36"/>
       <Unknown index="37"/>
       <Unknown index="38"/>
+      <Unknown index="39"/>
+      <Unknown index="40"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

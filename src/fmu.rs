@@ -5,12 +5,15 @@
 //! variable, `ModelStructure` with every output under `Outputs` and, since all outputs are
 //! `initial="calculated"`, under `InitialUnknowns` too (FMI 2.0 section 2.2.8), and a
 //! `DefaultExperiment`. No generation date is written, so the output is reproducible and
-//! `modelDescription/GearPump.xml` can be compared byte for byte with it.
+//! `modelDescription/GearPump.xml` and `modelDescription/DeliveryLine.xml` can be compared
+//! byte for byte with it.
 #![forbid(unsafe_code)]
 
 use crate::config::PumpDefinition;
 use crate::fmi2::registry::PUMP_RESOURCE;
-use crate::variables::{pump_model_info, Causality, ModelInfo, Start, LOG_CATEGORIES, UNITS};
+use crate::variables::{
+    line_model_info, pump_model_info, Causality, ModelInfo, Start, LOG_CATEGORIES, UNITS,
+};
 use quick_xml::events::{BytesDecl, Event};
 use quick_xml::Writer;
 use std::io::{Cursor, Write};
@@ -159,18 +162,27 @@ fn write_description(info: &ModelInfo) -> std::io::Result<String> {
                     }
                     Ok(())
                 })?;
-            let outputs: Vec<String> = info
-                .variables
-                .iter()
-                .enumerate()
-                .filter(|(_, v)| v.causality == Causality::Output)
-                .map(|(i, _)| (i + 1).to_string())
-                .collect();
+            let indices = |keep: &dyn Fn(Causality) -> bool| -> Vec<String> {
+                info.variables
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, v)| keep(v.causality))
+                    .map(|(i, _)| (i + 1).to_string())
+                    .collect()
+            };
+            let outputs = indices(&|c| c == Causality::Output);
+            // FMI 2.0 section 2.2.8: the initial unknowns of Co-Simulation are the outputs
+            // (all initial="calculated" here) and the calculated parameters.
+            let initial_unknowns =
+                indices(&|c| c == Causality::Output || c == Causality::CalculatedParameter);
             w.create_element("ModelStructure")
                 .write_inner_content(|w| {
-                    for section in ["Outputs", "InitialUnknowns"] {
+                    for (section, list) in [
+                        ("Outputs", &outputs),
+                        ("InitialUnknowns", &initial_unknowns),
+                    ] {
                         w.create_element(section).write_inner_content(|w| {
-                            for i in &outputs {
+                            for i in list {
                                 w.create_element("Unknown")
                                     .with_attribute(("index", i.as_str()))
                                     .write_empty()?;
@@ -202,7 +214,36 @@ pub fn package_pump_fmu(
     library: &Path,
     out_dir: &Path,
 ) -> Result<PathBuf, FmuError> {
-    let info = pump_model_info(pump);
+    let resource = (
+        format!("resources/{PUMP_RESOURCE}"),
+        pump.to_toml_string().into_bytes(),
+    );
+    package(&pump_model_info(pump), library, out_dir, vec![resource])
+}
+
+/// The description of the DeliveryLine FMU.
+pub fn line_model_description() -> String {
+    model_description_xml(&line_model_info())
+}
+
+/// Where the committed description of the line lives (relative to the crate).
+pub const COMMITTED_LINE_DESCRIPTION: &str = "modelDescription/DeliveryLine.xml";
+
+/// Build `out_dir/DeliveryLine.fmu` from the same cdylib (packaged as
+/// `binaries/linux64/DeliveryLine.so`; it serves both models, chosen by GUID). The line
+/// needs no resources. Returns the path of the archive.
+pub fn package_line_fmu(library: &Path, out_dir: &Path) -> Result<PathBuf, FmuError> {
+    package(&line_model_info(), library, out_dir, Vec::new())
+}
+
+/// Write `out_dir/<modelIdentifier>.fmu`: the description, the library under the model
+/// identifier, and the resources (name in the archive, bytes).
+fn package(
+    info: &ModelInfo,
+    library: &Path,
+    out_dir: &Path,
+    resources: Vec<(String, Vec<u8>)>,
+) -> Result<PathBuf, FmuError> {
     let binary = std::fs::read(library).map_err(|e| FmuError::Library {
         path: library.display().to_string(),
         reason: e.to_string(),
@@ -222,10 +263,10 @@ pub fn package_pump_fmu(
     let options = zip::write::SimpleFileOptions::default()
         .compression_method(zip::CompressionMethod::Deflated)
         .unix_permissions(0o644);
-    let entries: [(String, Vec<u8>, u32); 3] = [
+    let mut entries: Vec<(String, Vec<u8>, u32)> = vec![
         (
             "modelDescription.xml".into(),
-            model_description_xml(&info).into_bytes(),
+            model_description_xml(info).into_bytes(),
             0o644,
         ),
         (
@@ -233,12 +274,8 @@ pub fn package_pump_fmu(
             binary,
             0o755,
         ),
-        (
-            format!("resources/{PUMP_RESOURCE}"),
-            pump.to_toml_string().into_bytes(),
-            0o644,
-        ),
     ];
+    entries.extend(resources.into_iter().map(|(n, b)| (n, b, 0o644)));
     for (name, bytes, mode) in entries {
         zip.start_file(name, options.unix_permissions(mode))
             .map_err(|e| err(&e))?;

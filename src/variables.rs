@@ -11,6 +11,7 @@
 #![forbid(unsafe_code)]
 
 use crate::config::PumpDefinition;
+use crate::line::LineParams;
 use crate::model::ModelParameters;
 use std::f64::consts::TAU;
 use std::fmt::Write as _;
@@ -171,6 +172,9 @@ pub const UNITS: &[UnitDefinition] = &[
     unit("m", 0, 1, 0, 0, &[("um", 1e6, 0.0)]),
     unit("1/Pa", -1, 1, 2, 0, &[("1/bar", 1e5, 0.0)]),
     unit("1", 0, 0, 0, 0, &[]),
+    unit("Pa.s/m3", 1, -4, -1, 0, &[]),
+    unit("m/s", 0, 1, -1, 0, &[]),
+    unit("s", 0, 0, 1, 0, &[]),
 ];
 
 /// Model-level facts printed into the description and checked at instantiation.
@@ -262,8 +266,15 @@ pub mod vr {
     /// `pG[k+1]` has `PG0 + k`, `pN[k+1]` has `PN0 + k` (k < z <= 999).
     pub const PG0: u32 = 1000;
     pub const PN0: u32 = 2000;
+    /// Real inputs `outlet.c` and `outlet.Zc`: the transmission-line wave variables of the
+    /// line at the pump's outlet, used when `outlet.tlm` is true.
+    pub const OUTLET_C: u32 = 4;
+    pub const OUTLET_ZC: u32 = 5;
     /// Boolean parameter `inputs.linear`.
     pub const INPUTS_LINEAR: u32 = 1;
+    /// Boolean parameter `outlet.tlm`: outlet coupled as a transmission line (c, Zc) instead
+    /// of the prescribed pressure `outlet.p`.
+    pub const OUTLET_TLM: u32 = 3;
     /// String parameter `pumpFile`.
     pub const PUMP_FILE: u32 = 1;
 }
@@ -470,6 +481,25 @@ pub fn pump_model_info(pump: &PumpDefinition) -> ModelInfo {
         157.08,
         "Driving-shaft speed, >= 0 (reverse rotation is not modelled)",
     ));
+    v.push(input(
+        vr::OUTLET_C,
+        "outlet.c",
+        "Pa",
+        Some("bar"),
+        2.0e7,
+        "TLM wave variable of the line at the outlet (used when outlet.tlm): p_port = c + Zc Q",
+    ));
+    v.push(Variable {
+        start: Some(Start::Real(1.2e10)),
+        ..real(
+            vr::OUTLET_ZC,
+            "outlet.Zc",
+            Input,
+            Continuous,
+            "Pa.s/m3",
+            "TLM characteristic impedance of the line at the outlet (used when outlet.tlm), > 0",
+        )
+    });
     let output = |vr, name: &str, var, unit, display, desc: &str| Variable {
         display_unit: display,
         ..real(vr, name, Output, var, unit, desc)
@@ -608,6 +638,18 @@ pub fn pump_model_info(pump: &PumpDefinition) -> ModelInfo {
         description: "false: inputs are held over a communication step; true: they move linearly from their previous values to the new ones over the step (one-step lag)".into(),
     });
     v.push(Variable {
+        vr: vr::OUTLET_TLM,
+        name: "outlet.tlm".into(),
+        ty: VarType::Boolean,
+        causality: Parameter,
+        variability: Fixed,
+        initial: Some(Initial::Exact),
+        start: Some(Start::Boolean(false)),
+        unit: None,
+        display_unit: None,
+        description: "false: the outlet port is at the pressure input outlet.p; true: transmission-line coupling, the outlet port is a control volume (initial pressure outlet.p) discharging Q = (p_port - outlet.c) / outlet.Zc into the line".into(),
+    });
+    v.push(Variable {
         vr: vr::PUMP_FILE,
         name: "pumpFile".into(),
         ty: VarType::String,
@@ -637,6 +679,261 @@ pub fn pump_model_info(pump: &PumpDefinition) -> ModelInfo {
     }
 }
 
+// ---- DeliveryLine ------------------------------------------------------------------------
+
+/// Value references of the DeliveryLine model (per type).
+pub mod line_vr {
+    /// Real inputs.
+    pub const PUMP_Q: u32 = 1;
+    pub const TANK_P: u32 = 2;
+    /// Real outputs.
+    pub const PUMP_P: u32 = 10;
+    pub const TAP_P: u32 = 11;
+    pub const ORIFICE_Q: u32 = 12;
+    pub const PUMP_C: u32 = 13;
+    pub const PUMP_ZC: u32 = 14;
+    /// Real calculated parameters: wave speed and MOC time step.
+    pub const WAVE_SPEED: u32 = 20;
+    pub const TIME_STEP: u32 = 21;
+    /// Integer parameter `line.reaches`.
+    pub const REACHES: u32 = 1;
+}
+
+/// A Real parameter of the DeliveryLine model: a field of [`LineParams`] (SI).
+pub struct LineParameter {
+    pub vr: u32,
+    pub name: &'static str,
+    pub unit: &'static str,
+    pub display_unit: Option<&'static str>,
+    pub description: &'static str,
+    /// The [`LineParams`] field (as named in its validation messages).
+    pub field: &'static str,
+    pub get: fn(&LineParams) -> f64,
+    pub set: fn(&mut LineParams, f64),
+}
+
+/// The Real parameters of the DeliveryLine model, in one place. Start values are the
+/// [`LineParams`] defaults; the ranges are those of [`LineParams::validate`].
+pub const LINE_PARAMETERS: &[LineParameter] = &[
+    LineParameter {
+        vr: 100,
+        name: "line.length",
+        unit: "m",
+        display_unit: None,
+        description: "Line length L, (0, 1e4] m",
+        field: "length_m",
+        get: |l| l.length_m,
+        set: |l, v| l.length_m = v,
+    },
+    LineParameter {
+        vr: 101,
+        name: "line.diameter",
+        unit: "m",
+        display_unit: None,
+        description: "Inner (bore) diameter D, (0, 2] m",
+        field: "inner_diameter_m",
+        get: |l| l.inner_diameter_m,
+        set: |l, v| l.inner_diameter_m = v,
+    },
+    LineParameter {
+        vr: 102,
+        name: "line.wallThickness",
+        unit: "m",
+        display_unit: None,
+        description: "Wall thickness e (Korteweg wave speed), (0, 1] m",
+        field: "wall_thickness_m",
+        get: |l| l.wall_thickness_m,
+        set: |l, v| l.wall_thickness_m = v,
+    },
+    LineParameter {
+        vr: 103,
+        name: "line.E",
+        unit: "Pa",
+        display_unit: None,
+        description: "Young's modulus of the wall, [1e6, 1e13] Pa",
+        field: "young_modulus_pa",
+        get: |l| l.young_modulus_pa,
+        set: |l, v| l.young_modulus_pa = v,
+    },
+    LineParameter {
+        vr: 104,
+        name: "fluid.rho",
+        unit: "kg/m3",
+        display_unit: None,
+        description: "Fluid density, [500, 2000] kg/m3",
+        field: "density_kg_m3",
+        get: |l| l.density_kg_m3,
+        set: |l, v| l.density_kg_m3 = v,
+    },
+    LineParameter {
+        vr: 105,
+        name: "fluid.mu",
+        unit: "Pa.s",
+        display_unit: None,
+        description: "Dynamic viscosity, (0, 10] Pa.s",
+        field: "viscosity_pa_s",
+        get: |l| l.viscosity_pa_s,
+        set: |l, v| l.viscosity_pa_s = v,
+    },
+    LineParameter {
+        vr: 106,
+        name: "fluid.beta",
+        unit: "Pa",
+        display_unit: Some("bar"),
+        description: "Effective bulk modulus of the fluid, [1e7, 1e11] Pa",
+        field: "bulk_modulus_pa",
+        get: |l| l.bulk_modulus_pa,
+        set: |l, v| l.bulk_modulus_pa = v,
+    },
+    LineParameter {
+        vr: 107,
+        name: "orifice.d",
+        unit: "m",
+        display_unit: None,
+        description: "Diameter of the far-end orifice, (0, line.diameter] m",
+        field: "orifice_diameter_m",
+        get: |l| l.orifice_diameter_m,
+        set: |l, v| l.orifice_diameter_m = v,
+    },
+    LineParameter {
+        vr: 108,
+        name: "orifice.Cd",
+        unit: "1",
+        display_unit: None,
+        description: "Discharge coefficient of the far-end orifice, [0.05, 1]",
+        field: "discharge_coefficient",
+        get: |l| l.discharge_coefficient,
+        set: |l, v| l.discharge_coefficient = v,
+    },
+    LineParameter {
+        vr: 109,
+        name: "tap.x",
+        unit: "m",
+        display_unit: None,
+        description: "Distance of the pressure tap from the pump end, [0, line.length] m",
+        field: "tap_position_m",
+        get: |l| l.tap_position_m,
+        set: |l, v| l.tap_position_m = v,
+    },
+];
+
+/// Model identifier of the line FMU (the shared library is `DeliveryLine.so`).
+pub const LINE_MODEL_IDENTIFIER: &str = "DeliveryLine";
+
+/// The variable table of the DeliveryLine model (it does not depend on any resource).
+pub fn line_model_info() -> ModelInfo {
+    use Causality::*;
+    use Variability::*;
+    let defaults = LineParams::default();
+    let mut v = Vec::new();
+    let input = |vr, name: &str, unit, display, start, desc: &str| Variable {
+        start: Some(Start::Real(start)),
+        display_unit: display,
+        ..real(vr, name, Input, Continuous, unit, desc)
+    };
+    v.push(input(
+        line_vr::PUMP_Q,
+        "pump.Q",
+        "m3/s",
+        Some("l/min"),
+        0.0,
+        "Flow delivered by the pump into the line (held over a step); its value at initialisation sets the initial steady state",
+    ));
+    v.push(input(
+        line_vr::TANK_P,
+        "tank.p",
+        "Pa",
+        Some("bar"),
+        1.0e5,
+        "Pressure downstream of the orifice, absolute",
+    ));
+    let output = |vr, name: &str, unit, display, desc: &str| Variable {
+        display_unit: display,
+        ..real(vr, name, Output, Continuous, unit, desc)
+    };
+    v.push(output(
+        line_vr::PUMP_P,
+        "pump.p",
+        "Pa",
+        Some("bar"),
+        "Pressure at the pump end, absolute",
+    ));
+    v.push(output(
+        line_vr::TAP_P,
+        "tap.p",
+        "Pa",
+        Some("bar"),
+        "Pressure at the tap (tap.x from the pump end), absolute",
+    ));
+    v.push(output(
+        line_vr::ORIFICE_Q,
+        "orifice.Q",
+        "m3/s",
+        Some("l/min"),
+        "Flow through the far-end orifice",
+    ));
+    v.push(output(
+        line_vr::PUMP_C,
+        "pump.c",
+        "Pa",
+        Some("bar"),
+        "TLM wave variable of the pump end for the next step: pump.p = pump.c + pump.Zc pump.Q",
+    ));
+    v.push(output(
+        line_vr::PUMP_ZC,
+        "pump.Zc",
+        "Pa.s/m3",
+        None,
+        "TLM characteristic impedance of the pump end, rho a / A",
+    ));
+    let calculated = |vr, name: &str, unit, desc: &str| Variable {
+        initial: Some(Initial::Calculated),
+        ..real(vr, name, CalculatedParameter, Fixed, unit, desc)
+    };
+    v.push(calculated(
+        line_vr::WAVE_SPEED,
+        "line.a",
+        "m/s",
+        "Pressure-wave speed (Korteweg)",
+    ));
+    v.push(calculated(
+        line_vr::TIME_STEP,
+        "line.dt",
+        "s",
+        "Time step of the characteristic grid, L / (reaches a)",
+    ));
+    for p in LINE_PARAMETERS {
+        v.push(Variable {
+            start: Some(Start::Real((p.get)(&defaults))),
+            display_unit: p.display_unit,
+            ..real(p.vr, p.name, Parameter, Fixed, p.unit, p.description)
+        });
+    }
+    v.push(Variable {
+        vr: line_vr::REACHES,
+        name: "line.reaches".into(),
+        ty: VarType::Integer,
+        causality: Parameter,
+        variability: Fixed,
+        initial: Some(Initial::Exact),
+        start: Some(Start::Integer(defaults.reaches as i32)),
+        unit: None,
+        display_unit: None,
+        description: "Number of reaches N of the characteristic grid, [1, 100000]".into(),
+    });
+    let version = env!("CARGO_PKG_VERSION");
+    let guid = ModelInfo::compute_guid(LINE_MODEL_IDENTIFIER, version, &v);
+    ModelInfo {
+        model_name: "DeliveryLine",
+        model_identifier: LINE_MODEL_IDENTIFIER,
+        description: "Delivery line: method of characteristics with Zielke unsteady friction, flow boundary at the pump end, fixed orifice to tank at the far end, pressure tap".into(),
+        version,
+        variables: v,
+        default_experiment: (0.0, 0.1, 1e-6, 1e-4),
+        guid,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -645,6 +942,18 @@ mod tests {
     #[test]
     fn value_references_and_names_are_unique() {
         let info = pump_model_info(&PumpDefinition::reference());
+        check_table(&info);
+        check_table(&line_model_info());
+        assert_eq!(
+            info.variables
+                .iter()
+                .filter(|v| v.name.starts_with("pG["))
+                .count(),
+            12
+        );
+    }
+
+    fn check_table(info: &ModelInfo) {
         let mut refs = HashSet::new();
         let mut names = HashSet::new();
         for v in &info.variables {
@@ -671,12 +980,23 @@ mod tests {
                 );
             }
         }
-        assert_eq!(
-            info.variables
-                .iter()
-                .filter(|v| v.name.starts_with("pG["))
-                .count(),
-            12
+    }
+
+    #[test]
+    fn line_parameters_round_trip_and_defaults_are_the_start_values() {
+        let mut l = LineParams::default();
+        let info = line_model_info();
+        for p in LINE_PARAMETERS {
+            let start = info.find(VarType::Real, p.vr).unwrap().start.clone();
+            assert_eq!(start, Some(Start::Real((p.get)(&l))), "{}", p.name);
+            let v = (p.get)(&l) * 0.75;
+            (p.set)(&mut l, v);
+            assert_eq!((p.get)(&l), v, "{}", p.name);
+        }
+        assert_eq!(info.guid, line_model_info().guid);
+        assert_ne!(
+            info.guid,
+            pump_model_info(&PumpDefinition::reference()).guid
         );
     }
 

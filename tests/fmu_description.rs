@@ -1,10 +1,14 @@
-//! The committed modelDescription/GearPump.xml is what the code generates for the reference
-//! pump, and it is a valid FMI 2.0 description for an importer (parsed by fmi-schema, as the
-//! `fmi` crate does). Regenerate it with
-//! `gearpump fmu --description modelDescription/GearPump.xml`.
+//! The committed modelDescription/GearPump.xml and modelDescription/DeliveryLine.xml are
+//! what the code generates (for the reference pump), and they are valid FMI 2.0
+//! descriptions for an importer (parsed by fmi-schema, as the `fmi` crate does). Regenerate
+//! them with `gearpump fmu --description modelDescription/GearPump.xml
+//! --line-description modelDescription/DeliveryLine.xml`.
 
-use gearpump::fmu::{pump_model_description, COMMITTED_DESCRIPTION};
-use gearpump::variables::{pump_model_info, Causality};
+use gearpump::fmu::{
+    line_model_description, pump_model_description, COMMITTED_DESCRIPTION,
+    COMMITTED_LINE_DESCRIPTION,
+};
+use gearpump::variables::{line_model_info, pump_model_info, Causality};
 use gearpump::PumpDefinition;
 use std::str::FromStr;
 
@@ -75,4 +79,52 @@ fn chamber_arrays_follow_the_packaged_tooth_count() {
         info.guid,
         pump_model_info(&PumpDefinition::reference()).guid
     );
+}
+
+#[test]
+fn committed_line_description_is_what_the_code_generates() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(COMMITTED_LINE_DESCRIPTION);
+    let committed = std::fs::read_to_string(&path).unwrap();
+    assert!(
+        committed == line_model_description(),
+        "{} differs from the generated description: regenerate it with \
+         `gearpump fmu --line-description {COMMITTED_LINE_DESCRIPTION}`",
+        path.display()
+    );
+}
+
+#[test]
+fn line_description_parses_with_outputs_and_calculated_parameters_as_initial_unknowns() {
+    let info = line_model_info();
+    let md = fmi::fmi2::schema::Fmi2ModelDescription::from_str(&line_model_description()).unwrap();
+    assert_eq!(md.guid, info.guid);
+    assert_eq!(md.model_variables.variables.len(), info.variables.len());
+    let index_of = |name: &str| 1 + info.variables.iter().position(|v| v.name == name).unwrap();
+    let outputs: Vec<usize> = md
+        .model_structure
+        .outputs
+        .unknowns
+        .iter()
+        .map(|u| u.index as usize)
+        .collect();
+    let expected: Vec<usize> = ["pump.p", "tap.p", "orifice.Q", "pump.c", "pump.Zc"]
+        .iter()
+        .map(|n| index_of(n))
+        .collect();
+    assert_eq!(outputs, expected);
+    let initial: Vec<usize> = md
+        .model_structure
+        .initial_unknowns
+        .unknowns
+        .iter()
+        .map(|u| u.index as usize)
+        .collect();
+    let mut with_calculated = expected.clone();
+    with_calculated.extend([index_of("line.a"), index_of("line.dt")]);
+    assert_eq!(initial, with_calculated);
+    assert!(info
+        .variables
+        .iter()
+        .filter(|v| v.causality == Causality::CalculatedParameter)
+        .all(|v| v.name.starts_with("line.")));
 }

@@ -24,6 +24,7 @@
 #![deny(unsafe_code)]
 
 pub mod ffi;
+pub mod line;
 pub mod pump;
 pub mod registry;
 

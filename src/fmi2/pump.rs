@@ -14,6 +14,10 @@
 //!   the communication point). With `inputs.linear = true` they move linearly from their
 //!   previous values to the values set for this step across the step (a one-step lag, but
 //!   continuous inputs and no restart).
+//! * `outlet.tlm = true` (transmission-line coupling): the outlet port is a control volume
+//!   (initial pressure `outlet.p`) discharging Q = (p_port - c) / Zc into the line, with the
+//!   wave variables `outlet.c`, `outlet.Zc` of the line held over each communication step
+//!   (`PumpModel::set_outlet_wave`); `outlet.p` is then only the initial port pressure.
 //! * `fmi2SetupExperiment`'s tolerance sets rtol unless `solver.rtol` was set.
 //! * Per-revolution outputs (`Q_mean`, `eta_v`, `flow_nonuniformity`, `p_chamber_max`) are 0
 //!   until the first revolution is complete.
@@ -24,7 +28,7 @@ use super::{FmuModel, StepOutcome};
 use crate::config::PumpDefinition;
 use crate::error::GeometryError;
 use crate::geometry::SurfaceTables;
-use crate::model::{Inputs, ModelParameters, PumpModel, PumpState};
+use crate::model::{Inputs, ModelParameters, OutletCoupling, PumpModel, PumpState};
 use crate::variables::{vr, ModelInfo, Start, VarType, PUMP_PARAMETERS};
 use serde::{Deserialize, Serialize};
 use std::any::Any;
@@ -51,6 +55,9 @@ struct Layer {
     start_time: f64,
     time: f64,
     inputs: Inputs,
+    /// `outlet.tlm` and the wave variables (`outlet.c`, `outlet.Zc`) of the line.
+    tlm: bool,
+    wave: (f64, f64),
     /// Initialisation has been left: the model runs.
     initialized: bool,
 }
@@ -95,6 +102,7 @@ pub struct PumpFmu {
     packaged: PumpDefinition,
     table_builder: TableBuilder,
     start_inputs: Inputs,
+    start_wave: (f64, f64),
     layer: Layer,
     model: Option<PumpModel>,
     /// Settings the live model was built with.
@@ -125,19 +133,24 @@ impl PumpFmu {
             p_outlet: start_real(&info, vr::OUTLET_P),
             omega: start_real(&info, vr::SHAFT_W),
         };
+        let start_wave = (
+            start_real(&info, vr::OUTLET_C),
+            start_real(&info, vr::OUTLET_ZC),
+        );
         Self {
             info,
             packaged,
             table_builder,
             start_inputs,
-            layer: Self::initial_layer(start_inputs),
+            start_wave,
+            layer: Self::initial_layer(start_inputs, start_wave),
             model: None,
             built: None,
             events: Vec::new(),
         }
     }
 
-    fn initial_layer(inputs: Inputs) -> Layer {
+    fn initial_layer(inputs: Inputs, wave: (f64, f64)) -> Layer {
         Layer {
             overrides: BTreeMap::new(),
             linear: false,
@@ -147,6 +160,8 @@ impl PumpFmu {
             start_time: 0.0,
             time: 0.0,
             inputs,
+            tlm: false,
+            wave,
             initialized: false,
         }
     }
@@ -162,6 +177,9 @@ impl PumpFmu {
             .clone()
             .unwrap_or_else(|| self.packaged.clone());
         let mut mp = ModelParameters::default();
+        if layer.tlm {
+            mp.outlet_coupling = OutletCoupling::TransmissionLine;
+        }
         if let Some(t) = layer.tolerance {
             let candidate = ModelParameters {
                 rtol: t,
@@ -267,6 +285,30 @@ impl PumpFmu {
         Ok(())
     }
 
+    /// `outlet.c` / `outlet.Zc`: the same checks as `PumpModel::set_outlet_wave`.
+    fn set_wave(&mut self, vr: u32, value: f64) -> Result<(), String> {
+        let (name, ok, allowed) = if vr == vr::OUTLET_C {
+            (
+                "outlet.c",
+                value.is_finite() && value.abs() < 1e9,
+                "|c| < 1e9 Pa",
+            )
+        } else {
+            ("outlet.Zc", value.is_finite() && value > 0.0, "> 0 Pa.s/m3")
+        };
+        if !ok {
+            return Err(format!(
+                "input `{name}` = {value} is refused: allowed is {allowed}"
+            ));
+        }
+        if vr == vr::OUTLET_C {
+            self.layer.wave.0 = value;
+        } else {
+            self.layer.wave.1 = value;
+        }
+        Ok(())
+    }
+
     fn set_parameter(&mut self, vr: u32, value: f64) -> Result<(), String> {
         let p = PUMP_PARAMETERS
             .iter()
@@ -347,6 +389,8 @@ impl FmuModel for PumpFmu {
             vr::INLET_P => Ok(self.layer.inputs.p_inlet),
             vr::OUTLET_P => Ok(self.layer.inputs.p_outlet),
             vr::SHAFT_W => Ok(self.layer.inputs.omega),
+            vr::OUTLET_C => Ok(self.layer.wave.0),
+            vr::OUTLET_ZC => Ok(self.layer.wave.1),
             _ => {
                 if let Some(p) = PUMP_PARAMETERS.iter().find(|p| p.vr == vr) {
                     let (def, mp) = self.settings_of(&self.layer)?;
@@ -360,6 +404,7 @@ impl FmuModel for PumpFmu {
     fn set_real(&mut self, vr: u32, value: f64) -> Result<(), String> {
         match vr {
             vr::INLET_P | vr::OUTLET_P | vr::SHAFT_W => self.set_input(vr, value),
+            vr::OUTLET_C | vr::OUTLET_ZC => self.set_wave(vr, value),
             _ => self.set_parameter(vr, value),
         }
     }
@@ -375,6 +420,7 @@ impl FmuModel for PumpFmu {
     fn get_boolean(&mut self, vr: u32) -> Result<bool, String> {
         match vr {
             vr::INPUTS_LINEAR => Ok(self.layer.linear),
+            vr::OUTLET_TLM => Ok(self.layer.tlm),
             _ => self.unknown("Boolean", vr),
         }
     }
@@ -383,6 +429,10 @@ impl FmuModel for PumpFmu {
         match vr {
             vr::INPUTS_LINEAR => {
                 self.layer.linear = value;
+                Ok(())
+            }
+            vr::OUTLET_TLM => {
+                self.layer.tlm = value;
                 Ok(())
             }
             _ => self.unknown("Boolean", vr),
@@ -463,7 +513,11 @@ impl FmuModel for PumpFmu {
         let start_time = self.layer.start_time;
         let t_end = self.layer.time + h;
         let (inputs, linear) = (self.layer.inputs, self.layer.linear);
+        let (tlm, (c, zc)) = (self.layer.tlm, self.layer.wave);
         let model = self.model.as_mut().ok_or("the model was not built")?;
+        if tlm {
+            model.set_outlet_wave(c, zc).map_err(|e| e.to_string())?;
+        }
         let target = t_end - start_time;
         let applied = if linear {
             model.ramp_inputs(inputs, target)
@@ -488,7 +542,7 @@ impl FmuModel for PumpFmu {
     }
 
     fn reset(&mut self) -> Result<(), String> {
-        self.layer = Self::initial_layer(self.start_inputs);
+        self.layer = Self::initial_layer(self.start_inputs, self.start_wave);
         self.model = None;
         self.built = None;
         Ok(())

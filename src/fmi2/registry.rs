@@ -1,10 +1,14 @@
 //! The models this shared library serves, chosen in fmi2Instantiate by the GUID. Each
-//! model's GUID is computed from the description it would generate for the resources the
-//! importer points at (the packaged pump definition), so the binary accepts exactly the
-//! modelDescription.xml packaged with it. Adding a model (the delivery line) is one more
-//! probe here and an [`FmuModel`] adapter.
+//! model's GUID is computed from the description it would generate, so the binary accepts
+//! exactly the modelDescription.xml packaged with it:
+//!
+//! * DeliveryLine: its table depends on nothing (every parameter is an FMI parameter), so
+//!   its GUID is a constant of the build and its FMU carries no resources.
+//! * GearPump: its table depends on the packaged pump definition (`resources/pump.toml`,
+//!   which sizes the chamber arrays), so the GUID is computed from that file.
 #![forbid(unsafe_code)]
 
+use super::line::LineFmu;
 use super::pump::PumpFmu;
 use super::FmuModel;
 use crate::config::PumpDefinition;
@@ -58,6 +62,10 @@ fn percent_decode(s: &str) -> Result<String, String> {
 
 /// Build the model whose GUID is `guid` from the resources in `resources`.
 pub fn instantiate(guid: &str, resources: &Path) -> Result<Box<dyn FmuModel>, String> {
+    let line = crate::variables::line_model_info();
+    if line.guid == guid {
+        return Ok(Box::new(LineFmu::new(line)));
+    }
     let pump_file = resources.join(PUMP_RESOURCE);
     if pump_file.is_file() {
         let pump = PumpDefinition::from_file(&pump_file).map_err(|e| e.to_string())?;
@@ -72,7 +80,8 @@ pub fn instantiate(guid: &str, resources: &Path) -> Result<Box<dyn FmuModel>, St
         ));
     }
     Err(format!(
-        "no model of this library matches fmuGUID {guid}: {} not found (is fmuResourceLocation the FMU's resources directory?)",
+        "no model of this library matches fmuGUID {guid}: it is not DeliveryLine's ({}) and {} is not found (is fmuResourceLocation the FMU's resources directory?)",
+        line.guid,
         pump_file.display()
     ))
 }

@@ -1,8 +1,10 @@
-//! `gearpump fmu`: package the FMI 2.0 Co-Simulation FMU, and optionally run it once
-//! through the FMI interface (the `fmi` crate imports it like any master would).
+//! `gearpump fmu`: package the FMI 2.0 Co-Simulation FMUs (GearPump.fmu and
+//! DeliveryLine.fmu, the same shared library under two model identifiers), and optionally
+//! run the pump once through the FMI interface (the `fmi` crate imports it like any master
+//! would).
 
 use clap::Args;
-use gearpump::fmu::{default_library, package_pump_fmu, run_fmu, RunSettings};
+use gearpump::fmu::{default_library, package_line_fmu, package_pump_fmu, run_fmu, RunSettings};
 use std::f64::consts::TAU;
 use std::path::PathBuf;
 
@@ -12,16 +14,19 @@ pub struct FmuArgs {
     /// pump when absent. The chamber-pressure arrays of the FMU are sized by its teeth.
     #[arg(long, value_name = "FILE")]
     pump: Option<PathBuf>,
-    /// Output directory; the FMU is written to DIR/GearPump.fmu.
+    /// Output directory; the FMUs are written to DIR/GearPump.fmu and DIR/DeliveryLine.fmu.
     #[arg(long, value_name = "DIR", default_value = "out/fmu")]
     out: PathBuf,
     /// The cdylib to package as binaries/linux64/GearPump.so [default: libgearpump.so next
     /// to this executable, i.e. target/release after `cargo build --release`].
     #[arg(long, value_name = "PATH")]
     library: Option<PathBuf>,
-    /// Also write the generated modelDescription.xml to this file.
+    /// Also write the generated modelDescription.xml of GearPump to this file.
     #[arg(long, value_name = "FILE")]
     description: Option<PathBuf>,
+    /// Also write the generated modelDescription.xml of DeliveryLine to this file.
+    #[arg(long, value_name = "FILE")]
+    line_description: Option<PathBuf>,
     /// After packaging, import the FMU and run it once in Co-Simulation.
     #[arg(long)]
     run: bool,
@@ -57,15 +62,24 @@ pub fn run(args: FmuArgs) -> Result<(), String> {
         std::fs::write(path, gearpump::fmu::pump_model_description(&pump))
             .map_err(|e| format!("cannot write `{}`: {e}", path.display()))?;
     }
+    if let Some(path) = &args.line_description {
+        std::fs::write(path, gearpump::fmu::line_model_description())
+            .map_err(|e| format!("cannot write `{}`: {e}", path.display()))?;
+    }
     let fmu = package_pump_fmu(&pump, &library, &args.out).map_err(|e| e.to_string())?;
+    let line_fmu = package_line_fmu(&library, &args.out).map_err(|e| e.to_string())?;
     if !args.run {
         if args.json {
             println!(
                 "{}",
-                serde_json::json!({ "fmu": fmu.display().to_string() })
+                serde_json::json!({
+                    "fmu": fmu.display().to_string(),
+                    "line_fmu": line_fmu.display().to_string(),
+                })
             );
         } else {
             println!("wrote {}", fmu.display());
+            println!("wrote {}", line_fmu.display());
         }
         return Ok(());
     }

@@ -1,0 +1,443 @@
+//! The DeliveryLine model behind the FMI layer: maps the variable table of
+//! [`crate::variables::line_model_info`] onto a [`DeliveryLine`].
+//!
+//! * The FMU needs no resources: every parameter is an FMI parameter (start values are the
+//!   [`LineParams`] defaults) and the GUID depends only on the table. The far end is the
+//!   fixed orifice to `tank.p`; the pump end is a pure flow boundary (no lumped volume),
+//!   which is what a TLM-coupled pump needs (the pump's outlet port is its own volume).
+//! * Parameters are checked when set: a value outside its own range is refused (fmi2Error,
+//!   the message names the variable, the value and the allowed range). Limits that depend
+//!   on another parameter (`tap.x <= line.length`, `orifice.d <= line.diameter`) are
+//!   checked when initialisation is left, so that the order of the sets does not matter.
+//! * Initial state: when initialisation is left the line is put in the steady state of the
+//!   inputs at that moment (uniform flow `pump.Q` through the orifice to `tank.p`, the
+//!   steady friction gradient upstream). With `pump.Q = 0` it is at rest at `tank.p`.
+//! * Time stepping: the characteristic grid has its own step dt = L / (N a) (Courant number
+//!   1, fixed by the parameters at initialisation). A communication step [t, t + h] runs
+//!   the grid while t_line + dt/2 <= t + h, with the inputs held, so the line's clock stays
+//!   within dt/2 of the master's: outputs at a communication point are those of the grid
+//!   time nearest to it. When h is a multiple of dt (the advice for coupled runs) the
+//!   clocks agree exactly; otherwise the line lags or leads by up to dt/2, a time shift of
+//!   the outputs (a phase error of pi f dt at frequency f) and no loss of mass: every grid
+//!   step takes the held `pump.Q` for its whole dt.
+//! * `pump.c`, `pump.Zc` are the TLM wave variables of the pump end for the grid's next
+//!   step (`DeliveryLine::pump_end_wave`): a pump solving p = c + Zc Q over the next
+//!   communication step sees the line's response to its own flow without delay.
+//! * A step that would give a non-finite output is discarded (fmi2Discard): the line goes
+//!   back to the last communication point, where the outputs stay.
+#![forbid(unsafe_code)]
+
+use super::{FmuModel, StepOutcome};
+use crate::line::{DeliveryLine, FarEnd, LineError, LineParams};
+use crate::variables::{line_vr, ModelInfo, Start, VarType, LINE_PARAMETERS};
+use serde::{Deserialize, Serialize};
+use std::any::Any;
+
+/// What evolves in the layer besides the line itself (part of every FMU state).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+struct Layer {
+    params: LineParams,
+    q_in: f64,
+    p_tank: f64,
+    start_time: f64,
+    /// Communication time [s].
+    time: f64,
+    /// Grid steps taken since initialisation (the line's clock is start + steps dt).
+    steps: u64,
+    initialized: bool,
+}
+
+struct Snapshot {
+    layer: Layer,
+    line: Option<DeliveryLine>,
+}
+
+#[derive(Serialize, Deserialize)]
+struct SerializedHeader {
+    guid: String,
+    layer: Layer,
+    has_line: bool,
+}
+
+const MAGIC: &[u8; 8] = b"GPLFMU1\0";
+
+/// Largest |pump.Q| accepted [m3/s] (60000 L/min: far beyond any pump, catches unit slips).
+const Q_MAX: f64 = 1.0;
+/// Largest tank pressure accepted [Pa].
+const P_MAX: f64 = 1.0e9;
+
+pub struct LineFmu {
+    info: ModelInfo,
+    start: Layer,
+    layer: Layer,
+    /// The line, built when initialisation is left (or for a get in initialisation mode).
+    line: Option<DeliveryLine>,
+    events: Vec<String>,
+}
+
+fn start_real(info: &ModelInfo, vr: u32) -> f64 {
+    match info.find(VarType::Real, vr).and_then(|v| v.start.clone()) {
+        Some(Start::Real(x)) => x,
+        _ => unreachable!("the input {vr} has a Real start value in the table"),
+    }
+}
+
+fn line_params() -> LineParams {
+    LineParams {
+        far_end: FarEnd::Orifice,
+        pump_end_volume_m3: 0.0,
+        ..LineParams::default()
+    }
+}
+
+impl LineFmu {
+    pub fn new(info: ModelInfo) -> Self {
+        let start = Layer {
+            params: line_params(),
+            q_in: start_real(&info, line_vr::PUMP_Q),
+            p_tank: start_real(&info, line_vr::TANK_P),
+            start_time: 0.0,
+            time: 0.0,
+            steps: 0,
+            initialized: false,
+        };
+        Self {
+            info,
+            layer: start.clone(),
+            start,
+            line: None,
+            events: Vec::new(),
+        }
+    }
+
+    /// A line of the layer's parameters in the steady state of its inputs.
+    fn steady_line(layer: &Layer) -> Result<DeliveryLine, String> {
+        let mut line = DeliveryLine::new(layer.params.clone()).map_err(|e| e.to_string())?;
+        line.set_steady_state(layer.q_in, layer.p_tank)
+            .map_err(|e| e.to_string())?;
+        Ok(line)
+    }
+
+    fn ensure_line(&mut self) -> Result<&mut DeliveryLine, String> {
+        if self.line.is_none() {
+            self.line = Some(Self::steady_line(&self.layer)?);
+        }
+        Ok(self.line.as_mut().expect("built above"))
+    }
+
+    fn set_input(&mut self, vr: u32, value: f64) -> Result<(), String> {
+        let (name, ok, allowed) = match vr {
+            line_vr::PUMP_Q => (
+                "pump.Q",
+                value.is_finite() && value.abs() <= Q_MAX,
+                format!("a finite flow in [-{Q_MAX}, {Q_MAX}] m3/s"),
+            ),
+            _ => (
+                "tank.p",
+                value.is_finite() && (0.0..=P_MAX).contains(&value),
+                format!("an absolute pressure in [0, {P_MAX}] Pa"),
+            ),
+        };
+        if !ok {
+            return Err(format!(
+                "input `{name}` = {value} is refused: allowed is {allowed}"
+            ));
+        }
+        let slot = if vr == line_vr::PUMP_Q {
+            &mut self.layer.q_in
+        } else {
+            &mut self.layer.p_tank
+        };
+        if *slot != value && !self.layer.initialized {
+            // Before the first step the line starts from the steady state of the inputs.
+            self.line = None;
+        }
+        *slot = value;
+        Ok(())
+    }
+
+    /// Check `candidate` after a change of `field`: an error about that field refuses the
+    /// value; an error about another field is a cross-limit, checked at initialisation.
+    fn check_parameter(candidate: &LineParams, field: &str) -> Result<(), LineError> {
+        match candidate.validate() {
+            Err(e @ LineError::OutOfRange { .. }) if error_field(&e) == Some(field) => Err(e),
+            _ => Ok(()),
+        }
+    }
+
+    fn set_parameter(&mut self, vr: u32, value: f64) -> Result<(), String> {
+        let p = LINE_PARAMETERS
+            .iter()
+            .find(|p| p.vr == vr)
+            .ok_or_else(|| format!("value reference {vr} is not a Real parameter"))?;
+        let mut params = self.layer.params.clone();
+        (p.set)(&mut params, value);
+        Self::check_parameter(&params, p.field).map_err(|e| {
+            format!(
+                "parameter `{}` = {value} [{}] is refused: {e}",
+                p.name, p.unit
+            )
+        })?;
+        self.layer.params = params;
+        self.line = None;
+        Ok(())
+    }
+
+    fn output(&mut self, vr: u32) -> Result<f64, String> {
+        let line = self.ensure_line()?;
+        Ok(match vr {
+            line_vr::PUMP_P => line.pump_end_pressure(),
+            line_vr::TAP_P => line.tap_pressure(),
+            line_vr::ORIFICE_Q => line.orifice_flow(),
+            line_vr::PUMP_C => line.pump_end_wave().c,
+            line_vr::PUMP_ZC => line.pump_end_wave().zc,
+            _ => return Err(format!("value reference {vr} is not an output")),
+        })
+    }
+
+    fn outputs_finite(line: &DeliveryLine) -> bool {
+        let w = line.pump_end_wave();
+        [
+            line.pump_end_pressure(),
+            line.tap_pressure(),
+            line.orifice_flow(),
+            w.c,
+            w.zc,
+        ]
+        .iter()
+        .all(|v| v.is_finite())
+    }
+
+    fn unknown<T>(&self, ty: &str, vr: u32) -> Result<T, String> {
+        Err(format!("no {ty} variable with value reference {vr}"))
+    }
+}
+
+fn error_field(e: &LineError) -> Option<&str> {
+    match e {
+        LineError::OutOfRange { field, .. } => Some(field.as_str()),
+        LineError::BadState(_) => None,
+    }
+}
+
+impl FmuModel for LineFmu {
+    fn info(&self) -> &ModelInfo {
+        &self.info
+    }
+
+    fn get_real(&mut self, vr: u32) -> Result<f64, String> {
+        let params = &self.layer.params;
+        match vr {
+            line_vr::PUMP_Q => Ok(self.layer.q_in),
+            line_vr::TANK_P => Ok(self.layer.p_tank),
+            line_vr::WAVE_SPEED => Ok(params.wave_speed_m_s()),
+            line_vr::TIME_STEP => {
+                Ok(params.length_m / (params.reaches as f64 * params.wave_speed_m_s()))
+            }
+            _ => match LINE_PARAMETERS.iter().find(|p| p.vr == vr) {
+                Some(p) => Ok((p.get)(params)),
+                None => self.output(vr),
+            },
+        }
+    }
+
+    fn set_real(&mut self, vr: u32, value: f64) -> Result<(), String> {
+        match vr {
+            line_vr::PUMP_Q | line_vr::TANK_P => self.set_input(vr, value),
+            _ => self.set_parameter(vr, value),
+        }
+    }
+
+    fn get_integer(&mut self, vr: u32) -> Result<i32, String> {
+        match vr {
+            line_vr::REACHES => Ok(self.layer.params.reaches as i32),
+            _ => self.unknown("Integer", vr),
+        }
+    }
+
+    fn set_integer(&mut self, vr: u32, value: i32) -> Result<(), String> {
+        if vr != line_vr::REACHES {
+            return self.unknown("Integer", vr);
+        }
+        let refused = || {
+            format!("parameter `line.reaches` = {value} is refused: allowed range is [1, 100000]")
+        };
+        let reaches = usize::try_from(value).map_err(|_| refused())?;
+        let mut params = self.layer.params.clone();
+        params.reaches = reaches;
+        Self::check_parameter(&params, "reaches").map_err(|_| refused())?;
+        self.layer.params = params;
+        self.line = None;
+        Ok(())
+    }
+
+    fn get_boolean(&mut self, vr: u32) -> Result<bool, String> {
+        self.unknown("Boolean", vr)
+    }
+
+    fn set_boolean(&mut self, vr: u32, _: bool) -> Result<(), String> {
+        self.unknown("Boolean", vr)
+    }
+
+    fn get_string(&mut self, vr: u32) -> Result<String, String> {
+        self.unknown("String", vr)
+    }
+
+    fn set_string(&mut self, vr: u32, _: &str) -> Result<(), String> {
+        self.unknown("String", vr)
+    }
+
+    fn setup_experiment(
+        &mut self,
+        _tolerance: Option<f64>,
+        start: f64,
+        _stop: Option<f64>,
+    ) -> Result<(), String> {
+        self.layer.start_time = start;
+        self.layer.time = start;
+        Ok(())
+    }
+
+    fn exit_initialization(&mut self) -> Result<(), String> {
+        let line = Self::steady_line(&self.layer)?;
+        self.events.push(format!(
+            "initialised: L = {} m, D = {} m, a = {:.1} m/s, wave time {:.4e} s, {} reaches of dt = {:.4e} s, Zc = {:.4e} Pa.s/m3; steady state of pump.Q = {} m3/s to tank.p = {} Pa: pump.p = {} Pa",
+            line.params().length_m,
+            line.params().inner_diameter_m,
+            line.wave_speed(),
+            line.params().length_m / line.wave_speed(),
+            line.params().reaches,
+            line.time_step(),
+            line.characteristic_impedance(),
+            self.layer.q_in,
+            self.layer.p_tank,
+            line.pump_end_pressure()
+        ));
+        self.line = Some(line);
+        self.layer.initialized = true;
+        self.layer.time = self.layer.start_time;
+        self.layer.steps = 0;
+        Ok(())
+    }
+
+    fn time(&self) -> f64 {
+        self.layer.time
+    }
+
+    fn do_step(&mut self, h: f64) -> Result<StepOutcome, String> {
+        let t_end = self.layer.time + h;
+        let (q_in, p_tank) = (self.layer.q_in, self.layer.p_tank);
+        let start_time = self.layer.start_time;
+        let mut steps = self.layer.steps;
+        let line = self.line.as_mut().ok_or("the line was not built")?;
+        let backup = line.clone();
+        let dt = line.time_step();
+        let mut result = Ok(());
+        while start_time + (steps as f64 + 0.5) * dt <= t_end {
+            result = line.step(q_in, p_tank);
+            if result.is_err() {
+                break;
+            }
+            steps += 1;
+        }
+        let failure = match result {
+            Err(e) => Some(e.to_string()),
+            Ok(()) if !Self::outputs_finite(line) => {
+                Some("non-finite line pressure or flow".into())
+            }
+            Ok(()) => None,
+        };
+        if let Some(message) = failure {
+            *line = backup;
+            return Ok(StepOutcome::Discarded {
+                last_successful_time: self.layer.time,
+                message,
+            });
+        }
+        self.layer.steps = steps;
+        self.layer.time = t_end;
+        Ok(StepOutcome::Completed)
+    }
+
+    fn reset(&mut self) -> Result<(), String> {
+        self.layer = self.start.clone();
+        self.line = None;
+        Ok(())
+    }
+
+    fn snapshot(&mut self) -> Result<Box<dyn Any>, String> {
+        let line = if self.layer.initialized {
+            self.line.clone()
+        } else {
+            None
+        };
+        Ok(Box::new(Snapshot {
+            layer: self.layer.clone(),
+            line,
+        }))
+    }
+
+    fn restore(&mut self, snapshot: &dyn Any) -> Result<(), String> {
+        let snap = snapshot
+            .downcast_ref::<Snapshot>()
+            .ok_or("the FMU state was not made by this model")?;
+        self.layer = snap.layer.clone();
+        self.line = snap.line.clone();
+        Ok(())
+    }
+
+    fn serialize(&mut self, snapshot: &dyn Any) -> Result<Vec<u8>, String> {
+        let snap = snapshot
+            .downcast_ref::<Snapshot>()
+            .ok_or("the FMU state was not made by this model")?;
+        let header = serde_json::to_vec(&SerializedHeader {
+            guid: self.info.guid.clone(),
+            layer: snap.layer.clone(),
+            has_line: snap.line.is_some(),
+        })
+        .map_err(|e| e.to_string())?;
+        let mut bytes = MAGIC.to_vec();
+        bytes.extend_from_slice(&(header.len() as u64).to_le_bytes());
+        bytes.extend_from_slice(&header);
+        if let Some(line) = &snap.line {
+            bytes.extend_from_slice(&line.save_state());
+        }
+        Ok(bytes)
+    }
+
+    fn deserialize(&mut self, bytes: &[u8]) -> Result<Box<dyn Any>, String> {
+        let bad = || "not a serialized state of DeliveryLine (bad header)".to_string();
+        let rest = bytes.strip_prefix(MAGIC.as_slice()).ok_or_else(bad)?;
+        let (len, rest) = rest.split_first_chunk::<8>().ok_or_else(bad)?;
+        let len = usize::try_from(u64::from_le_bytes(*len)).map_err(|_| bad())?;
+        if rest.len() < len {
+            return Err(bad());
+        }
+        let (header, line_bytes) = rest.split_at(len);
+        let header: SerializedHeader =
+            serde_json::from_slice(header).map_err(|e| format!("{}: {e}", bad()))?;
+        if header.guid != self.info.guid {
+            return Err(format!(
+                "the serialized state belongs to the FMU {}, not to this one ({})",
+                header.guid, self.info.guid
+            ));
+        }
+        let line = if header.has_line {
+            let mut line = DeliveryLine::new(header.layer.params.clone())
+                .map_err(|e| format!("serialized state: {e}"))?;
+            line.restore_state(line_bytes)
+                .map_err(|e| format!("serialized state: {e}"))?;
+            Some(line)
+        } else {
+            None
+        };
+        Ok(Box::new(Snapshot {
+            layer: header.layer,
+            line,
+        }))
+    }
+
+    fn take_events(&mut self) -> Vec<String> {
+        std::mem::take(&mut self.events)
+    }
+}
