@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="DeliveryLine" guid="{5ca3dd76-26fe-526d-b23e-6c22e0b25144}" description="Delivery line: method of characteristics with Zielke unsteady friction, flow boundary at the pump end, fixed orifice to tank at the far end, pressure tap" version="0.1.0" generationTool="gearpump 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="DeliveryLine" guid="{f521934a-f683-5d0f-bcec-fde48a2d8296}" description="Delivery line: method of characteristics with Zielke unsteady friction, flow boundary at the pump end, fixed orifice to tank at the far end, pressure tap" version="0.1.0" generationTool="gearpump 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="DeliveryLine" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -9,6 +9,10 @@
     <Unit name="m3/s">
       <BaseUnit m="3" s="-1"/>
       <DisplayUnit name="l/min" factor="60000.0"/>
+    </Unit>
+    <Unit name="m3">
+      <BaseUnit m="3"/>
+      <DisplayUnit name="cm3" factor="1000000.0"/>
     </Unit>
     <Unit name="kg/m3">
       <BaseUnit kg="1" m="-3"/>
@@ -99,6 +103,12 @@
     </ScalarVariable>
     <ScalarVariable name="tap.x" valueReference="109" description="Distance of the pressure tap from the pump end, [0, line.length] m" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="0.1"/>
+    </ScalarVariable>
+    <ScalarVariable name="pumpEnd.V" valueReference="110" description="Lumped volume at the pump end, [0, 1] m3: 0 for TLM coupling (the pump&apos;s outlet port is the volume), the pump&apos;s outlet-port volume for plain pressure coupling" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m3" displayUnit="cm3" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="tlm.horizon" valueReference="111" description="Communication step of the master, [0, 1] s: pump.c is the mean wave variable over the grid steps of the next such step (predicted with pump.Q held); 0 = the next grid step only" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="line.reaches" valueReference="1" description="Number of reaches N of the characteristic grid, [1, 100000]" causality="parameter" variability="fixed" initial="exact">
       <Integer start="20"/>

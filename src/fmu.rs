@@ -412,3 +412,179 @@ pub fn run_fmu(fmu_path: &Path, s: &RunSettings) -> Result<RunSummary, String> {
     inst.terminate().map_err(|e| fail("fmi2Terminate", e))?;
     Ok(summary)
 }
+
+/// How the coupled run exchanges the pump's outlet with the line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Coupling {
+    /// The pump takes the line's `pump.p` as its `outlet.p` (held over the step).
+    Plain,
+    /// The pump takes the line's `pump.c`, `pump.Zc` (`outlet.tlm = true`).
+    Tlm,
+}
+
+/// A run of GearPump.fmu and DeliveryLine.fmu stepped together (both imported with the
+/// `fmi` crate). Each communication step is Gauss-Seidel, as the Rust rig is: the pump
+/// steps first with the line's outputs at the communication point, then the line steps
+/// with the pump's `outlet.Q_avg` of that same step (the flow it delivered over it, so the
+/// line receives exactly the pump's volume). With TLM the line's `tlm.horizon` is set to
+/// the communication step.
+#[derive(Debug, Clone)]
+pub struct CoupledSettings {
+    pub coupling: Coupling,
+    /// Shaft speed [rad/s], inlet and tank pressure [Pa].
+    pub omega: f64,
+    pub p_inlet: f64,
+    pub p_tank: f64,
+    /// The line (its FMU parameters; far end: the orifice) and its initial steady flow
+    /// [m3/s] (the master sets `pump.Q` to it before initialisation). For plain coupling
+    /// `pump_end_volume_m3` should be the pump's outlet-port volume (in TLM mode the pump
+    /// has that volume itself and the line's must be 0).
+    pub line: crate::line::LineParams,
+    pub initial_flow: f64,
+    /// Communication step [s].
+    pub step: f64,
+    /// Time run before recording [s] and recorded time [s].
+    pub settle: f64,
+    pub record: f64,
+}
+
+/// What a coupled run gives: the recorded traces at the communication points, or how far
+/// it got.
+#[derive(Debug, Clone, Default)]
+pub struct CoupledResult {
+    pub time: Vec<f64>,
+    pub tap_pressure: Vec<f64>,
+    pub pump_pressure: Vec<f64>,
+    pub delivery_flow: Vec<f64>,
+    /// The first failure (a step refused or discarded, a non-finite or absurd output),
+    /// with the time it happened; the traces stop there.
+    pub failure: Option<String>,
+    pub steps: usize,
+    pub wall_time_s: f64,
+}
+
+impl CoupledResult {
+    pub fn mean(x: &[f64]) -> f64 {
+        x.iter().sum::<f64>() / x.len() as f64
+    }
+}
+
+/// Import both FMUs and run them coupled.
+pub fn run_coupled(
+    pump_fmu: &Path,
+    line_fmu: &Path,
+    s: &CoupledSettings,
+) -> Result<CoupledResult, String> {
+    use crate::variables::{line_vr, vr, LINE_PARAMETERS};
+    use fmi::fmi2::import::Fmi2Import;
+    use fmi::fmi2::instance::{CoSimulation, Common};
+    let import = |p: &Path| -> Result<Fmi2Import, String> {
+        fmi::import::from_path(p).map_err(|e| format!("cannot import {}: {e}", p.display()))
+    };
+    let (pump_import, line_import) = (import(pump_fmu)?, import(line_fmu)?);
+    let fail = |what: &str, e: fmi::fmi2::Fmi2Error| format!("{what}: {e}");
+    let mut line = line_import
+        .instantiate_cs("line", false, false)
+        .map_err(|e| format!("fmi2Instantiate (line): {e}"))?;
+    let mut pump = pump_import
+        .instantiate_cs("pump", false, false)
+        .map_err(|e| format!("fmi2Instantiate (pump): {e}"))?;
+    let stop = s.settle + s.record;
+    line.setup_experiment(None, 0.0, Some(stop))
+        .map_err(|e| fail("line fmi2SetupExperiment", e))?;
+    pump.setup_experiment(None, 0.0, Some(stop))
+        .map_err(|e| fail("pump fmi2SetupExperiment", e))?;
+    let (vrs, values): (Vec<u32>, Vec<f64>) = LINE_PARAMETERS
+        .iter()
+        .map(|p| (p.vr, (p.get)(&s.line)))
+        .unzip();
+    line.set_real(&vrs, &values)
+        .map_err(|e| fail("line fmi2SetReal (parameters)", e))?;
+    line.set_integer(&[line_vr::REACHES], &[s.line.reaches as i32])
+        .map_err(|e| fail("line fmi2SetInteger", e))?;
+    let tlm = s.coupling == Coupling::Tlm;
+    if tlm {
+        // pump.c: the line's mean wave variable over each communication step.
+        line.set_real(&[line_vr::TLM_HORIZON], &[s.step])
+            .map_err(|e| fail("line fmi2SetReal (tlm.horizon)", e))?;
+    }
+    line.set_real(
+        &[line_vr::PUMP_Q, line_vr::TANK_P],
+        &[s.initial_flow, s.p_tank],
+    )
+    .map_err(|e| fail("line fmi2SetReal (inputs)", e))?;
+    line.enter_initialization_mode()
+        .map_err(|e| fail("line fmi2EnterInitializationMode", e))?;
+    line.exit_initialization_mode()
+        .map_err(|e| fail("line fmi2ExitInitializationMode", e))?;
+    let line_out = [
+        line_vr::PUMP_P,
+        line_vr::TAP_P,
+        line_vr::PUMP_C,
+        line_vr::PUMP_ZC,
+    ];
+    let mut lo = [0.0; 4];
+    line.get_real(&line_out, &mut lo)
+        .map_err(|e| fail("line fmi2GetReal", e))?;
+    pump.set_boolean(&[vr::OUTLET_TLM], &[tlm as i32])
+        .map_err(|e| fail("pump fmi2SetBoolean", e))?;
+    // The pump starts at the line's steady pump-end pressure (with TLM: its port does).
+    pump.set_real(
+        &[
+            vr::INLET_P,
+            vr::OUTLET_P,
+            vr::SHAFT_W,
+            vr::OUTLET_C,
+            vr::OUTLET_ZC,
+        ],
+        &[s.p_inlet, lo[0], s.omega, lo[2], lo[3]],
+    )
+    .map_err(|e| fail("pump fmi2SetReal", e))?;
+    pump.enter_initialization_mode()
+        .map_err(|e| fail("pump fmi2EnterInitializationMode", e))?;
+    pump.exit_initialization_mode()
+        .map_err(|e| fail("pump fmi2ExitInitializationMode", e))?;
+    let n_settle = (s.settle / s.step).round() as usize;
+    let n = n_settle + (s.record / s.step).round() as usize;
+    let mut r = CoupledResult::default();
+    let wall = std::time::Instant::now();
+    let mut q = [0.0];
+    for k in 0..n {
+        let t = k as f64 * s.step;
+        let at = |what: &str, e: fmi::fmi2::Fmi2Error| format!("{what} at t = {t:.6} s: {e}");
+        let outcome = (|| -> Result<(), String> {
+            if tlm {
+                pump.set_real(&[vr::OUTLET_C, vr::OUTLET_ZC], &[lo[2], lo[3]])
+                    .map_err(|e| at("pump fmi2SetReal", e))?;
+            } else {
+                pump.set_real(&[vr::OUTLET_P], &[lo[0]])
+                    .map_err(|e| at("pump fmi2SetReal", e))?;
+            }
+            pump.do_step(t, s.step, true)
+                .map_err(|e| at("pump fmi2DoStep", e))?;
+            pump.get_real(&[vr::OUTLET_Q_AVG], &mut q)
+                .map_err(|e| at("pump fmi2GetReal", e))?;
+            line.set_real(&[line_vr::PUMP_Q], &q)
+                .map_err(|e| at("line fmi2SetReal", e))?;
+            line.do_step(t, s.step, true)
+                .map_err(|e| at("line fmi2DoStep", e))?;
+            line.get_real(&line_out, &mut lo)
+                .map_err(|e| at("line fmi2GetReal", e))?;
+            Ok(())
+        })();
+        r.steps = k + 1;
+        if let Err(e) = outcome {
+            r.failure = Some(e);
+            break;
+        }
+        if k >= n_settle {
+            r.time.push(t + s.step);
+            r.pump_pressure.push(lo[0]);
+            r.tap_pressure.push(lo[1]);
+            r.delivery_flow.push(q[0]);
+        }
+    }
+    r.wall_time_s = wall.elapsed().as_secs_f64();
+    Ok(r)
+}

@@ -90,6 +90,47 @@ pub fn orifice_upstream_pressure(
     p_downstream + 0.5 * rho * v * v
 }
 
+/// Amplitude of `x` at frequency `f` [Hz] by a direct Fourier sum over the samples
+/// (`time`, `x`), about the mean `mean`. Exact for a sinusoid that is periodic in a window
+/// of uniformly spaced samples (the rig records whole revolutions).
+pub fn harmonic_amplitude(time: &[f64], x: &[f64], mean: f64, f: f64) -> f64 {
+    let w = TAU * f;
+    let (re, im) = time.iter().zip(x).fold((0.0, 0.0), |(re, im), (&t, &p)| {
+        (
+            re + (p - mean) * (w * t).cos(),
+            im - (p - mean) * (w * t).sin(),
+        )
+    });
+    2.0 * (re * re + im * im).sqrt() / x.len() as f64
+}
+
+/// The rig's line and its initial flow: `settings.line` with the orifice far end, no
+/// lumped pump-end volume (the pump's outlet port is that volume), and the fluid's
+/// properties (pump definition) at the orifice pressure of the pump's kinematic flow
+/// (times 0.95, a guess of the volumetric efficiency), which is also the initial flow.
+pub fn rig_line(
+    pump: &PumpDefinition,
+    tables: &SurfaceTables,
+    settings: &RigSettings,
+) -> (LineParams, f64) {
+    let mut line_params = settings.line.clone();
+    line_params.far_end = FarEnd::Orifice;
+    line_params.pump_end_volume_m3 = 0.0;
+    let fluid = crate::fluid::Fluid::from_config(&pump.fluid);
+    let q_guess = tables.displacement_m3 * settings.omega / TAU * 0.95;
+    let p_guess = orifice_upstream_pressure(
+        q_guess,
+        line_params.orifice_diameter_m,
+        line_params.discharge_coefficient,
+        fluid.rho_0,
+        settings.p_tank,
+    );
+    line_params.bulk_modulus_pa = fluid.bulk_modulus(p_guess);
+    line_params.density_kg_m3 = fluid.density(p_guess).rho;
+    line_params.viscosity_pa_s = fluid.viscosity(p_guess);
+    (line_params, q_guess)
+}
+
 /// Run the pump coupled to the line.
 pub fn run_rig(
     pump: &PumpDefinition,
@@ -111,24 +152,9 @@ pub fn run_rig(
             allowed: "at least 1",
         });
     }
-    let mut line_params = settings.line.clone();
-    line_params.far_end = FarEnd::Orifice;
-    // The pump's outlet port is the lumped volume at the pump end.
-    line_params.pump_end_volume_m3 = 0.0;
-    let fluid = crate::fluid::Fluid::from_config(&pump.fluid);
     // Start both near the operating point: the pump's kinematic flow through the orifice.
-    let q_guess = tables.displacement_m3 * settings.omega / TAU * 0.95;
-    let p_guess = orifice_upstream_pressure(
-        q_guess,
-        line_params.orifice_diameter_m,
-        line_params.discharge_coefficient,
-        fluid.rho_0,
-        settings.p_tank,
-    );
-    line_params.bulk_modulus_pa = fluid.bulk_modulus(p_guess);
-    line_params.density_kg_m3 = fluid.density(p_guess).rho;
-    line_params.viscosity_pa_s = fluid.viscosity(p_guess);
-    let mut line = DeliveryLine::new(line_params.clone())?;
+    let (line_params, q_guess) = rig_line(pump, &tables, settings);
+    let mut line = DeliveryLine::new(line_params)?;
     line.set_steady_state(q_guess, settings.p_tank)?;
     let mut parameters = settings.model.clone();
     parameters.outlet_coupling = OutletCoupling::TransmissionLine;
@@ -168,19 +194,7 @@ pub fn run_rig(
     let tooth = tables.summary.teeth as f64 * settings.omega / TAU;
     // Amplitude at frequency f by a direct Fourier sum over the record (a whole number of
     // revolutions, so every tooth-passing harmonic is periodic in the window).
-    let amplitude = |f: f64| {
-        let w = TAU * f;
-        let (re, im) = time
-            .iter()
-            .zip(&tap)
-            .fold((0.0, 0.0), |(re, im), (&t, &p)| {
-                (
-                    re + (p - mean_tap) * (w * t).cos(),
-                    im - (p - mean_tap) * (w * t).sin(),
-                )
-            });
-        2.0 * (re * re + im * im).sqrt() / n
-    };
+    let amplitude = |f: f64| harmonic_amplitude(&time, &tap, mean_tap, f);
     let mut harmonics = [0.0; 5];
     for (k, h) in harmonics.iter_mut().enumerate() {
         *h = amplitude(tooth * (k + 1) as f64);

@@ -695,6 +695,8 @@ pub mod line_vr {
     /// Real calculated parameters: wave speed and MOC time step.
     pub const WAVE_SPEED: u32 = 20;
     pub const TIME_STEP: u32 = 21;
+    /// Real parameter `tlm.horizon`.
+    pub const TLM_HORIZON: u32 = 111;
     /// Integer parameter `line.reaches`.
     pub const REACHES: u32 = 1;
 }
@@ -815,6 +817,16 @@ pub const LINE_PARAMETERS: &[LineParameter] = &[
         get: |l| l.tap_position_m,
         set: |l, v| l.tap_position_m = v,
     },
+    LineParameter {
+        vr: 110,
+        name: "pumpEnd.V",
+        unit: "m3",
+        display_unit: Some("cm3"),
+        description: "Lumped volume at the pump end, [0, 1] m3: 0 for TLM coupling (the pump's outlet port is the volume), the pump's outlet-port volume for plain pressure coupling",
+        field: "pump_end_volume_m3",
+        get: |l| l.pump_end_volume_m3,
+        set: |l, v| l.pump_end_volume_m3 = v,
+    },
 ];
 
 /// Model identifier of the line FMU (the shared library is `DeliveryLine.so`).
@@ -909,6 +921,17 @@ pub fn line_model_info() -> ModelInfo {
             ..real(p.vr, p.name, Parameter, Fixed, p.unit, p.description)
         });
     }
+    v.push(Variable {
+        start: Some(Start::Real(0.0)),
+        ..real(
+            line_vr::TLM_HORIZON,
+            "tlm.horizon",
+            Parameter,
+            Fixed,
+            "s",
+            "Communication step of the master, [0, 1] s: pump.c is the mean wave variable over the grid steps of the next such step (predicted with pump.Q held); 0 = the next grid step only",
+        )
+    });
     v.push(Variable {
         vr: line_vr::REACHES,
         name: "line.reaches".into(),

@@ -3,8 +3,10 @@
 //!
 //! * The FMU needs no resources: every parameter is an FMI parameter (start values are the
 //!   [`LineParams`] defaults) and the GUID depends only on the table. The far end is the
-//!   fixed orifice to `tank.p`; the pump end is a pure flow boundary (no lumped volume),
-//!   which is what a TLM-coupled pump needs (the pump's outlet port is its own volume).
+//!   fixed orifice to `tank.p`; the pump end is a flow boundary with an optional lumped
+//!   volume `pumpEnd.V`: 0 (default) for a TLM-coupled pump, whose outlet port is its own
+//!   control volume; the pump's outlet-port volume for plain coupling, where the pump
+//!   sees a prescribed outlet pressure and has no port volume of its own.
 //! * Parameters are checked when set: a value outside its own range is refused (fmi2Error,
 //!   the message names the variable, the value and the allowed range). Limits that depend
 //!   on another parameter (`tap.x <= line.length`, `orifice.d <= line.diameter`) are
@@ -20,9 +22,19 @@
 //!   clocks agree exactly; otherwise the line lags or leads by up to dt/2, a time shift of
 //!   the outputs (a phase error of pi f dt at frequency f) and no loss of mass: every grid
 //!   step takes the held `pump.Q` for its whole dt.
-//! * `pump.c`, `pump.Zc` are the TLM wave variables of the pump end for the grid's next
-//!   step (`DeliveryLine::pump_end_wave`): a pump solving p = c + Zc Q over the next
-//!   communication step sees the line's response to its own flow without delay.
+//! * `pump.c`, `pump.Zc` are the TLM wave variables of the pump end
+//!   (`DeliveryLine::pump_end_wave`, pump.p = c + Zc pump.Q). With `tlm.horizon = 0` c is
+//!   that of the grid's next step: exact for a master stepping at the grid step. A master
+//!   stepping by h > dt sets `tlm.horizon = h`: c is then the mean of the wave variables of
+//!   the m grid steps the next communication step will take, predicted on a copy of the
+//!   line with `pump.Q` held. Over the first L / a of the horizon these are the
+//!   characteristics already travelling towards the pump (they do not depend on the pump's
+//!   flow, so the prediction is exact up to the friction terms); beyond L / a they include
+//!   the far end's reflection of the held flow. The pump then sees the mean of what the
+//!   line will do, and the line's pump end, driven by the pump's mean flow of the step,
+//!   reflects on average exactly what the pump saw (a held c of the first grid step
+//!   instead makes the reflected wave wrong by twice the drift of c over the step, which
+//!   was measured to go unstable at h = 0.8 L / a).
 //! * A step that would give a non-finite output is discarded (fmi2Discard): the line goes
 //!   back to the last communication point, where the outputs stay.
 #![forbid(unsafe_code)]
@@ -44,6 +56,8 @@ struct Layer {
     time: f64,
     /// Grid steps taken since initialisation (the line's clock is start + steps dt).
     steps: u64,
+    /// `tlm.horizon` [s].
+    horizon: f64,
     initialized: bool,
 }
 
@@ -85,7 +99,6 @@ fn start_real(info: &ModelInfo, vr: u32) -> f64 {
 fn line_params() -> LineParams {
     LineParams {
         far_end: FarEnd::Orifice,
-        pump_end_volume_m3: 0.0,
         ..LineParams::default()
     }
 }
@@ -99,6 +112,7 @@ impl LineFmu {
             start_time: 0.0,
             time: 0.0,
             steps: 0,
+            horizon: 0.0,
             initialized: false,
         };
         Self {
@@ -183,13 +197,45 @@ impl LineFmu {
         Ok(())
     }
 
+    /// Grid steps that a communication step of `h` from now takes.
+    fn grid_steps(layer: &Layer, dt: f64, h: f64) -> u64 {
+        let t_end = layer.time + h;
+        let mut m = 0;
+        while layer.start_time + ((layer.steps + m) as f64 + 0.5) * dt <= t_end {
+            m += 1;
+        }
+        m
+    }
+
+    /// `pump.c`: see the module notes (`tlm.horizon`).
+    fn wave_variable(&mut self) -> Result<f64, String> {
+        let (q_in, p_tank, horizon) = (self.layer.q_in, self.layer.p_tank, self.layer.horizon);
+        let layer = self.layer.clone();
+        let line = self.ensure_line()?;
+        let m = Self::grid_steps(&layer, line.time_step(), horizon);
+        if m <= 1 {
+            return Ok(line.pump_end_wave().c);
+        }
+        let mut ahead = line.clone();
+        let mut sum = 0.0;
+        for j in 0..m {
+            sum += ahead.pump_end_wave().c;
+            if j + 1 < m {
+                ahead.step(q_in, p_tank).map_err(|e| e.to_string())?;
+            }
+        }
+        Ok(sum / m as f64)
+    }
+
     fn output(&mut self, vr: u32) -> Result<f64, String> {
+        if vr == line_vr::PUMP_C {
+            return self.wave_variable();
+        }
         let line = self.ensure_line()?;
         Ok(match vr {
             line_vr::PUMP_P => line.pump_end_pressure(),
             line_vr::TAP_P => line.tap_pressure(),
             line_vr::ORIFICE_Q => line.orifice_flow(),
-            line_vr::PUMP_C => line.pump_end_wave().c,
             line_vr::PUMP_ZC => line.pump_end_wave().zc,
             _ => return Err(format!("value reference {vr} is not an output")),
         })
@@ -230,6 +276,7 @@ impl FmuModel for LineFmu {
         match vr {
             line_vr::PUMP_Q => Ok(self.layer.q_in),
             line_vr::TANK_P => Ok(self.layer.p_tank),
+            line_vr::TLM_HORIZON => Ok(self.layer.horizon),
             line_vr::WAVE_SPEED => Ok(params.wave_speed_m_s()),
             line_vr::TIME_STEP => {
                 Ok(params.length_m / (params.reaches as f64 * params.wave_speed_m_s()))
@@ -244,6 +291,15 @@ impl FmuModel for LineFmu {
     fn set_real(&mut self, vr: u32, value: f64) -> Result<(), String> {
         match vr {
             line_vr::PUMP_Q | line_vr::TANK_P => self.set_input(vr, value),
+            line_vr::TLM_HORIZON => {
+                if !(value.is_finite() && (0.0..=1.0).contains(&value)) {
+                    return Err(format!(
+                        "parameter `tlm.horizon` = {value} [s] is refused: allowed range is [0, 1]"
+                    ));
+                }
+                self.layer.horizon = value;
+                Ok(())
+            }
             _ => self.set_parameter(vr, value),
         }
     }
