@@ -75,6 +75,10 @@ pub struct RigResult {
     pub wall_time_s: f64,
     /// Simulated time [s].
     pub simulated_time: f64,
+    /// The line as simulated (fluid properties at the operating point, see [`rig_line`])
+    /// and its initial steady flow [m3/s]: the DeliveryLine.fmu parameters of this rig.
+    pub line: LineParams,
+    pub initial_flow: f64,
 }
 
 /// Pressure upstream of a turbulent orifice passing `q` (Q = Cd A sqrt(2 dp / rho)).
@@ -154,7 +158,7 @@ pub fn run_rig(
     }
     // Start both near the operating point: the pump's kinematic flow through the orifice.
     let (line_params, q_guess) = rig_line(pump, &tables, settings);
-    let mut line = DeliveryLine::new(line_params)?;
+    let mut line = DeliveryLine::new(line_params.clone())?;
     line.set_steady_state(q_guess, settings.p_tank)?;
     let mut parameters = settings.model.clone();
     parameters.outlet_coupling = OutletCoupling::TransmissionLine;
@@ -225,5 +229,7 @@ pub fn run_rig(
         coupling_step: dt,
         wall_time_s: start.elapsed().as_secs_f64(),
         simulated_time: model.time(),
+        line: line_params,
+        initial_flow: q_guess,
     })
 }

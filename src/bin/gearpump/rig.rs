@@ -69,6 +69,8 @@ struct RigReport {
     coupling_step_s: f64,
     simulated_time_s: f64,
     wall_time_s: f64,
+    /// The rig's line as DeliveryLine.fmu start values (FMI variable names, SI units).
+    line_fmu_start_values: std::collections::BTreeMap<String, f64>,
 }
 
 pub fn run(args: RigArgs) -> Result<(), String> {
@@ -118,6 +120,14 @@ pub fn run(args: RigArgs) -> Result<(), String> {
         coupling_step_s: r.coupling_step,
         simulated_time_s: r.simulated_time,
         wall_time_s: r.wall_time_s,
+        line_fmu_start_values: gearpump::variables::LINE_PARAMETERS
+            .iter()
+            .map(|p| (p.name.to_string(), (p.get)(&r.line)))
+            .chain([
+                ("line.reaches".to_string(), r.line.reaches as f64),
+                ("pump.Q".to_string(), r.initial_flow),
+            ])
+            .collect(),
     };
     if let Some(dir) = &args.plot {
         std::fs::create_dir_all(dir)
