@@ -60,7 +60,7 @@ class Fmu:
 
 
 def run_coupled(pump_fmu, line_fmu, line_start, mode, step, settle, record,
-                omega, p_inlet, p_tank, order="gauss-seidel", start="steady"):
+                omega, p_inlet, p_tank, order="gauss-seidel", start="steady", line_jacobi=None):
     """line_start: DeliveryLine start values by name (parameters and pump.Q), e.g. the
     `line_fmu_start_values` of `gearpump rig --json`.
 
@@ -70,8 +70,12 @@ def run_coupled(pump_fmu, line_fmu, line_start, mode, step, settle, record,
     steady pump-end pressure (an initial value of the file), but the connections are
     applied during initialisation, so the line's pump.Q is the pump's outlet.Q_avg before
     any step (0): the line starts at rest at tank.p and the pump's outlet.c is that of the
-    line at rest."""
+    line at rest.
+
+    line_jacobi: the line's tlm.jacobi (default: true with order="jacobi")."""
     assert start in ("steady", "connected")
+    if line_jacobi is None:
+        line_jacobi = order == "jacobi"
     assert mode in ("plain", "tlm") and order in ("gauss-seidel", "jacobi")
     tlm = mode == "tlm"
     pump = Fmu(pump_fmu, "pump")
@@ -83,6 +87,7 @@ def run_coupled(pump_fmu, line_fmu, line_start, mode, step, settle, record,
         line.set(**{"tank.p": p_tank})
         if tlm:
             line.set(**{"tlm.horizon": step})
+        line.set(**{"tlm.jacobi": bool(line_jacobi)})
         line.slave.enterInitializationMode()
         (p0,) = line.get("pump.p")
         if start == "connected":

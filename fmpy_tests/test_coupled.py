@@ -111,7 +111,7 @@ def test_plain_coupling_with_the_port_volume_in_the_line_agrees(fmus, rig):
 
 def test_osp_file_matches_the_rig_line_and_the_line_fmu(fmus, rig):
     """The shipped OSP system structure describes the test line: its DeliveryLine initial
-    values are the rig's line_fmu_start_values, its step 8 grid steps, and the pump's
+    values are the rig's line_fmu_start_values, its step 2 grid steps, and the pump's
     initial outlet values are the line's steady pump-end values."""
     ns = {"osp": "http://opensimulationplatform.com/MSMI/OSPSystemStructure"}
     root = ET.parse(OSP).getroot()
@@ -123,8 +123,9 @@ def test_osp_file_matches_the_rig_line_and_the_line_fmu(fmus, rig):
     for name, v in rig["line_fmu_start_values"].items():
         assert float(values[("line", name)]) == pytest.approx(v, rel=1e-12), name
     step = float(root.find("osp:BaseStepSize", ns).text)
-    assert step == round(8 * rig["coupling_step_s"] * 1e9) / 1e9
+    assert step == round(2 * rig["coupling_step_s"] * 1e9) / 1e9
     assert float(values[("line", "tlm.horizon")]) == step
+    assert values[("line", "tlm.jacobi")] == "true"
     line = Fmu(fmus / "DeliveryLine.fmu", "osp-check")
     try:
         line.slave.setupExperiment(startTime=0.0)
@@ -141,21 +142,20 @@ def test_osp_file_matches_the_rig_line_and_the_line_fmu(fmus, rig):
 
 def test_libcosim_runs_the_osp_system_like_the_fmpy_master(fmus, rig, tmp_path):
     """libcosim (fixed-step: every simulator steps from the values of the previous
-    communication point, i.e. Jacobi) on the OSP file gives the trace of the fmpy master
-    run the same way (order="jacobi", start="connected": libcosim applies the connections
-    during initialisation, so the line starts at rest). Measured: mean delivery pressure
-    equal to 3e-7, 600 Hz amplitude to 1e-5, tap traces within 0.06 bar of a 22.7 bar
-    peak-to-peak; asserted 1e-5, 1e-3 and 1 %.
+    communication point, i.e. Jacobi) on the OSP file, at 2 grid steps (0.5 L / a) with the
+    line's tlm.jacobi: the trace of the fmpy master run the same way (order="jacobi",
+    start="connected": libcosim applies the connections during initialisation, so the line
+    starts at rest), and the rig's figures within the TLM tolerances (1 %, 10 %).
+    Measured: mean and 600 Hz amplitude as the rig's to 1e-6 and 5e-4.
 
-    Against the rig the Jacobi exchange is less accurate than the Gauss-Seidel one above
-    (the line takes the pump's flow one step late, and the start from rest leaves an
-    oscillation at the step's Nyquist frequency): measured mean -0.004 % but 600 Hz
-    amplitude +15 % at 2 L / a; asserted: mean within 1 % only. At 0.5 L / a the Jacobi
-    exchange diverges (not run here; see the README)."""
+    Without tlm.jacobi a Jacobi exchange applies the flow one step late: measured divergent
+    at 0.5 L / a, stable but with the 600 Hz ripple 15 % high at 2 L / a. With it, exact
+    while 2 h <= L / a; at 2 L / a it was measured to diverge (the prediction of pump.c
+    then runs 4 L / a ahead on a held flow)."""
     for f in ("GearPump.fmu", "DeliveryLine.fmu"):
         shutil.copy(fmus / f, tmp_path / f)
     shutil.copy(OSP, tmp_path / OSP.name)
-    step = round(8 * rig["coupling_step_s"] * 1e9) / 1e9
+    step = round(2 * rig["coupling_step_s"] * 1e9) / 1e9
     # The master's step count (coupled_master.run_coupled), so both end at the same point.
     stop = (round(SETTLE_REVS * PERIOD / step) + round(RECORD_REVS * PERIOD / step)) * step
     r = subprocess.run(
@@ -167,21 +167,23 @@ def test_libcosim_runs_the_osp_system_like_the_fmpy_master(fmus, rig, tmp_path):
     lines = [l for l in r.stdout.splitlines() if l.startswith("RESULT ")]
     assert len(lines) == 1, r.stdout[-3000:] + r.stderr[-3000:]
     cosim = json.loads(lines[0][len("RESULT "):])
-    fmpy_run = coupled(fmus, rig, "tlm", 8, order="jacobi", start="connected")
+    fmpy_run = coupled(fmus, rig, "tlm", 2, order="jacobi", start="connected")
     assert fmpy_run["failure"] is None, fmpy_run["failure"]
     n = len(fmpy_run["tap_p"])
     run = {"time": np.array(cosim["time"][-n:]),
            "tap_p": np.array(cosim["traces"]["line.tap.p"][-n:]),
-           "pump_p": np.array(cosim["traces"]["line.pump.p"][-n:])}
+           "pump_p": np.array(cosim["traces"]["line.pump.p"][-n:]),
+           "failure": None}
     assert run["time"] == pytest.approx(fmpy_run["time"], abs=1e-9)
     ripple = float(np.ptp(fmpy_run["tap_p"]))
     diff = float(np.max(np.abs(run["tap_p"] - fmpy_run["tap_p"])))
     (mean_c, a_c), (mean_f, a_f) = figures(run), figures(fmpy_run)
-    ref_mean = rig["mean_delivery_pressure_bar"] * 1e5
     print(f"libcosim vs fmpy (Jacobi): max |tap.p difference| {diff:.3e} Pa of {ripple:.3e} Pa p-p; "
-          f"mean {mean_c:.6e} / {mean_f:.6e} Pa (rig {ref_mean:.6e}); 600 Hz {a_c:.5e} / {a_f:.5e} Pa "
-          f"(rig {rig['harmonics_bar'][1] * 1e5:.5e})")
-    assert diff < 1e-2 * ripple, (diff, ripple)
+          f"mean {mean_c:.7e} / {mean_f:.7e} Pa; 600 Hz {a_c:.6e} / {a_f:.6e} Pa")
+    # The runs are bit-identical for the first steps; libcosim's step size (41210 ns turned
+    # into seconds) differs from the master's in the last bit, which the pump's adaptive
+    # integrator amplifies to 0.1 bar (1.5 % of the ripple) over 4850 steps.
+    assert diff < 3e-2 * ripple, (diff, ripple)
     assert abs(mean_c / mean_f - 1) < 1e-5
     assert abs(a_c / a_f - 1) < 1e-3
-    assert abs(mean_c / ref_mean - 1) < 0.01
+    assert_agrees(run, rig, "libcosim, TLM, 2 grid steps")

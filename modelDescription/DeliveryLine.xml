@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="DeliveryLine" guid="{f521934a-f683-5d0f-bcec-fde48a2d8296}" description="Delivery line: method of characteristics with Zielke unsteady friction, flow boundary at the pump end, fixed orifice to tank at the far end, pressure tap" version="0.1.0" generationTool="gearpump 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="DeliveryLine" guid="{7d43c127-45f2-5339-bee7-a271ad2c0162}" description="Delivery line: method of characteristics with Zielke unsteady friction, flow boundary at the pump end, fixed orifice to tank at the far end, pressure tap" version="0.1.0" generationTool="gearpump 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="DeliveryLine" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -112,6 +112,9 @@
     </ScalarVariable>
     <ScalarVariable name="line.reaches" valueReference="1" description="Number of reaches N of the characteristic grid, [1, 100000]" causality="parameter" variability="fixed" initial="exact">
       <Integer start="20"/>
+    </ScalarVariable>
+    <ScalarVariable name="tlm.jacobi" valueReference="1" description="true for a Jacobi master (every FMU steps from the previous communication point&apos;s values, e.g. libcosim): pump.Q is then the previous step&apos;s flow and the line runs one communication step behind (outputs of the previous communication point); false for a Gauss-Seidel master (the pump steps first)" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -699,6 +699,8 @@ pub mod line_vr {
     pub const TLM_HORIZON: u32 = 111;
     /// Integer parameter `line.reaches`.
     pub const REACHES: u32 = 1;
+    /// Boolean parameter `tlm.jacobi`.
+    pub const TLM_JACOBI: u32 = 1;
 }
 
 /// A Real parameter of the DeliveryLine model: a field of [`LineParams`] (SI).
@@ -943,6 +945,18 @@ pub fn line_model_info() -> ModelInfo {
         unit: None,
         display_unit: None,
         description: "Number of reaches N of the characteristic grid, [1, 100000]".into(),
+    });
+    v.push(Variable {
+        vr: line_vr::TLM_JACOBI,
+        name: "tlm.jacobi".into(),
+        ty: VarType::Boolean,
+        causality: Parameter,
+        variability: Fixed,
+        initial: Some(Initial::Exact),
+        start: Some(Start::Boolean(false)),
+        unit: None,
+        display_unit: None,
+        description: "true for a Jacobi master (every FMU steps from the previous communication point's values, e.g. libcosim): pump.Q is then the previous step's flow and the line runs one communication step behind (outputs of the previous communication point); false for a Gauss-Seidel master (the pump steps first)".into(),
     });
     let version = env!("CARGO_PKG_VERSION");
     let guid = ModelInfo::compute_guid(LINE_MODEL_IDENTIFIER, version, &v);

@@ -332,3 +332,45 @@ fn fmu_state_round_trips_in_memory_and_through_bytes() {
     let from_bytes = run(&mut fresh, 30.0 * h, h, 30, 40);
     assert_eq!(first, from_bytes);
 }
+
+/// `tlm.jacobi`: the line runs one communication step behind. Fed at each step with the
+/// flow of the previous one (what a Jacobi master passes), its outputs after step k are
+/// those of the Gauss-Seidel line after step k - 1, bit for bit.
+#[test]
+fn jacobi_mode_applies_each_flow_over_the_step_it_was_delivered_in() {
+    let imp = import();
+    let p = params();
+    let dt = p.length_m / (p.reaches as f64 * p.wave_speed_m_s());
+    let h = 2.37 * dt;
+    let mut gauss_seidel = start(&imp, "gs", &p, h);
+    let rows = run(&mut gauss_seidel, 0.0, h, 0, 60);
+    let mut jacobi = imp.instantiate_cs("jacobi", false, false).unwrap();
+    jacobi.setup_experiment(None, 0.0, None).unwrap();
+    let (vrs, values): (Vec<u32>, Vec<f64>) =
+        LINE_PARAMETERS.iter().map(|x| (x.vr, (x.get)(&p))).unzip();
+    jacobi.set_real(&vrs, &values).unwrap();
+    jacobi
+        .set_integer(&[line_vr::REACHES], &[p.reaches as i32])
+        .unwrap();
+    jacobi.set_boolean(&[line_vr::TLM_JACOBI], &[1]).unwrap();
+    jacobi
+        .set_real(&[line_vr::PUMP_Q, line_vr::TANK_P], &[Q0, P_TANK])
+        .unwrap();
+    jacobi.enter_initialization_mode().unwrap();
+    jacobi.exit_initialization_mode().unwrap();
+    let initial = outputs(&mut jacobi);
+    let mut previous_flow = Q0;
+    for k in 0..60 {
+        let t = k as f64 * h;
+        jacobi
+            .set_real(&[line_vr::PUMP_Q], &[previous_flow])
+            .unwrap();
+        jacobi.do_step(t, h, true).unwrap();
+        previous_flow = flow(t, k);
+        let row = outputs(&mut jacobi);
+        let expected = if k == 0 { &initial } else { &rows[k - 1] };
+        for i in [0, 1, 2, 4] {
+            assert_eq!(row[i], expected[i], "step {k}, output {i}");
+        }
+    }
+}

@@ -5,9 +5,11 @@
   1 bar) at 1500 rev/min, transmission-line (TLM) coupling: the line's pump-end wave
   variables pump.c / pump.Zc go to the pump's outlet.c / outlet.Zc, the pump's delivered
   flow outlet.Q_avg to the line's pump.Q. libcosim's fixed-step algorithm steps both from
-  the values of the previous communication point (Jacobi), which TLM tolerates at any step.
+  the values of the previous communication point (Jacobi): the line's flow is then one
+  step old, so DeliveryLine runs one step behind (tlm.jacobi = true), which keeps the TLM
+  exchange exact while twice the step is within the wave time.
 
-  The communication step is 8 grid steps of the line (164841 ns, twice the line's wave time
+  The communication step is 2 grid steps of the line (41210 ns, half the line's wave time
   L / a = 82 us), which DeliveryLine's tlm.horizon is set to. The line's fluid values are
   those of `gearpump rig - -line-length-m 0.1 - -reaches 4 - -tap-m 0.05 - -json`
   (line_fmu_start_values: the pump's fluid at the operating pressure); outlet.p and
@@ -17,7 +19,7 @@
 -->
 <OspSystemStructure xmlns="http://opensimulationplatform.com/MSMI/OSPSystemStructure" version="0.1">
   <StartTime>0.0</StartTime>
-  <BaseStepSize>1.64841e-4</BaseStepSize>
+  <BaseStepSize>4.121e-5</BaseStepSize>
   <Algorithm>fixedStep</Algorithm>
   <Simulators>
     <Simulator name="pump" source="GearPump.fmu">
@@ -44,7 +46,8 @@
         <InitialValue variable="tap.x"><Real value="0.05"/></InitialValue>
         <InitialValue variable="pumpEnd.V"><Real value="0.0"/></InitialValue>
         <InitialValue variable="line.reaches"><Integer value="4"/></InitialValue>
-        <InitialValue variable="tlm.horizon"><Real value="1.64841e-4"/></InitialValue>
+        <InitialValue variable="tlm.horizon"><Real value="4.121e-5"/></InitialValue>
+        <InitialValue variable="tlm.jacobi"><Boolean value="true"/></InitialValue>
         <InitialValue variable="pump.Q"><Real value="0.0003893241905811299"/></InitialValue>
         <InitialValue variable="tank.p"><Real value="100000.0"/></InitialValue>
       </InitialValues>

@@ -35,6 +35,15 @@
 //!   reflects on average exactly what the pump saw (a held c of the first grid step
 //!   instead makes the reflected wave wrong by twice the drift of c over the step, which
 //!   was measured to go unstable at h = 0.8 L / a).
+//! * `tlm.jacobi = true` is for a master that steps every FMU from the values of the
+//!   previous communication point (Jacobi; libcosim's fixed-step algorithm): there
+//!   `pump.Q` is the pump's flow of the previous communication step, so the line runs one
+//!   communication step behind, applying each flow over the step it was delivered in. Its
+//!   outputs are then those of the previous communication point, and `pump.c` is
+//!   predicted from there: the copy of the line is first brought to the present
+//!   communication point with the flow held, then averaged over the horizon. (Without it a
+//!   Jacobi master applies the flow one step late: measured unstable at 0.5 L / a, the
+//!   ripple 15 % high at 2 L / a.)
 //! * A step that would give a non-finite output is discarded (fmi2Discard): the line goes
 //!   back to the last communication point, where the outputs stay.
 #![forbid(unsafe_code)]
@@ -56,8 +65,10 @@ struct Layer {
     time: f64,
     /// Grid steps taken since initialisation (the line's clock is start + steps dt).
     steps: u64,
-    /// `tlm.horizon` [s].
+    /// `tlm.horizon` [s] and `tlm.jacobi`.
     horizon: f64,
+    #[serde(default)]
+    jacobi: bool,
     initialized: bool,
 }
 
@@ -113,6 +124,7 @@ impl LineFmu {
             time: 0.0,
             steps: 0,
             horizon: 0.0,
+            jacobi: false,
             initialized: false,
         };
         Self {
@@ -197,31 +209,40 @@ impl LineFmu {
         Ok(())
     }
 
-    /// Grid steps that a communication step of `h` from now takes.
-    fn grid_steps(layer: &Layer, dt: f64, h: f64) -> u64 {
-        let t_end = layer.time + h;
+    /// Grid steps from the line's clock to time `t` (stepping while t_line + dt/2 <= t).
+    fn grid_steps_to(layer: &Layer, dt: f64, t: f64) -> u64 {
         let mut m = 0;
-        while layer.start_time + ((layer.steps + m) as f64 + 0.5) * dt <= t_end {
+        while layer.start_time + ((layer.steps + m) as f64 + 0.5) * dt <= t {
             m += 1;
         }
         m
     }
 
-    /// `pump.c`: see the module notes (`tlm.horizon`).
+    /// `pump.c`: see the module notes (`tlm.horizon`, `tlm.jacobi`). The line is first
+    /// brought to the communication point (with `tlm.jacobi` it is one step behind), then
+    /// the wave variables of the grid steps of the next `tlm.horizon` are averaged, all on
+    /// a copy with `pump.Q` held.
     fn wave_variable(&mut self) -> Result<f64, String> {
         let (q_in, p_tank, horizon) = (self.layer.q_in, self.layer.p_tank, self.layer.horizon);
         let layer = self.layer.clone();
         let line = self.ensure_line()?;
-        let m = Self::grid_steps(&layer, line.time_step(), horizon);
-        if m <= 1 {
+        let dt = line.time_step();
+        let catch_up = Self::grid_steps_to(&layer, dt, layer.time);
+        let m = Self::grid_steps_to(&layer, dt, layer.time + horizon) - catch_up;
+        if catch_up == 0 && m <= 1 {
             return Ok(line.pump_end_wave().c);
         }
         let mut ahead = line.clone();
+        let step = |l: &mut DeliveryLine| l.step(q_in, p_tank).map_err(|e| e.to_string());
+        for _ in 0..catch_up {
+            step(&mut ahead)?;
+        }
+        let m = m.max(1);
         let mut sum = 0.0;
         for j in 0..m {
             sum += ahead.pump_end_wave().c;
             if j + 1 < m {
-                ahead.step(q_in, p_tank).map_err(|e| e.to_string())?;
+                step(&mut ahead)?;
             }
         }
         Ok(sum / m as f64)
@@ -328,11 +349,20 @@ impl FmuModel for LineFmu {
     }
 
     fn get_boolean(&mut self, vr: u32) -> Result<bool, String> {
-        self.unknown("Boolean", vr)
+        match vr {
+            line_vr::TLM_JACOBI => Ok(self.layer.jacobi),
+            _ => self.unknown("Boolean", vr),
+        }
     }
 
-    fn set_boolean(&mut self, vr: u32, _: bool) -> Result<(), String> {
-        self.unknown("Boolean", vr)
+    fn set_boolean(&mut self, vr: u32, value: bool) -> Result<(), String> {
+        match vr {
+            line_vr::TLM_JACOBI => {
+                self.layer.jacobi = value;
+                Ok(())
+            }
+            _ => self.unknown("Boolean", vr),
+        }
     }
 
     fn get_string(&mut self, vr: u32) -> Result<String, String> {
@@ -382,6 +412,13 @@ impl FmuModel for LineFmu {
 
     fn do_step(&mut self, h: f64) -> Result<StepOutcome, String> {
         let t_end = self.layer.time + h;
+        // With tlm.jacobi, pump.Q is the flow of the previous step: the grid catches up to
+        // the start of this step.
+        let target = if self.layer.jacobi {
+            self.layer.time
+        } else {
+            t_end
+        };
         let (q_in, p_tank) = (self.layer.q_in, self.layer.p_tank);
         let start_time = self.layer.start_time;
         let mut steps = self.layer.steps;
@@ -389,7 +426,7 @@ impl FmuModel for LineFmu {
         let backup = line.clone();
         let dt = line.time_step();
         let mut result = Ok(());
-        while start_time + (steps as f64 + 0.5) * dt <= t_end {
+        while start_time + (steps as f64 + 0.5) * dt <= target {
             result = line.step(q_in, p_tank);
             if result.is_err() {
                 break;
