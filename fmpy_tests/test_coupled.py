@@ -94,7 +94,8 @@ def test_fmutool_check_of_the_line_passes(fmus):
 @pytest.mark.parametrize("grid_steps", [2, 8])
 def test_tlm_agrees_with_gearpump_rig_below_and_above_the_wave_time(fmus, rig, grid_steps):
     """Mean delivery pressure within 1 %, tap amplitude at 2 z n within 10 % of the rig
-    (measured in tests/tlm_fmu.rs with the same exchange: 0.0001 % and 0.15 %)."""
+    (measured in tests/tlm_fmu.rs with the same exchange: mean 0.0001 %, amplitude 0.00 % and
+    0.26 %)."""
     run = coupled(fmus, rig, "tlm", grid_steps)
     assert_agrees(run, rig, f"TLM, {grid_steps} grid steps")
 

@@ -62,10 +62,10 @@
     <ScalarVariable name="orifice.Q" valueReference="12" description="Flow through the far-end orifice" causality="output" variability="continuous" initial="calculated">
       <Real unit="m3/s" displayUnit="l/min"/>
     </ScalarVariable>
-    <ScalarVariable name="pump.c" valueReference="13" description="TLM wave variable of the pump end for the next step: pump.p = pump.c + pump.Zc pump.Q" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="pump.c" valueReference="13" description="TLM wave variable of the pump end over the next communication step (tlm.horizon): pump.p = pump.c + pump.Zc pump.Q" causality="output" variability="continuous" initial="calculated">
       <Real unit="Pa" displayUnit="bar"/>
     </ScalarVariable>
-    <ScalarVariable name="pump.Zc" valueReference="14" description="TLM characteristic impedance of the pump end, rho a / A" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="pump.Zc" valueReference="14" description="TLM impedance of the pump end over the next communication step: rho a / A within the wave time, the line&apos;s step response beyond" causality="output" variability="continuous" initial="calculated">
       <Real unit="Pa.s/m3"/>
     </ScalarVariable>
     <ScalarVariable name="line.a" valueReference="20" description="Pressure-wave speed (Korteweg)" causality="calculatedParameter" variability="fixed" initial="calculated">
@@ -107,7 +107,7 @@
     <ScalarVariable name="pumpEnd.V" valueReference="110" description="Lumped volume at the pump end, [0, 1] m3: 0 for TLM coupling (the pump&apos;s outlet port is the volume), the pump&apos;s outlet-port volume for plain pressure coupling" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m3" displayUnit="cm3" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="tlm.horizon" valueReference="111" description="Communication step of the master, [0, 1] s: pump.c is the mean wave variable over the grid steps of the next such step (predicted with pump.Q held); 0 = the next grid step only" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="tlm.horizon" valueReference="111" description="Communication step of the master, [0, 1] s: pump.c, pump.Zc relate a flow held over the next such step to the mean pump-end pressure over it (predicted by the line); 0 = the next grid step only" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="line.reaches" valueReference="1" description="Number of reaches N of the characteristic grid, [1, 100000]" causality="parameter" variability="fixed" initial="exact">

@@ -891,14 +891,14 @@ pub fn line_model_info() -> ModelInfo {
         "pump.c",
         "Pa",
         Some("bar"),
-        "TLM wave variable of the pump end for the next step: pump.p = pump.c + pump.Zc pump.Q",
+        "TLM wave variable of the pump end over the next communication step (tlm.horizon): pump.p = pump.c + pump.Zc pump.Q",
     ));
     v.push(output(
         line_vr::PUMP_ZC,
         "pump.Zc",
         "Pa.s/m3",
         None,
-        "TLM characteristic impedance of the pump end, rho a / A",
+        "TLM impedance of the pump end over the next communication step: rho a / A within the wave time, the line's step response beyond",
     ));
     let calculated = |vr, name: &str, unit, desc: &str| Variable {
         initial: Some(Initial::Calculated),
@@ -931,7 +931,7 @@ pub fn line_model_info() -> ModelInfo {
             Parameter,
             Fixed,
             "s",
-            "Communication step of the master, [0, 1] s: pump.c is the mean wave variable over the grid steps of the next such step (predicted with pump.Q held); 0 = the next grid step only",
+            "Communication step of the master, [0, 1] s: pump.c, pump.Zc relate a flow held over the next such step to the mean pump-end pressure over it (predicted by the line); 0 = the next grid step only",
         )
     });
     v.push(Variable {

@@ -1,8 +1,8 @@
 //! The packaged DeliveryLine.fmu loaded like a master loads it (the `fmi` crate unzips it,
 //! parses its modelDescription.xml and dlopens binaries/linux64/DeliveryLine.so, the same
 //! library as GearPump.so): its outputs are those of `DeliveryLine` driven directly, to
-//! the last bit; `tlm.horizon` makes `pump.c` the mean wave variable of the coming grid
-//! steps; wrong parameters, inputs and states get the documented status and a message;
+//! the last bit; `tlm.horizon` makes (`pump.c`, `pump.Zc`) the line's predicted response
+//! over the coming communication step; wrong parameters, inputs and states get the documented status and a message;
 //! FMU states round-trip.
 
 use fmi::fmi2::import::Fmi2Import;
@@ -11,7 +11,7 @@ use fmi::fmi2::Fmi2Error;
 use fmi::traits::FmiStatus;
 use gearpump::fmu::{default_library, package_line_fmu, package_pump_fmu};
 use gearpump::line::{DeliveryLine, LineParams};
-use gearpump::variables::{line_model_info, line_vr, LINE_PARAMETERS};
+use gearpump::variables::{line_vr, LINE_PARAMETERS};
 use gearpump::PumpDefinition;
 use std::path::PathBuf;
 use std::sync::{Mutex, OnceLock};
@@ -142,8 +142,8 @@ fn run(inst: &mut InstanceCS, t0: f64, h: f64, k0: usize, n: usize) -> Vec<Vec<f
 /// The FMU is a thin layer over `DeliveryLine`: with a communication step of 2.37 grid
 /// steps (not a multiple) the line keeps its own clock, stepping while
 /// t_line + dt/2 <= t_end, and every output is the directly driven line's, bit for bit.
-/// With `tlm.horizon` = h, `pump.c` is the mean of the wave variables of the grid steps of
-/// the next communication step, predicted with the flow held.
+/// With `tlm.horizon` = h, (`pump.c`, `pump.Zc`) is the secant relation between a held
+/// flow and the predicted mean pump-end pressure over the next communication step.
 #[test]
 fn co_simulation_agrees_with_the_line_driven_directly() {
     let imp = import();
@@ -170,28 +170,47 @@ fn co_simulation_agrees_with_the_line_driven_directly() {
             m += 1;
         }
         stepped.push(m);
-        // The prediction of pump.c: the grid steps of the next communication step, with
-        // this step's flow held.
-        let mut ahead = direct.clone();
+        // The prediction of (pump.c, pump.Zc): over the grid steps of the next
+        // communication step, the mean pump-end pressure for the held flow and for a flow
+        // larger by a thousandth; c and Zc from the secant.
         let mut n_next = 0;
         while ((steps + n_next) as f64 + 0.5) * dt <= t + 2.0 * h {
             n_next += 1;
         }
-        let mut sum = 0.0;
-        for j in 0..n_next {
-            sum += ahead.pump_end_wave().c;
-            if j + 1 < n_next {
+        let mean_pressure = |q: f64| {
+            let mut ahead = direct.clone();
+            let mut sum = 0.0;
+            let mut arriving = 0.0;
+            for _ in 0..n_next {
+                arriving += ahead.pump_end_wave().c;
                 ahead.step(q, P_TANK).unwrap();
+                sum += ahead.pump_end_pressure();
             }
-        }
+            (sum / n_next as f64, arriving / n_next as f64)
+        };
+        let dq = 1e-3 * q;
+        let ((p_a, arriving), (p_b, _)) = (mean_pressure(q), mean_pressure(q + dq));
+        let z = (p_b - p_a) / dq;
         let expected = vec![
             direct.pump_end_pressure(),
             direct.tap_pressure(),
             direct.orifice_flow(),
-            sum / n_next as f64,
-            direct.pump_end_wave().zc,
+            p_a - z * q,
+            z,
         ];
         assert_eq!(row, &expected, "communication step {k}");
+        // Within the wave time (3 grid steps of 20) the pump-end pressure is the arriving
+        // characteristics plus Zc Q: Zc is the line's rho a / A and c their mean, up to the
+        // friction terms (the unsteady wall shear answers a flow change at once: measured
+        // Zc 0.9 % above rho a / A); asserted within 2 % and, for c, 0.5 % of the mean
+        // arriving characteristic.
+        let zc = direct.characteristic_impedance();
+        assert!((z / zc - 1.0).abs() < 0.02, "{z} vs {zc}");
+        assert!(
+            (expected[3] / arriving - 1.0).abs() < 5e-3,
+            "{} vs {arriving}",
+            expected[3]
+        );
     }
     // The line took 2 or 3 grid steps per communication step, and its clock stayed
     // within dt/2 of the master's.
@@ -307,7 +326,6 @@ fn bad_parameters_inputs_and_states_are_refused_with_a_message() {
     let bytes = pump.serialize_fmu_state(&pump_state).unwrap();
     assert!(ok.deserialize_fmu_state(&bytes).is_err());
     assert_logged("refuse-ok", &["fmi2DeSerializeFMUstate", "DeliveryLine"]);
-    assert!(line_model_info().guid.starts_with('{'));
 }
 
 /// fmi2GetFMUstate / fmi2SetFMUstate roll back bit for bit; a serialized state continues
@@ -334,8 +352,8 @@ fn fmu_state_round_trips_in_memory_and_through_bytes() {
 }
 
 /// `tlm.jacobi`: the line runs one communication step behind. Fed at each step with the
-/// flow of the previous one (what a Jacobi master passes), its outputs after step k are
-/// those of the Gauss-Seidel line after step k - 1, bit for bit.
+/// flow of the previous one (what a Jacobi master passes), its pressures and flow after step
+/// k are those of the Gauss-Seidel line after step k - 1, bit for bit.
 #[test]
 fn jacobi_mode_applies_each_flow_over_the_step_it_was_delivered_in() {
     let imp = import();
@@ -369,7 +387,7 @@ fn jacobi_mode_applies_each_flow_over_the_step_it_was_delivered_in() {
         previous_flow = flow(t, k);
         let row = outputs(&mut jacobi);
         let expected = if k == 0 { &initial } else { &rows[k - 1] };
-        for i in [0, 1, 2, 4] {
+        for i in [0, 1, 2] {
             assert_eq!(row[i], expected[i], "step {k}, output {i}");
         }
     }

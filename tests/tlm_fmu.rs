@@ -163,10 +163,12 @@ fn report(label: &str, f: &Figures, r: &Figures) -> (f64, f64) {
 
 /// The TLM-coupled FMUs agree with the rig at a step below and at a step above the wave
 /// time. Measured: mean delivery pressure within 0.0001 % at both; 600 Hz tap amplitude
-/// -0.004 % below and +0.15 % above the wave time (1200 Hz: -0.2 %, +2.4 %); asserted: 1 %
-/// and 10 % (the tolerances). Without `tlm.horizon` (c of the first grid step held
-/// over the step) the same coupling was measured to go unstable at 0.8 L / a on a 0.25 m
-/// line: see `fmi2::line`.
+/// +0.00 % below and +0.26 % above the wave time (1200 Hz: -0.3 %, +2.7 %); asserted: 1 %
+/// and 10 % (the tolerances). And it stays stable far above: at 40 grid steps
+/// (10 L / a, 0.82 ms, two samples per 600 Hz period, so the ripple is not resolved) the
+/// run completes with the mean within 1 % (measured 0.002 %). Measured between: the 600 Hz
+/// amplitude +6 % at 3 L / a, +11 % at 4 L / a, +37 % at 6 L / a (3.4 samples per
+/// period). Simpler TLM exchanges fail (see `fmi2::line`).
 #[test]
 fn tlm_coupled_fmus_agree_with_the_rig_below_and_above_the_wave_time() {
     let r = figures_of_rig(rig());
@@ -184,6 +186,10 @@ fn tlm_coupled_fmus_agree_with_the_rig_below_and_above_the_wave_time() {
         assert!(dm.abs() < 0.01, "mean delivery pressure off by {dm}");
         assert!(da.abs() < 0.10, "tap ripple amplitude off by {da}");
     }
+    let c = coupled(Coupling::Tlm, 40.0, 0.0);
+    assert!(c.failure.is_none(), "{:?}", c.failure);
+    let (dm, _) = report("TLM, 10 L/a", &figures_of(&c), &r);
+    assert!(dm.abs() < 0.01, "mean delivery pressure off by {dm}");
 }
 
 /// Plain pressure coupling (the pump takes the line's `pump.p` as `outlet.p`). The pump's

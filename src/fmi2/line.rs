@@ -22,28 +22,33 @@
 //!   clocks agree exactly; otherwise the line lags or leads by up to dt/2, a time shift of
 //!   the outputs (a phase error of pi f dt at frequency f) and no loss of mass: every grid
 //!   step takes the held `pump.Q` for its whole dt.
-//! * `pump.c`, `pump.Zc` are the TLM wave variables of the pump end
-//!   (`DeliveryLine::pump_end_wave`, pump.p = c + Zc pump.Q). With `tlm.horizon = 0` c is
-//!   that of the grid's next step: exact for a master stepping at the grid step. A master
-//!   stepping by h > dt sets `tlm.horizon = h`: c is then the mean of the wave variables of
-//!   the m grid steps the next communication step will take, predicted on a copy of the
-//!   line with `pump.Q` held. Over the first L / a of the horizon these are the
-//!   characteristics already travelling towards the pump (they do not depend on the pump's
-//!   flow, so the prediction is exact up to the friction terms); beyond L / a they include
-//!   the far end's reflection of the held flow. The pump then sees the mean of what the
-//!   line will do, and the line's pump end, driven by the pump's mean flow of the step,
-//!   reflects on average exactly what the pump saw (a held c of the first grid step
-//!   instead makes the reflected wave wrong by twice the drift of c over the step, which
-//!   was measured to go unstable at h = 0.8 L / a).
+//! * `pump.c`, `pump.Zc` are the TLM wave variables of the pump end: the pump may take
+//!   pump.p = c + Zc Q over its next step. With `tlm.horizon = 0` they are those of the
+//!   grid's next step (`DeliveryLine::pump_end_wave`): exact for a master stepping at the
+//!   grid step. A master stepping by h > dt sets `tlm.horizon = h`: (c, Zc) is then the
+//!   affine relation between a flow held over the next communication step and the mean
+//!   pump-end pressure over its m grid steps, predicted on copies of the line for the
+//!   present `pump.Q` and for a slightly larger one (the secant gives Zc). Over the first
+//!   L / a of the horizon the pump-end pressure is c_j + rho a / A Q, c_j the
+//!   characteristics already travelling towards the pump, so there Zc is the line's
+//!   characteristic impedance and c the mean of the c_j (exact up to the friction terms);
+//!   beyond L / a, c and Zc include the far end's response to the flow, so the pump sees
+//!   the line's own step response whatever h. Measured on a 0.1 m line: stable from 0.5 to
+//!   10 L / a, the ripple within 0.3 % up to 2 L / a, then degrading as the step stops
+//!   resolving it. Two simpler choices fail: c of the first grid step held over the step
+//!   makes the reflected wave wrong by twice the drift of c (unstable at 0.8 L / a on a
+//!   0.25 m line); the mean of the predicted characteristics with the characteristic
+//!   impedance goes unstable beyond about 3 L / a.
 //! * `tlm.jacobi = true` is for a master that steps every FMU from the values of the
 //!   previous communication point (Jacobi; libcosim's fixed-step algorithm): there
 //!   `pump.Q` is the pump's flow of the previous communication step, so the line runs one
 //!   communication step behind, applying each flow over the step it was delivered in. Its
-//!   outputs are then those of the previous communication point, and `pump.c` is
-//!   predicted from there: the copy of the line is first brought to the present
-//!   communication point with the flow held, then averaged over the horizon. (Without it a
-//!   Jacobi master applies the flow one step late: measured unstable at 0.5 L / a, the
-//!   ripple 15 % high at 2 L / a.)
+//!   outputs are then those of the previous communication point, and (c, Zc) are
+//!   predicted from there: the copies are first brought to the present communication
+//!   point with the flow held. That catching up is exact only while 2 h <= L / a (measured:
+//!   the ripple within 0.03 % at 0.5 L / a, divergent at 2 L / a). Without it a Jacobi
+//!   master applies the flow one step late: measured divergent at 0.5 L / a, the ripple
+//!   15 % high at 2 L / a.
 //! * A step that would give a non-finite output is discarded (fmi2Discard): the line goes
 //!   back to the last communication point, where the outputs stay.
 #![forbid(unsafe_code)]
@@ -218,46 +223,64 @@ impl LineFmu {
         m
     }
 
-    /// `pump.c`: see the module notes (`tlm.horizon`, `tlm.jacobi`). The line is first
-    /// brought to the communication point (with `tlm.jacobi` it is one step behind), then
-    /// the wave variables of the grid steps of the next `tlm.horizon` are averaged, all on
-    /// a copy with `pump.Q` held.
-    fn wave_variable(&mut self) -> Result<f64, String> {
+    /// `pump.c`, `pump.Zc`: see the module notes (`tlm.horizon`, `tlm.jacobi`). On copies
+    /// of the line, first brought to the communication point with `pump.Q` held (with
+    /// `tlm.jacobi` the line is one step behind), the mean pump-end pressure over the grid
+    /// steps of the next `tlm.horizon` is predicted for the held flow Q and for Q + dQ: its
+    /// secant is the impedance Z the pump sees over the step, and c = p_mean(Q) - Z Q.
+    /// Within L / a of the line's clock the pump-end pressure is c_j + Zc Q exactly (c_j
+    /// the characteristics already in the line), so then Z = Zc (up to the friction terms)
+    /// and c is the mean of the c_j; beyond, Z and c include the far end's reflection.
+    fn tlm_pair(&mut self) -> Result<(f64, f64), String> {
         let (q_in, p_tank, horizon) = (self.layer.q_in, self.layer.p_tank, self.layer.horizon);
         let layer = self.layer.clone();
         let line = self.ensure_line()?;
         let dt = line.time_step();
         let catch_up = Self::grid_steps_to(&layer, dt, layer.time);
         let m = Self::grid_steps_to(&layer, dt, layer.time + horizon) - catch_up;
+        let wave = line.pump_end_wave();
         if catch_up == 0 && m <= 1 {
-            return Ok(line.pump_end_wave().c);
+            return Ok((wave.c, wave.zc));
         }
         let mut ahead = line.clone();
-        let step = |l: &mut DeliveryLine| l.step(q_in, p_tank).map_err(|e| e.to_string());
         for _ in 0..catch_up {
-            step(&mut ahead)?;
+            ahead.step(q_in, p_tank).map_err(|e| e.to_string())?;
         }
         let m = m.max(1);
-        let mut sum = 0.0;
-        for j in 0..m {
-            sum += ahead.pump_end_wave().c;
-            if j + 1 < m {
-                step(&mut ahead)?;
+        let mean_pressure = |q: f64| -> Result<f64, String> {
+            let mut l = ahead.clone();
+            let mut sum = 0.0;
+            for _ in 0..m {
+                l.step(q, p_tank).map_err(|e| e.to_string())?;
+                sum += l.pump_end_pressure();
             }
+            Ok(sum / m as f64)
+        };
+        // dQ: a thousandth of the flow (the line is linear but for the orifice and the
+        // friction terms), at least 1e-3 L/min.
+        let dq = (1e-3 * q_in.abs()).max(1.7e-8);
+        let (p_a, p_b) = (mean_pressure(q_in)?, mean_pressure(q_in + dq)?);
+        let z = (p_b - p_a) / dq;
+        if !(z.is_finite() && z > 0.0) {
+            return Err(format!(
+                "the line's predicted impedance over tlm.horizon = {horizon} s is {z} Pa.s/m3 (must be > 0)"
+            ));
         }
-        Ok(sum / m as f64)
+        Ok((p_a - z * q_in, z))
     }
 
     fn output(&mut self, vr: u32) -> Result<f64, String> {
         if vr == line_vr::PUMP_C {
-            return self.wave_variable();
+            return Ok(self.tlm_pair()?.0);
+        }
+        if vr == line_vr::PUMP_ZC {
+            return Ok(self.tlm_pair()?.1);
         }
         let line = self.ensure_line()?;
         Ok(match vr {
             line_vr::PUMP_P => line.pump_end_pressure(),
             line_vr::TAP_P => line.tap_pressure(),
             line_vr::ORIFICE_Q => line.orifice_flow(),
-            line_vr::PUMP_ZC => line.pump_end_wave().zc,
             _ => return Err(format!("value reference {vr} is not an output")),
         })
     }
