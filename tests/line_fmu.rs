@@ -77,7 +77,7 @@ fn assert_logged(name: &str, fragments: &[&str]) {
 
 // ---- helpers -----------------------------------------------------------------------------
 
-/// A 2 m line of 20 reaches with the tap at 0.5 m (not on a node: interpolated).
+/// A 2 m line of 20 reaches with the tap at 0.55 m (between nodes: interpolated).
 fn params() -> LineParams {
     LineParams {
         length_m: 2.0,
@@ -306,7 +306,7 @@ fn bad_parameters_inputs_and_states_are_refused_with_a_message() {
     assert!(err(inst.exit_initialization_mode()));
     assert_logged(
         name,
-        &["fmi2ExitInitializationMode", "tap_position_m", "0.1"],
+        &["fmi2ExitInitializationMode", "`tap.x`", "0.1", "[0, 0.05]"],
     );
 
     // A fresh instance runs; garbage and a GearPump state are not its states.

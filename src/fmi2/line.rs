@@ -408,6 +408,13 @@ impl FmuModel for LineFmu {
     }
 
     fn exit_initialization(&mut self) -> Result<(), String> {
+        if let Err(e) = self.layer.params.validate() {
+            // Name the FMU variable of the field (a limit between two parameters).
+            let name = error_field(&e)
+                .and_then(|f| LINE_PARAMETERS.iter().find(|p| p.field == f))
+                .map_or("line.reaches", |p| p.name);
+            return Err(format!("parameter `{name}` is refused: {e}"));
+        }
         let line = Self::steady_line(&self.layer)?;
         self.events.push(format!(
             "initialised: L = {} m, D = {} m, a = {:.1} m/s, wave time {:.4e} s, {} reaches of dt = {:.4e} s, Zc = {:.4e} Pa.s/m3; steady state of pump.Q = {} m3/s to tank.p = {} Pa: pump.p = {} Pa",
