@@ -5,12 +5,15 @@
 //! variable, `ModelStructure` with every output under `Outputs` and, since all outputs are
 //! `initial="calculated"`, under `InitialUnknowns` too (FMI 2.0 section 2.2.8), and a
 //! `DefaultExperiment`. No generation date is written, so the output is reproducible and
-//! `modelDescription/GearPump.xml` can be compared byte for byte with it.
+//! `modelDescription/GearPump.xml` and `modelDescription/DeliveryLine.xml` can be compared
+//! byte for byte with it.
 #![forbid(unsafe_code)]
 
 use crate::config::PumpDefinition;
 use crate::fmi2::registry::PUMP_RESOURCE;
-use crate::variables::{pump_model_info, Causality, ModelInfo, Start, LOG_CATEGORIES, UNITS};
+use crate::variables::{
+    line_model_info, pump_model_info, Causality, ModelInfo, Start, LOG_CATEGORIES, UNITS,
+};
 use quick_xml::events::{BytesDecl, Event};
 use quick_xml::Writer;
 use std::io::{Cursor, Write};
@@ -159,18 +162,27 @@ fn write_description(info: &ModelInfo) -> std::io::Result<String> {
                     }
                     Ok(())
                 })?;
-            let outputs: Vec<String> = info
-                .variables
-                .iter()
-                .enumerate()
-                .filter(|(_, v)| v.causality == Causality::Output)
-                .map(|(i, _)| (i + 1).to_string())
-                .collect();
+            let indices = |keep: &dyn Fn(Causality) -> bool| -> Vec<String> {
+                info.variables
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, v)| keep(v.causality))
+                    .map(|(i, _)| (i + 1).to_string())
+                    .collect()
+            };
+            let outputs = indices(&|c| c == Causality::Output);
+            // FMI 2.0 section 2.2.8: the initial unknowns of Co-Simulation are the outputs
+            // (all initial="calculated" here) and the calculated parameters.
+            let initial_unknowns =
+                indices(&|c| c == Causality::Output || c == Causality::CalculatedParameter);
             w.create_element("ModelStructure")
                 .write_inner_content(|w| {
-                    for section in ["Outputs", "InitialUnknowns"] {
+                    for (section, list) in [
+                        ("Outputs", &outputs),
+                        ("InitialUnknowns", &initial_unknowns),
+                    ] {
                         w.create_element(section).write_inner_content(|w| {
-                            for i in &outputs {
+                            for i in list {
                                 w.create_element("Unknown")
                                     .with_attribute(("index", i.as_str()))
                                     .write_empty()?;
@@ -202,7 +214,36 @@ pub fn package_pump_fmu(
     library: &Path,
     out_dir: &Path,
 ) -> Result<PathBuf, FmuError> {
-    let info = pump_model_info(pump);
+    let resource = (
+        format!("resources/{PUMP_RESOURCE}"),
+        pump.to_toml_string().into_bytes(),
+    );
+    package(&pump_model_info(pump), library, out_dir, vec![resource])
+}
+
+/// The description of the DeliveryLine FMU.
+pub fn line_model_description() -> String {
+    model_description_xml(&line_model_info())
+}
+
+/// Where the committed description of the line lives (relative to the crate).
+pub const COMMITTED_LINE_DESCRIPTION: &str = "modelDescription/DeliveryLine.xml";
+
+/// Build `out_dir/DeliveryLine.fmu` from the same cdylib (packaged as
+/// `binaries/linux64/DeliveryLine.so`; it serves both models, chosen by GUID). The line
+/// needs no resources. Returns the path of the archive.
+pub fn package_line_fmu(library: &Path, out_dir: &Path) -> Result<PathBuf, FmuError> {
+    package(&line_model_info(), library, out_dir, Vec::new())
+}
+
+/// Write `out_dir/<modelIdentifier>.fmu`: the description, the library under the model
+/// identifier, and the resources (name in the archive, bytes).
+fn package(
+    info: &ModelInfo,
+    library: &Path,
+    out_dir: &Path,
+    resources: Vec<(String, Vec<u8>)>,
+) -> Result<PathBuf, FmuError> {
     let binary = std::fs::read(library).map_err(|e| FmuError::Library {
         path: library.display().to_string(),
         reason: e.to_string(),
@@ -222,10 +263,10 @@ pub fn package_pump_fmu(
     let options = zip::write::SimpleFileOptions::default()
         .compression_method(zip::CompressionMethod::Deflated)
         .unix_permissions(0o644);
-    let entries: [(String, Vec<u8>, u32); 3] = [
+    let mut entries: Vec<(String, Vec<u8>, u32)> = vec![
         (
             "modelDescription.xml".into(),
-            model_description_xml(&info).into_bytes(),
+            model_description_xml(info).into_bytes(),
             0o644,
         ),
         (
@@ -233,12 +274,8 @@ pub fn package_pump_fmu(
             binary,
             0o755,
         ),
-        (
-            format!("resources/{PUMP_RESOURCE}"),
-            pump.to_toml_string().into_bytes(),
-            0o644,
-        ),
     ];
+    entries.extend(resources.into_iter().map(|(n, b)| (n, b, 0o644)));
     for (name, bytes, mode) in entries {
         zip.start_file(name, options.unix_permissions(mode))
             .map_err(|e| err(&e))?;
@@ -546,4 +583,180 @@ pub fn run_fmu(fmu_path: &Path, s: &RunSettings) -> Result<RunSummary, String> {
     };
     inst.terminate().map_err(|e| fail("fmi2Terminate", e))?;
     Ok(summary)
+}
+
+/// How the coupled run exchanges the pump's outlet with the line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Coupling {
+    /// The pump takes the line's `pump.p` as its `outlet.p` (held over the step).
+    Plain,
+    /// The pump takes the line's `pump.c`, `pump.Zc` (`outlet.tlm = true`).
+    Tlm,
+}
+
+/// A run of GearPump.fmu and DeliveryLine.fmu stepped together (both imported with the
+/// `fmi` crate). Each communication step is Gauss-Seidel, as the Rust rig is: the pump
+/// steps first with the line's outputs at the communication point, then the line steps
+/// with the pump's `outlet.Q_avg` of that same step (the flow it delivered over it, so the
+/// line receives exactly the pump's volume). With TLM the line's `tlm.horizon` is set to
+/// the communication step.
+#[derive(Debug, Clone)]
+pub struct CoupledSettings {
+    pub coupling: Coupling,
+    /// Shaft speed [rad/s], inlet and tank pressure [Pa].
+    pub omega: f64,
+    pub p_inlet: f64,
+    pub p_tank: f64,
+    /// The line (its FMU parameters; far end: the orifice) and its initial steady flow
+    /// [m3/s] (the master sets `pump.Q` to it before initialisation). For plain coupling
+    /// `pump_end_volume_m3` should be the pump's outlet-port volume (in TLM mode the pump
+    /// has that volume itself and the line's must be 0).
+    pub line: crate::line::LineParams,
+    pub initial_flow: f64,
+    /// Communication step [s].
+    pub step: f64,
+    /// Time run before recording [s] and recorded time [s].
+    pub settle: f64,
+    pub record: f64,
+}
+
+/// What a coupled run gives: the recorded traces at the communication points, or how far
+/// it got.
+#[derive(Debug, Clone, Default)]
+pub struct CoupledResult {
+    pub time: Vec<f64>,
+    pub tap_pressure: Vec<f64>,
+    pub pump_pressure: Vec<f64>,
+    pub delivery_flow: Vec<f64>,
+    /// The first failure (a step refused or discarded, a non-finite or absurd output),
+    /// with the time it happened; the traces stop there.
+    pub failure: Option<String>,
+    pub steps: usize,
+    pub wall_time_s: f64,
+}
+
+impl CoupledResult {
+    pub fn mean(x: &[f64]) -> f64 {
+        x.iter().sum::<f64>() / x.len() as f64
+    }
+}
+
+/// Import both FMUs and run them coupled.
+pub fn run_coupled(
+    pump_fmu: &Path,
+    line_fmu: &Path,
+    s: &CoupledSettings,
+) -> Result<CoupledResult, String> {
+    use crate::variables::{line_vr, vr, LINE_PARAMETERS};
+    use fmi::fmi2::import::Fmi2Import;
+    use fmi::fmi2::instance::{CoSimulation, Common};
+    let import = |p: &Path| -> Result<Fmi2Import, String> {
+        fmi::import::from_path(p).map_err(|e| format!("cannot import {}: {e}", p.display()))
+    };
+    let (pump_import, line_import) = (import(pump_fmu)?, import(line_fmu)?);
+    let fail = |what: &str, e: fmi::fmi2::Fmi2Error| format!("{what}: {e}");
+    let mut line = line_import
+        .instantiate_cs("line", false, false)
+        .map_err(|e| format!("fmi2Instantiate (line): {e}"))?;
+    let mut pump = pump_import
+        .instantiate_cs("pump", false, false)
+        .map_err(|e| format!("fmi2Instantiate (pump): {e}"))?;
+    let stop = s.settle + s.record;
+    line.setup_experiment(None, 0.0, Some(stop))
+        .map_err(|e| fail("line fmi2SetupExperiment", e))?;
+    pump.setup_experiment(None, 0.0, Some(stop))
+        .map_err(|e| fail("pump fmi2SetupExperiment", e))?;
+    let (vrs, values): (Vec<u32>, Vec<f64>) = LINE_PARAMETERS
+        .iter()
+        .map(|p| (p.vr, (p.get)(&s.line)))
+        .unzip();
+    line.set_real(&vrs, &values)
+        .map_err(|e| fail("line fmi2SetReal (parameters)", e))?;
+    line.set_integer(&[line_vr::REACHES], &[s.line.reaches as i32])
+        .map_err(|e| fail("line fmi2SetInteger", e))?;
+    let tlm = s.coupling == Coupling::Tlm;
+    if tlm {
+        // pump.c: the line's mean wave variable over each communication step.
+        line.set_real(&[line_vr::TLM_HORIZON], &[s.step])
+            .map_err(|e| fail("line fmi2SetReal (tlm.horizon)", e))?;
+    }
+    line.set_real(
+        &[line_vr::PUMP_Q, line_vr::TANK_P],
+        &[s.initial_flow, s.p_tank],
+    )
+    .map_err(|e| fail("line fmi2SetReal (inputs)", e))?;
+    line.enter_initialization_mode()
+        .map_err(|e| fail("line fmi2EnterInitializationMode", e))?;
+    line.exit_initialization_mode()
+        .map_err(|e| fail("line fmi2ExitInitializationMode", e))?;
+    let line_out = [
+        line_vr::PUMP_P,
+        line_vr::TAP_P,
+        line_vr::PUMP_C,
+        line_vr::PUMP_ZC,
+    ];
+    let mut lo = [0.0; 4];
+    line.get_real(&line_out, &mut lo)
+        .map_err(|e| fail("line fmi2GetReal", e))?;
+    pump.set_boolean(&[vr::OUTLET_TLM], &[tlm as i32])
+        .map_err(|e| fail("pump fmi2SetBoolean", e))?;
+    // The pump starts at the line's steady pump-end pressure (with TLM: its port does).
+    pump.set_real(
+        &[
+            vr::INLET_P,
+            vr::OUTLET_P,
+            vr::SHAFT_W,
+            vr::OUTLET_C,
+            vr::OUTLET_ZC,
+        ],
+        &[s.p_inlet, lo[0], s.omega, lo[2], lo[3]],
+    )
+    .map_err(|e| fail("pump fmi2SetReal", e))?;
+    pump.enter_initialization_mode()
+        .map_err(|e| fail("pump fmi2EnterInitializationMode", e))?;
+    pump.exit_initialization_mode()
+        .map_err(|e| fail("pump fmi2ExitInitializationMode", e))?;
+    let n_settle = (s.settle / s.step).round() as usize;
+    let n = n_settle + (s.record / s.step).round() as usize;
+    let mut r = CoupledResult::default();
+    let wall = std::time::Instant::now();
+    let mut q = [0.0];
+    for k in 0..n {
+        let t = k as f64 * s.step;
+        let at = |what: &str, e: fmi::fmi2::Fmi2Error| format!("{what} at t = {t:.6} s: {e}");
+        let outcome = (|| -> Result<(), String> {
+            if tlm {
+                pump.set_real(&[vr::OUTLET_C, vr::OUTLET_ZC], &[lo[2], lo[3]])
+                    .map_err(|e| at("pump fmi2SetReal", e))?;
+            } else {
+                pump.set_real(&[vr::OUTLET_P], &[lo[0]])
+                    .map_err(|e| at("pump fmi2SetReal", e))?;
+            }
+            pump.do_step(t, s.step, true)
+                .map_err(|e| at("pump fmi2DoStep", e))?;
+            pump.get_real(&[vr::OUTLET_Q_AVG], &mut q)
+                .map_err(|e| at("pump fmi2GetReal", e))?;
+            line.set_real(&[line_vr::PUMP_Q], &q)
+                .map_err(|e| at("line fmi2SetReal", e))?;
+            line.do_step(t, s.step, true)
+                .map_err(|e| at("line fmi2DoStep", e))?;
+            line.get_real(&line_out, &mut lo)
+                .map_err(|e| at("line fmi2GetReal", e))?;
+            Ok(())
+        })();
+        r.steps = k + 1;
+        if let Err(e) = outcome {
+            r.failure = Some(e);
+            break;
+        }
+        if k >= n_settle {
+            r.time.push(t + s.step);
+            r.pump_pressure.push(lo[0]);
+            r.tap_pressure.push(lo[1]);
+            r.delivery_flow.push(q[0]);
+        }
+    }
+    r.wall_time_s = wall.elapsed().as_secs_f64();
+    Ok(r)
 }

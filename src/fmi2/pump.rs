@@ -14,6 +14,10 @@
 //!   the communication point). With `inputs.linear = true` they move linearly from their
 //!   previous values to the values set for this step across the step (a one-step lag, but
 //!   continuous inputs and no restart).
+//! * `outlet.tlm = true` (transmission-line coupling): the outlet port is a control volume
+//!   (initial pressure `outlet.p`) discharging Q = (p_port - c) / Zc into the line, with the
+//!   wave variables `outlet.c`, `outlet.Zc` of the line held over each communication step
+//!   (`PumpModel::set_outlet_wave`); `outlet.p` is then only the initial port pressure.
 //! * `fmi2SetupExperiment`'s tolerance sets rtol unless `solver.rtol` was set.
 //! * Per-revolution outputs (`Q_mean`, `eta_v`, `flow_nonuniformity`, `p_chamber_max`) are 0
 //!   until the first revolution is complete.
@@ -35,7 +39,7 @@ use crate::config::PumpDefinition;
 use crate::error::GeometryError;
 use crate::geometry::SurfaceTables;
 use crate::mechanics::micromotion::{MicromotionMode, MicromotionReport};
-use crate::model::{Inputs, ModelParameters, PumpModel, PumpState};
+use crate::model::{Inputs, ModelParameters, OutletCoupling, PumpModel, PumpState};
 use crate::solver::SolverStatistics;
 use crate::variables::{vr, ModelInfo, Start, VarType, PUMP_PARAMETERS};
 use serde::{Deserialize, Serialize};
@@ -63,6 +67,9 @@ struct Layer {
     start_time: f64,
     time: f64,
     inputs: Inputs,
+    /// `outlet.tlm` and the wave variables (`outlet.c`, `outlet.Zc`) of the line.
+    tlm: bool,
+    wave: (f64, f64),
     /// Initialisation has been left: the model runs.
     initialized: bool,
     /// The Boolean parameter `micromotion`.
@@ -120,6 +127,7 @@ pub struct PumpFmu {
     packaged: PumpDefinition,
     table_builder: TableBuilder,
     start_inputs: Inputs,
+    start_wave: (f64, f64),
     layer: Layer,
     model: Option<PumpModel>,
     /// Settings the live model was built with.
@@ -153,12 +161,17 @@ impl PumpFmu {
             p_outlet: start_real(&info, vr::OUTLET_P),
             omega: start_real(&info, vr::SHAFT_W),
         };
+        let start_wave = (
+            start_real(&info, vr::OUTLET_C),
+            start_real(&info, vr::OUTLET_ZC),
+        );
         Self {
             info,
             packaged,
             table_builder,
             start_inputs,
-            layer: Self::initial_layer(start_inputs),
+            start_wave,
+            layer: Self::initial_layer(start_inputs, start_wave),
             model: None,
             built: None,
             events: Vec::new(),
@@ -166,7 +179,7 @@ impl PumpFmu {
         }
     }
 
-    fn initial_layer(inputs: Inputs) -> Layer {
+    fn initial_layer(inputs: Inputs, wave: (f64, f64)) -> Layer {
         Layer {
             overrides: BTreeMap::new(),
             linear: false,
@@ -176,6 +189,8 @@ impl PumpFmu {
             start_time: 0.0,
             time: 0.0,
             inputs,
+            tlm: false,
+            wave,
             initialized: false,
             micromotion: false,
             micromotion_report: None,
@@ -200,6 +215,9 @@ impl PumpFmu {
             },
             ..Default::default()
         };
+        if layer.tlm {
+            mp.outlet_coupling = OutletCoupling::TransmissionLine;
+        }
         if let Some(t) = layer.tolerance {
             let candidate = ModelParameters {
                 rtol: t,
@@ -301,6 +319,30 @@ impl PumpFmu {
         if changed && !self.layer.initialized {
             // Before the first step the chambers start from the inputs: build afresh.
             self.model = None;
+        }
+        Ok(())
+    }
+
+    /// `outlet.c` / `outlet.Zc`: the same checks as `PumpModel::set_outlet_wave`.
+    fn set_wave(&mut self, vr: u32, value: f64) -> Result<(), String> {
+        let (name, ok, allowed) = if vr == vr::OUTLET_C {
+            (
+                "outlet.c",
+                value.is_finite() && value.abs() < 1e9,
+                "|c| < 1e9 Pa",
+            )
+        } else {
+            ("outlet.Zc", value.is_finite() && value > 0.0, "> 0 Pa.s/m3")
+        };
+        if !ok {
+            return Err(format!(
+                "input `{name}` = {value} is refused: allowed is {allowed}"
+            ));
+        }
+        if vr == vr::OUTLET_C {
+            self.layer.wave.0 = value;
+        } else {
+            self.layer.wave.1 = value;
         }
         Ok(())
     }
@@ -454,6 +496,8 @@ impl FmuModel for PumpFmu {
             vr::INLET_P => Ok(self.layer.inputs.p_inlet),
             vr::OUTLET_P => Ok(self.layer.inputs.p_outlet),
             vr::SHAFT_W => Ok(self.layer.inputs.omega),
+            vr::OUTLET_C => Ok(self.layer.wave.0),
+            vr::OUTLET_ZC => Ok(self.layer.wave.1),
             _ => {
                 if let Some(p) = PUMP_PARAMETERS.iter().find(|p| p.vr == vr) {
                     let (def, mp) = self.settings_of(&self.layer)?;
@@ -467,6 +511,7 @@ impl FmuModel for PumpFmu {
     fn set_real(&mut self, vr: u32, value: f64) -> Result<(), String> {
         match vr {
             vr::INLET_P | vr::OUTLET_P | vr::SHAFT_W => self.set_input(vr, value),
+            vr::OUTLET_C | vr::OUTLET_ZC => self.set_wave(vr, value),
             _ => self.set_parameter(vr, value),
         }
     }
@@ -497,6 +542,7 @@ impl FmuModel for PumpFmu {
                     gear.bearing.is_some()
                 }))
             }
+            vr::OUTLET_TLM => Ok(self.layer.tlm),
             _ => self.unknown("Boolean", vr),
         }
     }
@@ -510,6 +556,10 @@ impl FmuModel for PumpFmu {
             vr::MICROMOTION => {
                 // The model is rebuilt with the new mode (the settings differ).
                 self.layer.micromotion = value;
+                Ok(())
+            }
+            vr::OUTLET_TLM => {
+                self.layer.tlm = value;
                 Ok(())
             }
             _ => self.unknown("Boolean", vr),
@@ -613,7 +663,11 @@ impl FmuModel for PumpFmu {
         let start_time = self.layer.start_time;
         let t_end = self.layer.time + h;
         let (inputs, linear) = (self.layer.inputs, self.layer.linear);
+        let (tlm, (c, zc)) = (self.layer.tlm, self.layer.wave);
         let model = self.model.as_mut().ok_or("the model was not built")?;
+        if tlm {
+            model.set_outlet_wave(c, zc).map_err(|e| e.to_string())?;
+        }
         let target = t_end - start_time;
         let applied = if linear {
             model.ramp_inputs(inputs, target)
@@ -638,7 +692,7 @@ impl FmuModel for PumpFmu {
     }
 
     fn reset(&mut self) -> Result<(), String> {
-        self.layer = Self::initial_layer(self.start_inputs);
+        self.layer = Self::initial_layer(self.start_inputs, self.start_wave);
         self.model = None;
         self.built = None;
         self.statistics_base = SolverStatistics::default();

@@ -1,0 +1,566 @@
+//! The DeliveryLine model behind the FMI layer: maps the variable table of
+//! [`crate::variables::line_model_info`] onto a [`DeliveryLine`].
+//!
+//! * The FMU needs no resources: every parameter is an FMI parameter (start values are the
+//!   [`LineParams`] defaults) and the GUID depends only on the table. The far end is the
+//!   fixed orifice to `tank.p`; the pump end is a flow boundary with an optional lumped
+//!   volume `pumpEnd.V`: 0 (default) for a TLM-coupled pump, whose outlet port is its own
+//!   control volume; the pump's outlet-port volume for plain coupling, where the pump
+//!   sees a prescribed outlet pressure and has no port volume of its own.
+//! * Parameters are checked when set: a value outside its own range is refused (fmi2Error,
+//!   the message names the variable, the value and the allowed range). Limits that depend
+//!   on another parameter (`tap.x <= line.length`, `orifice.d <= line.diameter`) are
+//!   checked when initialisation is left, so that the order of the sets does not matter.
+//! * Initial state: when initialisation is left the line is put in the steady state of the
+//!   inputs at that moment (uniform flow `pump.Q` through the orifice to `tank.p`, the
+//!   steady friction gradient upstream). With `pump.Q = 0` it is at rest at `tank.p`.
+//! * Time stepping: the characteristic grid has its own step dt = L / (N a) (Courant number
+//!   1, fixed by the parameters at initialisation). A communication step [t, t + h] runs
+//!   the grid while t_line + dt/2 <= t + h, with the inputs held, so the line's clock stays
+//!   within dt/2 of the master's: outputs at a communication point are those of the grid
+//!   time nearest to it. When h is a multiple of dt (the advice for coupled runs) the
+//!   clocks agree exactly; otherwise the line lags or leads by up to dt/2, a time shift of
+//!   the outputs (a phase error of pi f dt at frequency f) and no loss of mass: every grid
+//!   step takes the held `pump.Q` for its whole dt.
+//! * `pump.c`, `pump.Zc` are the TLM wave variables of the pump end: the pump may take
+//!   pump.p = c + Zc Q over its next step. With `tlm.horizon = 0` they are those of the
+//!   grid's next step (`DeliveryLine::pump_end_wave`): exact for a master stepping at the
+//!   grid step. A master stepping by h > dt sets `tlm.horizon = h`: (c, Zc) is then the
+//!   affine relation between a flow held over the next communication step and the mean
+//!   pump-end pressure over its m grid steps, predicted on copies of the line for the
+//!   present `pump.Q` and for a slightly larger one (the secant gives Zc). Over the first
+//!   L / a of the horizon the pump-end pressure is c_j + rho a / A Q, c_j the
+//!   characteristics already travelling towards the pump, so there Zc is the line's
+//!   characteristic impedance and c the mean of the c_j (exact up to the friction terms);
+//!   beyond L / a, c and Zc include the far end's response to the flow, so the pump sees
+//!   the line's own step response whatever h. Measured on a 0.1 m line: stable from 0.5 to
+//!   10 L / a, the ripple within 0.3 % up to 2 L / a, then degrading as the step stops
+//!   resolving it. Two simpler choices fail: c of the first grid step held over the step
+//!   makes the reflected wave wrong by twice the drift of c (unstable at 0.8 L / a on a
+//!   0.25 m line); the mean of the predicted characteristics with the characteristic
+//!   impedance goes unstable beyond about 3 L / a.
+//! * `tlm.jacobi = true` is for a master that steps every FMU from the values of the
+//!   previous communication point (Jacobi; libcosim's fixed-step algorithm): there
+//!   `pump.Q` is the pump's flow of the previous communication step, so the line runs one
+//!   communication step behind, applying each flow over the step it was delivered in. Its
+//!   outputs are then those of the previous communication point, and (c, Zc) are
+//!   predicted from there: the copies are first brought to the present communication
+//!   point with the flow held. That catching up is exact only while 2 h <= L / a (measured:
+//!   the ripple within 0.03 % at 0.5 L / a, divergent at 2 L / a). Without it a Jacobi
+//!   master applies the flow one step late: measured divergent at 0.5 L / a, the ripple
+//!   15 % high at 2 L / a.
+//! * A step that would give a non-finite output is discarded (fmi2Discard): the line goes
+//!   back to the last communication point, where the outputs stay.
+#![forbid(unsafe_code)]
+
+use super::{FmuModel, StepOutcome};
+use crate::line::{DeliveryLine, FarEnd, LineError, LineParams};
+use crate::variables::{line_vr, ModelInfo, Start, VarType, LINE_PARAMETERS};
+use serde::{Deserialize, Serialize};
+use std::any::Any;
+
+/// What evolves in the layer besides the line itself (part of every FMU state).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+struct Layer {
+    params: LineParams,
+    q_in: f64,
+    p_tank: f64,
+    start_time: f64,
+    /// Communication time [s].
+    time: f64,
+    /// Grid steps taken since initialisation (the line's clock is start + steps dt).
+    steps: u64,
+    /// `tlm.horizon` [s] and `tlm.jacobi`.
+    horizon: f64,
+    #[serde(default)]
+    jacobi: bool,
+    initialized: bool,
+}
+
+struct Snapshot {
+    layer: Layer,
+    line: Option<DeliveryLine>,
+}
+
+#[derive(Serialize, Deserialize)]
+struct SerializedHeader {
+    guid: String,
+    layer: Layer,
+    has_line: bool,
+}
+
+const MAGIC: &[u8; 8] = b"GPLFMU1\0";
+
+/// Largest |pump.Q| accepted [m3/s] (60000 L/min: far beyond any pump, catches unit slips).
+const Q_MAX: f64 = 1.0;
+/// Largest tank pressure accepted [Pa].
+const P_MAX: f64 = 1.0e9;
+
+pub struct LineFmu {
+    info: ModelInfo,
+    start: Layer,
+    layer: Layer,
+    /// The line, built when initialisation is left (or for a get in initialisation mode).
+    line: Option<DeliveryLine>,
+    events: Vec<String>,
+}
+
+fn start_real(info: &ModelInfo, vr: u32) -> f64 {
+    match info.find(VarType::Real, vr).and_then(|v| v.start.clone()) {
+        Some(Start::Real(x)) => x,
+        _ => unreachable!("the input {vr} has a Real start value in the table"),
+    }
+}
+
+fn line_params() -> LineParams {
+    LineParams {
+        far_end: FarEnd::Orifice,
+        ..LineParams::default()
+    }
+}
+
+impl LineFmu {
+    pub fn new(info: ModelInfo) -> Self {
+        let start = Layer {
+            params: line_params(),
+            q_in: start_real(&info, line_vr::PUMP_Q),
+            p_tank: start_real(&info, line_vr::TANK_P),
+            start_time: 0.0,
+            time: 0.0,
+            steps: 0,
+            horizon: 0.0,
+            jacobi: false,
+            initialized: false,
+        };
+        Self {
+            info,
+            layer: start.clone(),
+            start,
+            line: None,
+            events: Vec::new(),
+        }
+    }
+
+    /// A line of the layer's parameters in the steady state of its inputs.
+    fn steady_line(layer: &Layer) -> Result<DeliveryLine, String> {
+        let mut line = DeliveryLine::new(layer.params.clone()).map_err(|e| e.to_string())?;
+        line.set_steady_state(layer.q_in, layer.p_tank)
+            .map_err(|e| e.to_string())?;
+        Ok(line)
+    }
+
+    fn ensure_line(&mut self) -> Result<&mut DeliveryLine, String> {
+        if self.line.is_none() {
+            self.line = Some(Self::steady_line(&self.layer)?);
+        }
+        Ok(self.line.as_mut().expect("built above"))
+    }
+
+    fn set_input(&mut self, vr: u32, value: f64) -> Result<(), String> {
+        let (name, ok, allowed) = match vr {
+            line_vr::PUMP_Q => (
+                "pump.Q",
+                value.is_finite() && value.abs() <= Q_MAX,
+                format!("a finite flow in [-{Q_MAX}, {Q_MAX}] m3/s"),
+            ),
+            _ => (
+                "tank.p",
+                value.is_finite() && (0.0..=P_MAX).contains(&value),
+                format!("an absolute pressure in [0, {P_MAX}] Pa"),
+            ),
+        };
+        if !ok {
+            return Err(format!(
+                "input `{name}` = {value} is refused: allowed is {allowed}"
+            ));
+        }
+        let slot = if vr == line_vr::PUMP_Q {
+            &mut self.layer.q_in
+        } else {
+            &mut self.layer.p_tank
+        };
+        if *slot != value && !self.layer.initialized {
+            // Before the first step the line starts from the steady state of the inputs.
+            self.line = None;
+        }
+        *slot = value;
+        Ok(())
+    }
+
+    /// Check `candidate` after a change of `field`: an error about that field refuses the
+    /// value; an error about another field is a cross-limit, checked at initialisation.
+    fn check_parameter(candidate: &LineParams, field: &str) -> Result<(), LineError> {
+        match candidate.validate() {
+            Err(e @ LineError::OutOfRange { .. }) if error_field(&e) == Some(field) => Err(e),
+            _ => Ok(()),
+        }
+    }
+
+    fn set_parameter(&mut self, vr: u32, value: f64) -> Result<(), String> {
+        let p = LINE_PARAMETERS
+            .iter()
+            .find(|p| p.vr == vr)
+            .ok_or_else(|| format!("value reference {vr} is not a Real parameter"))?;
+        let mut params = self.layer.params.clone();
+        (p.set)(&mut params, value);
+        Self::check_parameter(&params, p.field).map_err(|e| {
+            format!(
+                "parameter `{}` = {value} [{}] is refused: {e}",
+                p.name, p.unit
+            )
+        })?;
+        self.layer.params = params;
+        self.line = None;
+        Ok(())
+    }
+
+    /// Grid steps from the line's clock to time `t` (stepping while t_line + dt/2 <= t).
+    fn grid_steps_to(layer: &Layer, dt: f64, t: f64) -> u64 {
+        let mut m = 0;
+        while layer.start_time + ((layer.steps + m) as f64 + 0.5) * dt <= t {
+            m += 1;
+        }
+        m
+    }
+
+    /// `pump.c`, `pump.Zc`: see the module notes (`tlm.horizon`, `tlm.jacobi`). On copies
+    /// of the line, first brought to the communication point with `pump.Q` held (with
+    /// `tlm.jacobi` the line is one step behind), the mean pump-end pressure over the grid
+    /// steps of the next `tlm.horizon` is predicted for the held flow Q and for Q + dQ: its
+    /// secant is the impedance Z the pump sees over the step, and c = p_mean(Q) - Z Q.
+    /// Within L / a of the line's clock the pump-end pressure is c_j + Zc Q exactly (c_j
+    /// the characteristics already in the line), so then Z = Zc (up to the friction terms)
+    /// and c is the mean of the c_j; beyond, Z and c include the far end's reflection.
+    fn tlm_pair(&mut self) -> Result<(f64, f64), String> {
+        let (q_in, p_tank, horizon) = (self.layer.q_in, self.layer.p_tank, self.layer.horizon);
+        let layer = self.layer.clone();
+        let line = self.ensure_line()?;
+        let dt = line.time_step();
+        let catch_up = Self::grid_steps_to(&layer, dt, layer.time);
+        let m = Self::grid_steps_to(&layer, dt, layer.time + horizon) - catch_up;
+        let wave = line.pump_end_wave();
+        if catch_up == 0 && m <= 1 {
+            return Ok((wave.c, wave.zc));
+        }
+        let mut ahead = line.clone();
+        for _ in 0..catch_up {
+            ahead.step(q_in, p_tank).map_err(|e| e.to_string())?;
+        }
+        let m = m.max(1);
+        let mean_pressure = |q: f64| -> Result<f64, String> {
+            let mut l = ahead.clone();
+            let mut sum = 0.0;
+            for _ in 0..m {
+                l.step(q, p_tank).map_err(|e| e.to_string())?;
+                sum += l.pump_end_pressure();
+            }
+            Ok(sum / m as f64)
+        };
+        // dQ: a thousandth of the flow (the line is linear but for the orifice and the
+        // friction terms), at least 1e-3 L/min.
+        let dq = (1e-3 * q_in.abs()).max(1.7e-8);
+        let (p_a, p_b) = (mean_pressure(q_in)?, mean_pressure(q_in + dq)?);
+        let z = (p_b - p_a) / dq;
+        if !(z.is_finite() && z > 0.0) {
+            return Err(format!(
+                "the line's predicted impedance over tlm.horizon = {horizon} s is {z} Pa.s/m3 (must be > 0)"
+            ));
+        }
+        Ok((p_a - z * q_in, z))
+    }
+
+    fn output(&mut self, vr: u32) -> Result<f64, String> {
+        if vr == line_vr::PUMP_C {
+            return Ok(self.tlm_pair()?.0);
+        }
+        if vr == line_vr::PUMP_ZC {
+            return Ok(self.tlm_pair()?.1);
+        }
+        let line = self.ensure_line()?;
+        Ok(match vr {
+            line_vr::PUMP_P => line.pump_end_pressure(),
+            line_vr::TAP_P => line.tap_pressure(),
+            line_vr::ORIFICE_Q => line.orifice_flow(),
+            _ => return Err(format!("value reference {vr} is not an output")),
+        })
+    }
+
+    fn outputs_finite(line: &DeliveryLine) -> bool {
+        let w = line.pump_end_wave();
+        [
+            line.pump_end_pressure(),
+            line.tap_pressure(),
+            line.orifice_flow(),
+            w.c,
+            w.zc,
+        ]
+        .iter()
+        .all(|v| v.is_finite())
+    }
+
+    fn unknown<T>(&self, ty: &str, vr: u32) -> Result<T, String> {
+        Err(format!("no {ty} variable with value reference {vr}"))
+    }
+}
+
+fn error_field(e: &LineError) -> Option<&str> {
+    match e {
+        LineError::OutOfRange { field, .. } => Some(field.as_str()),
+        LineError::BadState(_) => None,
+    }
+}
+
+impl FmuModel for LineFmu {
+    fn info(&self) -> &ModelInfo {
+        &self.info
+    }
+
+    fn get_real(&mut self, vr: u32) -> Result<f64, String> {
+        let params = &self.layer.params;
+        match vr {
+            line_vr::PUMP_Q => Ok(self.layer.q_in),
+            line_vr::TANK_P => Ok(self.layer.p_tank),
+            line_vr::TLM_HORIZON => Ok(self.layer.horizon),
+            line_vr::WAVE_SPEED => Ok(params.wave_speed_m_s()),
+            line_vr::TIME_STEP => {
+                Ok(params.length_m / (params.reaches as f64 * params.wave_speed_m_s()))
+            }
+            _ => match LINE_PARAMETERS.iter().find(|p| p.vr == vr) {
+                Some(p) => Ok((p.get)(params)),
+                None => self.output(vr),
+            },
+        }
+    }
+
+    fn set_real(&mut self, vr: u32, value: f64) -> Result<(), String> {
+        match vr {
+            line_vr::PUMP_Q | line_vr::TANK_P => self.set_input(vr, value),
+            line_vr::TLM_HORIZON => {
+                if !(value.is_finite() && (0.0..=1.0).contains(&value)) {
+                    return Err(format!(
+                        "parameter `tlm.horizon` = {value} [s] is refused: allowed range is [0, 1]"
+                    ));
+                }
+                self.layer.horizon = value;
+                Ok(())
+            }
+            _ => self.set_parameter(vr, value),
+        }
+    }
+
+    fn get_integer(&mut self, vr: u32) -> Result<i32, String> {
+        match vr {
+            line_vr::REACHES => Ok(self.layer.params.reaches as i32),
+            _ => self.unknown("Integer", vr),
+        }
+    }
+
+    fn set_integer(&mut self, vr: u32, value: i32) -> Result<(), String> {
+        if vr != line_vr::REACHES {
+            return self.unknown("Integer", vr);
+        }
+        let refused = || {
+            format!("parameter `line.reaches` = {value} is refused: allowed range is [1, 100000]")
+        };
+        let reaches = usize::try_from(value).map_err(|_| refused())?;
+        let mut params = self.layer.params.clone();
+        params.reaches = reaches;
+        Self::check_parameter(&params, "reaches").map_err(|_| refused())?;
+        self.layer.params = params;
+        self.line = None;
+        Ok(())
+    }
+
+    fn get_boolean(&mut self, vr: u32) -> Result<bool, String> {
+        match vr {
+            line_vr::TLM_JACOBI => Ok(self.layer.jacobi),
+            _ => self.unknown("Boolean", vr),
+        }
+    }
+
+    fn set_boolean(&mut self, vr: u32, value: bool) -> Result<(), String> {
+        match vr {
+            line_vr::TLM_JACOBI => {
+                self.layer.jacobi = value;
+                Ok(())
+            }
+            _ => self.unknown("Boolean", vr),
+        }
+    }
+
+    fn get_string(&mut self, vr: u32) -> Result<String, String> {
+        self.unknown("String", vr)
+    }
+
+    fn set_string(&mut self, vr: u32, _: &str) -> Result<(), String> {
+        self.unknown("String", vr)
+    }
+
+    fn setup_experiment(
+        &mut self,
+        _tolerance: Option<f64>,
+        start: f64,
+        _stop: Option<f64>,
+    ) -> Result<(), String> {
+        self.layer.start_time = start;
+        self.layer.time = start;
+        Ok(())
+    }
+
+    fn exit_initialization(&mut self) -> Result<(), String> {
+        if let Err(e) = self.layer.params.validate() {
+            // Name the FMU variable of the field (a limit between two parameters).
+            let name = error_field(&e)
+                .and_then(|f| LINE_PARAMETERS.iter().find(|p| p.field == f))
+                .map_or("line.reaches", |p| p.name);
+            return Err(format!("parameter `{name}` is refused: {e}"));
+        }
+        let line = Self::steady_line(&self.layer)?;
+        self.events.push(format!(
+            "initialised: L = {} m, D = {} m, a = {:.1} m/s, wave time {:.4e} s, {} reaches of dt = {:.4e} s, Zc = {:.4e} Pa.s/m3; steady state of pump.Q = {} m3/s to tank.p = {} Pa: pump.p = {} Pa",
+            line.params().length_m,
+            line.params().inner_diameter_m,
+            line.wave_speed(),
+            line.params().length_m / line.wave_speed(),
+            line.params().reaches,
+            line.time_step(),
+            line.characteristic_impedance(),
+            self.layer.q_in,
+            self.layer.p_tank,
+            line.pump_end_pressure()
+        ));
+        self.line = Some(line);
+        self.layer.initialized = true;
+        self.layer.time = self.layer.start_time;
+        self.layer.steps = 0;
+        Ok(())
+    }
+
+    fn time(&self) -> f64 {
+        self.layer.time
+    }
+
+    fn do_step(&mut self, h: f64) -> Result<StepOutcome, String> {
+        let t_end = self.layer.time + h;
+        // With tlm.jacobi, pump.Q is the flow of the previous step: the grid catches up to
+        // the start of this step.
+        let target = if self.layer.jacobi {
+            self.layer.time
+        } else {
+            t_end
+        };
+        let (q_in, p_tank) = (self.layer.q_in, self.layer.p_tank);
+        let start_time = self.layer.start_time;
+        let mut steps = self.layer.steps;
+        let line = self.line.as_mut().ok_or("the line was not built")?;
+        let backup = line.clone();
+        let dt = line.time_step();
+        let mut result = Ok(());
+        while start_time + (steps as f64 + 0.5) * dt <= target {
+            result = line.step(q_in, p_tank);
+            if result.is_err() {
+                break;
+            }
+            steps += 1;
+        }
+        let failure = match result {
+            Err(e) => Some(e.to_string()),
+            Ok(()) if !Self::outputs_finite(line) => {
+                Some("non-finite line pressure or flow".into())
+            }
+            Ok(()) => None,
+        };
+        if let Some(message) = failure {
+            *line = backup;
+            return Ok(StepOutcome::Discarded {
+                last_successful_time: self.layer.time,
+                message,
+            });
+        }
+        self.layer.steps = steps;
+        self.layer.time = t_end;
+        Ok(StepOutcome::Completed)
+    }
+
+    fn reset(&mut self) -> Result<(), String> {
+        self.layer = self.start.clone();
+        self.line = None;
+        Ok(())
+    }
+
+    fn snapshot(&mut self) -> Result<Box<dyn Any>, String> {
+        let line = if self.layer.initialized {
+            self.line.clone()
+        } else {
+            None
+        };
+        Ok(Box::new(Snapshot {
+            layer: self.layer.clone(),
+            line,
+        }))
+    }
+
+    fn restore(&mut self, snapshot: &dyn Any) -> Result<(), String> {
+        let snap = snapshot
+            .downcast_ref::<Snapshot>()
+            .ok_or("the FMU state was not made by this model")?;
+        self.layer = snap.layer.clone();
+        self.line = snap.line.clone();
+        Ok(())
+    }
+
+    fn serialize(&mut self, snapshot: &dyn Any) -> Result<Vec<u8>, String> {
+        let snap = snapshot
+            .downcast_ref::<Snapshot>()
+            .ok_or("the FMU state was not made by this model")?;
+        let header = serde_json::to_vec(&SerializedHeader {
+            guid: self.info.guid.clone(),
+            layer: snap.layer.clone(),
+            has_line: snap.line.is_some(),
+        })
+        .map_err(|e| e.to_string())?;
+        let mut bytes = MAGIC.to_vec();
+        bytes.extend_from_slice(&(header.len() as u64).to_le_bytes());
+        bytes.extend_from_slice(&header);
+        if let Some(line) = &snap.line {
+            bytes.extend_from_slice(&line.save_state());
+        }
+        Ok(bytes)
+    }
+
+    fn deserialize(&mut self, bytes: &[u8]) -> Result<Box<dyn Any>, String> {
+        let bad = || "not a serialized state of DeliveryLine (bad header)".to_string();
+        let rest = bytes.strip_prefix(MAGIC.as_slice()).ok_or_else(bad)?;
+        let (len, rest) = rest.split_first_chunk::<8>().ok_or_else(bad)?;
+        let len = usize::try_from(u64::from_le_bytes(*len)).map_err(|_| bad())?;
+        if rest.len() < len {
+            return Err(bad());
+        }
+        let (header, line_bytes) = rest.split_at(len);
+        let header: SerializedHeader =
+            serde_json::from_slice(header).map_err(|e| format!("{}: {e}", bad()))?;
+        if header.guid != self.info.guid {
+            return Err(format!(
+                "the serialized state belongs to the FMU {}, not to this one ({})",
+                header.guid, self.info.guid
+            ));
+        }
+        let line = if header.has_line {
+            let mut line = DeliveryLine::new(header.layer.params.clone())
+                .map_err(|e| format!("serialized state: {e}"))?;
+            line.restore_state(line_bytes)
+                .map_err(|e| format!("serialized state: {e}"))?;
+            Some(line)
+        } else {
+            None
+        };
+        Ok(Box::new(Snapshot {
+            layer: header.layer,
+            line,
+        }))
+    }
+
+    fn take_events(&mut self) -> Vec<String> {
+        std::mem::take(&mut self.events)
+    }
+}
