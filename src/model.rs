@@ -570,6 +570,9 @@ pub struct PumpModel {
     /// Whether the centres follow the mean loads with a lag: with
     /// [`MicromotionMode::Converged`], except inside [`PumpModel::converge_micromotion`].
     follow_loads: bool,
+    /// Debug record of the accepted internal steps, (shaft angle at the start, step size),
+    /// when switched on by [`PumpModel::record_steps`].
+    step_log: Option<Vec<(f64, f64)>>,
 }
 
 fn lock(shared: &Mutex<Shared>) -> std::sync::MutexGuard<'_, Shared> {
@@ -683,6 +686,7 @@ impl PumpModel {
             loads,
             bearings,
             follow_loads: parameters_micromotion == MicromotionMode::Converged,
+            step_log: None,
         };
         model.outputs = model.instantaneous_outputs();
         Ok(model)
@@ -843,6 +847,18 @@ impl PumpModel {
         self.integrator.statistics()
     }
 
+    /// Debug option: record every accepted internal step as (driving-shaft angle at its
+    /// start [rad], step size [s]) from now on (`on = false` stops and clears the record).
+    /// For the step-size histograms of the simulate bench; not part of a saved state.
+    pub fn record_steps(&mut self, on: bool) {
+        self.step_log = on.then(Vec::new);
+    }
+
+    /// The steps recorded since [`PumpModel::record_steps`] was switched on.
+    pub fn step_log(&self) -> &[(f64, f64)] {
+        self.step_log.as_deref().unwrap_or(&[])
+    }
+
     /// Flows and torque of the state `y` at time `t`.
     fn point_outputs(&self, y: &[f64], t: f64, dy: &mut [f64]) -> PointOutputs {
         let (flows, boundary, inputs, p) = {
@@ -961,6 +977,9 @@ impl PumpModel {
     /// pressure extremes, uniform-angle samples, completed revolutions.
     fn after_step(&mut self, t0: f64, phi0: f64, t1: f64) -> Result<(), ModelError> {
         let phi1 = self.y[0];
+        if let Some(log) = self.step_log.as_mut() {
+            log.push((phi0, t1 - t0));
+        }
         let dphi_sample = TAU / self.tracker.samples_per_rev as f64;
         let mut buf = vec![0.0; self.y.len()];
         let mut dbuf = vec![0.0; self.y.len()];
