@@ -244,6 +244,8 @@ struct Shared {
     tlm: Option<OutletTlm>,
     /// Rates of the boundary quadratures at the last evaluation.
     boundary: BoundaryRates,
+    /// Right-hand side written by a Jacobian-vector product that had to re-linearise.
+    dy_buffer: Vec<f64>,
 }
 
 /// The outlet port as a control volume coupled to a transmission line (TLM, as in Hopsan
@@ -289,7 +291,7 @@ impl Shared {
         let fluid = &network.fluid;
         // With TLM the outlet pressure is the port volume's, from its mass.
         let port = self.tlm.map(|tlm| {
-            let (p, d) = fluid.pressure_at_density(y[1 + n] / tlm.volume);
+            let (p, d) = network.pressure_at_density(y[1 + n] / tlm.volume);
             (tlm, p, d)
         });
         if let Some((_, p, _)) = port {
@@ -299,8 +301,9 @@ impl Shared {
         network.pressures_from_masses(&y[1..1 + n], &mut self.scratch, &mut self.pressure);
         let flows = network.mass_rates(&self.pressure, &op, &mut self.scratch, &mut dy[1..1 + n]);
         dy[0] = inputs.omega;
-        let rho_out = fluid.density(op.p_outlet).rho;
-        let rho_in = fluid.density(inputs.p_inlet).rho;
+        // The boundary densities memoised by mass_rates at these pressures.
+        let rho_out = self.scratch.boundary_density(fluid, 1, op.p_outlet).rho;
+        let rho_in = self.scratch.boundary_density(fluid, 0, inputs.p_inlet).rho;
         let (delivery, mass_out) = match port {
             Some((tlm, p, d)) => {
                 let q_line = (p - tlm.c) / tlm.zc;
@@ -339,24 +342,29 @@ impl Shared {
         let n = self.network.chambers();
         let fresh = matches!(&self.linearised_at, Some((tt, yy)) if *tt == t && yy.as_slice() == y);
         if !fresh {
-            let mut dy = vec![0.0; y.len()];
+            let mut dy = std::mem::take(&mut self.dy_buffer);
+            dy.resize(y.len(), 0.0);
             self.evaluate(y, t, &mut dy);
+            self.dy_buffer = dy;
         }
         out[0] = 0.0;
         let q0 = self.quadrature_start();
         let fluid = &self.network.fluid;
         // With TLM: the outlet pressure moves with the port mass, dp = dm / (rho' V).
-        let port = self.tlm.map(|tlm| {
-            let p = self.boundary.p_outlet;
-            let d = fluid.density(p);
-            (tlm, p, d, v[1 + n] / (d.drho_dp * tlm.volume))
-        });
+        let port = match self.tlm {
+            Some(tlm) => {
+                let p = self.boundary.p_outlet;
+                let d = self.scratch.boundary_density(fluid, 1, p);
+                Some((tlm, p, d, v[1 + n] / (d.drho_dp * tlm.volume)))
+            }
+            None => None,
+        };
         let outlet_dp = port.map_or(0.0, |(.., dp)| dp);
         let b = self
             .network
             .jvp(&self.scratch, &v[1..1 + n], &mut out[1..1 + n], outlet_dp);
         let inputs = self.ramp.at(t);
-        let rho_in = fluid.density(inputs.p_inlet).rho;
+        let rho_in = self.scratch.boundary_density(fluid, 0, inputs.p_inlet).rho;
         // The quadrature rows, so that the linear invariant (mass) holds for every Newton
         // iterate, not only at convergence.
         let (delivery, mass_out) = match port {
@@ -367,7 +375,10 @@ impl Shared {
                 out[1 + n] = b[0] - dm_line;
                 (dp / tlm.zc, dm_line)
             }
-            None => (b[0] / fluid.density(inputs.p_outlet).rho, b[0]),
+            None => (
+                b[0] / self.scratch.boundary_density(fluid, 1, inputs.p_outlet).rho,
+                b[0],
+            ),
         };
         out[q0..q0 + 5].copy_from_slice(&[delivery, b[1] / rho_in, mass_out, b[1], b[2]]);
     }
@@ -633,6 +644,7 @@ impl PumpModel {
             pressure: vec![0.0; n],
             tlm,
             boundary: BoundaryRates::default(),
+            dy_buffer: Vec::new(),
         }));
         let (s1, s2) = (shared.clone(), shared.clone());
         let rhs: RhsFn = Box::new(move |y, t, dy| lock(&s1).evaluate(y, t, dy));
@@ -821,7 +833,6 @@ impl PumpModel {
         (0..n)
             .map(|c| {
                 self.network
-                    .fluid
                     .pressure_at_density(y[1 + c] / volume[c])
                     .0
             })

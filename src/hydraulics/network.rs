@@ -27,10 +27,11 @@
 //! equations, which BDF preserves exactly (to the Newton tolerance): the mass balance closes
 //! to round-off whatever the time step, instead of to the integration error.
 
+use super::eos::PressureTable;
 use super::leakage::{radial_leakage_conductance, side_leakage_conductance, tip_leakage};
 use super::orifice::OrificeLaw;
 use crate::config::{PortSide, PumpDefinition};
-use crate::fluid::Fluid;
+use crate::fluid::{DensityState, Fluid};
 use crate::geometry::{Gear, OrificeTable, PeriodicTable, SurfaceTables};
 use serde::Serialize;
 use std::sync::Arc;
@@ -122,6 +123,23 @@ pub struct Scratch {
     pub conductance: Vec<f64>,
     /// dp_i/dm_i = 1 / (rho'_i V_i).
     pub capacity_inv: Vec<f64>,
+    /// Densities of the boundaries (inlet, outlet, drain) at the pressures they were last
+    /// evaluated at: the boundary pressures change only with the inputs, and the density law
+    /// costs two `powf`.
+    boundary_density: [(f64, DensityState); 3],
+}
+
+impl Scratch {
+    /// Density of boundary `slot` (0 inlet, 1 outlet, 2 drain) at pressure `p`, memoised.
+    #[inline]
+    pub fn boundary_density(&mut self, fluid: &Fluid, slot: usize, p: f64) -> DensityState {
+        let (p_memo, d) = &mut self.boundary_density[slot];
+        if *p_memo != p {
+            *p_memo = p;
+            *d = fluid.density(p);
+        }
+        *d
+    }
 }
 
 /// The network: its connections, the tables and the fluid.
@@ -129,6 +147,8 @@ pub struct Scratch {
 pub struct Network {
     pub tables: Arc<SurfaceTables>,
     pub fluid: Fluid,
+    /// The tabulated inverse of the fluid's density law (see `eos`).
+    pub eos: Arc<PressureTable>,
     pub law: OrificeLaw,
     pub connections: Vec<Connection>,
     pub teeth: usize,
@@ -269,6 +289,7 @@ impl Network {
         }
         Self {
             tables,
+            eos: Arc::new(PressureTable::new(&fluid)),
             fluid,
             law,
             connections,
@@ -316,6 +337,13 @@ impl Network {
             net_mass: vec![0.0; n],
             conductance: vec![0.0; self.connections.len()],
             capacity_inv: vec![0.0; n],
+            boundary_density: [(
+                f64::NAN,
+                DensityState {
+                    rho: f64::NAN,
+                    drho_dp: f64::NAN,
+                },
+            ); 3],
         }
     }
 
@@ -426,6 +454,13 @@ impl Network {
         }
     }
 
+    /// The pressure at density `rho` [Pa] and the density state there (the tabulated
+    /// inverse of the fluid's density law, `eos`).
+    #[inline]
+    pub fn pressure_at_density(&self, rho: f64) -> (f64, DensityState) {
+        self.eos.pressure_at_density(&self.fluid, rho)
+    }
+
     /// Chamber pressures from chamber masses at the volumes in `scratch`: p = rho^-1(m / V);
     /// the chamber densities and their pressure derivatives are left in `scratch` for
     /// [`Network::mass_rates`].
@@ -436,9 +471,7 @@ impl Network {
         pressure: &mut [f64],
     ) {
         for c in 0..self.chambers() {
-            let (p, d) = self
-                .fluid
-                .pressure_at_density(masses[c] / scratch.volume[c]);
+            let (p, d) = self.pressure_at_density(masses[c] / scratch.volume[c]);
             pressure[c] = p;
             scratch.rho[c] = d.rho;
             scratch.drho[c] = d.drho_dp;
@@ -460,9 +493,11 @@ impl Network {
         scratch.net_mass.iter_mut().for_each(|m| *m = 0.0);
         let mut flows = FlowSummary::default();
         let boundary_rho = [
-            self.fluid.density(op.p_inlet).rho,
-            self.fluid.density(op.p_outlet).rho,
-            self.fluid.density(self.drain_pressure).rho,
+            scratch.boundary_density(&self.fluid, 0, op.p_inlet).rho,
+            scratch.boundary_density(&self.fluid, 1, op.p_outlet).rho,
+            scratch
+                .boundary_density(&self.fluid, 2, self.drain_pressure)
+                .rho,
         ];
         let end = |node: Node, rho: &[f64]| match node {
             Node::Chamber(c) => (p[c], rho[c]),
