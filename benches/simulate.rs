@@ -56,6 +56,14 @@ fn step_histogram(pump: &PumpDefinition, tables: Arc<SurfaceTables>, parameters:
         after.jacobian_evaluations - before.jacobian_evaluations,
         after.error_test_failures - before.error_test_failures
     );
+    // Where the steps fall within a table interval: evenly if the tables' interpolation is
+    // not what limits them.
+    let mut within = [0usize; 10];
+    for &(phi, _) in log {
+        let f = (phi / tables.dphi).rem_euclid(1.0);
+        within[((f * 10.0) as usize).min(9)] += 1;
+    }
+    eprintln!("  steps by position within a table interval (tenths): {within:?}");
     eprintln!("  phase in pitch [deg]   steps   share   mean h [s]   min h [s]");
     for b in 0..BINS {
         let lo = (b as f64 / BINS as f64 * pitch).to_degrees();

@@ -11,12 +11,18 @@
 //!
 //! Tolerances: the error of a chamber mass is bounded by rtol (|m| + m_ref), m_ref the mass
 //! of the smallest chamber volume at the inlet density. A relative mass error e is a
-//! pressure error of e beta_eff: about 130 Pa at 200 bar for rtol 1e-7, 15 Pa at the inlet.
-//! The default is 1e-7 because the instantaneous port flows are sensitive to it: a chamber
-//! wide open to a port passes litres per minute per kPa of pressure error. Measured on the
-//! reference pump at 1500 rev/min, 200 bar: delivery-flow non-uniformity 2.01 / 0.236 /
-//! 0.214 at rtol 1e-6 / 1e-7 / 1e-8 (spurious one-sample spikes at 1e-6), while the mean
-//! flow agrees to 3e-6 across all three.
+//! pressure error of e beta_eff: about 1.3 kPa at 200 bar for rtol 1e-6, 150 Pa at the
+//! inlet. The instantaneous orifice flow of a chamber wide open to a port amplifies that
+//! error (several L/min per kPa), so the reported port flows are sample-window averages
+//! of the delivered and sucked volumes (quadrature states; see
+//! [`StepOutputs::delivery_flow`] and [`RevolutionTrace::delivery_flow`]), which stay
+//! within the tolerance. The default 1e-6 is chosen from measurements on the reference
+//! pump at 1500 rev/min, 200 bar, against rtol 1e-9 (`gearpump simulate --json --rtol R
+//! --trace`): at 1e-6 the mean flow agrees to 3e-7, the mean torque to 1e-6, the peak
+//! chamber pressure to 0.07 %, the flow non-uniformity to 1 % (0.1541 vs 0.1528) and no
+//! sampled flow is off by more than 0.04 L/min (0.2 %), with 4400 steps per revolution
+//! against 7800 at 1e-7; at 1e-5 (2560 steps) single sampled flows were off by 1 L/min
+//! and the non-uniformity by 28 %.
 //! Measured before settling on masses: pressure states with an absolute tolerance of 10 Pa
 //! gave 1e-3 mass-balance errors per revolution in air-laden (soft) chambers, log-pressure
 //! states 8e-6; masses close it to round-off because the balance is then a linear
@@ -85,7 +91,7 @@ pub enum ModelError {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ModelParameters {
     /// Relative tolerance of the chamber masses (a pressure error of rtol x bulk modulus).
-    /// Default 1e-7.
+    /// Default 1e-6 (see the module documentation for the measurements behind it).
     pub rtol: f64,
     /// Sample spacing of the surface tables [rad]. Default 0.25 deg.
     pub table_step: f64,
@@ -111,7 +117,7 @@ pub enum OutletCoupling {
 impl Default for ModelParameters {
     fn default() -> Self {
         Self {
-            rtol: 1e-7,
+            rtol: 1e-6,
             table_step: 0.25f64.to_radians(),
             outlet_coupling: OutletCoupling::Pressure,
             micromotion: MicromotionMode::FixedCentres,
@@ -401,9 +407,21 @@ pub struct StepOutputs {
     pub shaft_angle: f64,
     /// Pressure at the outlet interface [Pa]: the input, or with TLM the port volume's.
     pub outlet_pressure: f64,
-    /// Delivery flow into the outlet port at the communication point [m3/s] (outlet density).
+    /// Delivery flow into the outlet port at the communication point [m3/s] (outlet
+    /// density), averaged over the last one to two table steps of shaft rotation: the
+    /// delivered volume (a quadrature state) since the latest uniform-angle sample at
+    /// least one table step behind, over the time since (0.25-0.5 deg of rotation by
+    /// default, 28-56 us at 1500 rev/min). Why not the orifice flow at the instant: a
+    /// chamber wide open to a port passes several L/min per kPa of pressure difference, so
+    /// the instantaneous orifice flows amplify the integration error of the chamber
+    /// pressures (rtol x beta_eff, 13 kPa at rtol 1e-5: a non-uniformity of 10-24 instead
+    /// of 0.16 was measured), while the delivered volume is a quadrature whose error stays
+    /// within the tolerance. The window spans less than 2 % of a tooth period at the
+    /// default table step. Without such a window (start of a run, shaft at rest) it is
+    /// the instantaneous orifice flow.
     pub delivery_flow: f64,
-    /// Suction flow from the inlet port at the communication point [m3/s] (inlet density).
+    /// Suction flow from the inlet port at the communication point [m3/s] (inlet
+    /// density), averaged as [`StepOutputs::delivery_flow`].
     pub suction_flow: f64,
     /// Delivery flow averaged over the last step [m3/s].
     pub delivery_flow_avg: f64,
@@ -490,6 +508,11 @@ pub struct RevolutionTrace {
     /// Shaft angle within the revolution [rad].
     pub angle: Vec<f64>,
     pub time: Vec<f64>,
+    /// Delivery and suction flows averaged over the sample interval that ends at this
+    /// sample [m3/s]: delivered (sucked) volume over the interval / its duration, from the
+    /// quadrature states. Unlike the orifice flows at an instant, this does not amplify the
+    /// error of the chamber pressures (see [`StepOutputs::delivery_flow`]). The first
+    /// sample of a run, which has no interval behind it, holds the instantaneous flow.
     pub delivery_flow: Vec<f64>,
     pub suction_flow: Vec<f64>,
     pub torque: Vec<f64>,
@@ -528,6 +551,19 @@ struct RevolutionTracker {
     next_sample: u64,
     samples_per_rev: u64,
     trace: RevolutionTrace,
+    /// The last two uniform-angle samples (older first): the windows of the sample-averaged
+    /// port flows (see [`StepOutputs::delivery_flow`]).
+    #[serde(default)]
+    recent: [Option<FlowSample>; 2],
+}
+
+/// Time, shaft angle and the delivered and sucked volumes (quadrature states) at one
+/// uniform-angle sample.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+struct FlowSample {
+    t: f64,
+    phi: f64,
+    volumes: [f64; 2],
 }
 
 /// A saved model state (in memory, exact).
@@ -687,6 +723,7 @@ impl PumpModel {
                 next_sample: 0,
                 samples_per_rev,
                 trace: RevolutionTrace::default(),
+                recent: [None; 2],
             },
             last: None,
             last_trace: RevolutionTrace::default(),
@@ -899,12 +936,15 @@ impl PumpModel {
             ..
         } = self.point_outputs(&y, t, &mut dy);
         self.dy = dy;
+        let [delivery_flow, suction_flow] = self
+            .windowed_flows(t, &y)
+            .unwrap_or([boundary.delivery, boundary.suction]);
         StepOutputs {
             time: t,
             shaft_angle: y[0],
             outlet_pressure: boundary.p_outlet,
-            delivery_flow: boundary.delivery,
-            suction_flow: boundary.suction,
+            delivery_flow,
+            suction_flow,
             delivery_flow_avg: self.outputs.delivery_flow_avg,
             suction_flow_avg: self.outputs.suction_flow_avg,
             delivered_volume: y[self.q0],
@@ -915,6 +955,34 @@ impl PumpModel {
             pressure_torque: loads.pressure_torque,
             loads,
         }
+    }
+
+    /// Delivery and suction flows averaged from the latest uniform-angle sample at least one
+    /// table step of rotation behind the state (t, y) (see [`StepOutputs::delivery_flow`]);
+    /// None without such a sample or when the window is stale (more than 2.5 table steps
+    /// at the present speed: the shaft slowed down or stopped).
+    fn windowed_flows(&self, t: f64, y: &[f64]) -> Option<[f64; 2]> {
+        let dphi_sample = TAU / self.tracker.samples_per_rev as f64;
+        let omega = self.inputs_at(t).omega;
+        if omega <= 0.0 {
+            return None;
+        }
+        let start = self
+            .tracker
+            .recent
+            .iter()
+            .rev()
+            .flatten()
+            .find(|s| y[0] - s.phi >= dphi_sample * (1.0 - 1e-9))?;
+        let dt = t - start.t;
+        if !(dt > 0.0 && dt * omega <= 2.5 * dphi_sample) {
+            return None;
+        }
+        let q0 = self.q0;
+        Some([
+            (y[q0] - start.volumes[0]) / dt,
+            (y[q0 + 1] - start.volumes[1]) / dt,
+        ])
     }
 
     /// Integrate to `t_end`. On error the model stays at the last accepted internal step
@@ -1017,11 +1085,24 @@ impl PumpModel {
                 completed = true;
             }
             let point = self.point_outputs(&buf, ts, &mut dbuf);
+            let q0 = self.q0;
+            let sample = FlowSample {
+                t: ts,
+                phi: buf[0],
+                volumes: [buf[q0], buf[q0 + 1]],
+            };
+            let [delivery, suction] = match self.tracker.recent[1] {
+                Some(prev) if ts > prev.t => [0, 1].map(|i| {
+                    (sample.volumes[i] - prev.volumes[i]) / (ts - prev.t)
+                }),
+                _ => [point.boundary.delivery, point.boundary.suction],
+            };
+            self.tracker.recent = [self.tracker.recent[1], Some(sample)];
             let tr = &mut self.tracker.trace;
             tr.angle.push(k as f64 * dphi_sample);
             tr.time.push(ts);
-            tr.delivery_flow.push(point.boundary.delivery);
-            tr.suction_flow.push(point.boundary.suction);
+            tr.delivery_flow.push(delivery);
+            tr.suction_flow.push(suction);
             tr.outlet_pressure.push(point.boundary.p_outlet);
             let l = &point.loads;
             tr.torque.push(l.shaft_torque);

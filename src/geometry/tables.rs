@@ -99,6 +99,32 @@ impl PeriodicTable {
         (value, derivative)
     }
 
+    /// Slopes (per rad) of the monotone C1 cubic interpolant through the samples: the
+    /// periodic Fritsch-Carlson (PCHIP) slopes of a uniform grid, the harmonic mean of the
+    /// two neighbouring secants where they have the same sign, zero at a local extremum
+    /// or next to a flat interval (F. N. Fritsch and J. Butland, "A method for constructing
+    /// local monotone piecewise cubic interpolants", SIAM J. Sci. Stat. Comput. 5(2),
+    /// 1984). With these slopes [`PeriodicTable::hermite`] is exact at the samples, C1,
+    /// and monotone between samples, so it neither overshoots nor leaves a table's range:
+    /// an area that is zero at two neighbouring samples stays exactly zero between them.
+    pub fn monotone_slopes(&self, dphi: f64) -> PeriodicTable {
+        let n = self.values.len();
+        let v = &self.values;
+        let secant = |i: usize| (v[(i + 1) % n] - v[i]) / dphi;
+        PeriodicTable::new(
+            (0..n)
+                .map(|i| {
+                    let (a, b) = (secant((i + n - 1) % n), secant(i));
+                    if a * b > 0.0 {
+                        2.0 * a * b / (a + b)
+                    } else {
+                        0.0
+                    }
+                })
+                .collect(),
+        )
+    }
+
     pub fn max(&self) -> f64 {
         self.values
             .iter()
@@ -309,6 +335,52 @@ mod tests {
             let (y, d) = v.hermite(&dv, dphi, phi);
             assert!((y - (3.0 * phi).sin()).abs() < 1e-9);
             assert!((d - 3.0 * (3.0 * phi).cos()).abs() < 1e-5);
+        }
+    }
+
+    #[test]
+    fn monotone_interpolant_is_exact_at_samples_c1_and_does_not_overshoot() {
+        let n = 720;
+        let dphi = TAU / n as f64;
+        // An opening-like area: zero, a ramp with a kink, a plateau, zero again.
+        let area = |phi: f64| {
+            let x = phi.to_degrees();
+            if x < 30.0 || x > 200.0 {
+                0.0
+            } else if x < 60.0 {
+                (x - 30.0) * 1e-7
+            } else if x < 100.0 {
+                3e-6 + (x - 60.0) * 2e-8
+            } else {
+                3.8e-6
+            }
+        };
+        let t = PeriodicTable::new((0..n).map(|i| area(i as f64 * dphi)).collect());
+        let m = t.monotone_slopes(dphi);
+        for i in 0..n {
+            let (y, _) = t.hermite(&m, dphi, i as f64 * dphi);
+            assert!((y - t.values[i]).abs() <= 1e-20);
+        }
+        for k in 0..20 * n {
+            let phi = (k as f64 + 0.5) / 20.0 * dphi;
+            let (y, _) = t.hermite(&m, dphi, phi);
+            let i = (phi / dphi) as usize;
+            let (lo, hi) = (
+                t.values[i].min(t.values[(i + 1) % n]),
+                t.values[i].max(t.values[(i + 1) % n]),
+            );
+            let ulp = 1e-12 * hi.abs();
+            assert!(y >= lo - ulp && y <= hi + ulp, "overshoot at {phi}");
+            // C1: the slope is continuous across the samples.
+            let eps = 1e-9 * dphi;
+            let s = (i + 1) as f64 * dphi;
+            let left = t.hermite(&m, dphi, s - eps).1;
+            let right = t.hermite(&m, dphi, s + eps).1;
+            assert!(
+                (left - right).abs() <= 1e-6 * (left.abs() + right.abs() + 1e-7f64.to_degrees()),
+                "slope jump at sample {}: {left} {right}",
+                i + 1
+            );
         }
     }
 

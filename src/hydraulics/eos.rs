@@ -8,18 +8,24 @@
 //! pressure and the exact slope dp/du = rho / (d rho / dp) = beta_eff at every node (both
 //! from `fluid.rs`: the pressure by its Newton inversion, the slope by the forward law).
 //!
-//! Accuracy: the node spacing is halved until the interpolant agrees with the Newton inverse
-//! at every interval midpoint (where a cubic Hermite errs most) to [`RELATIVE_ACCURACY`] of
-//! the pressure plus [`ABSOLUTE_ACCURACY`]; measured for the Table 4 fluid with 0.1 % air:
-//! 4096 nodes, worst midpoint error 2e-12 relative. That is far below the pressure error the
-//! integrator allows (rtol x beta_eff, 1 kPa at rtol 1e-6), and the mass balance does not
-//! depend on it at all (it is a linear invariant of the mass equations). The interpolant is
-//! C1 in rho, so the Jacobian (from the slope) is consistent with the residual.
+//! Accuracy: the interpolant is checked against the Newton inverse at every interval
+//! midpoint (where a cubic Hermite errs most). Where it agrees to [`RELATIVE_ACCURACY`] of
+//! the pressure plus [`ABSOLUTE_ACCURACY`] (the liquid range: measured for the Table 4
+//! fluid with 0.1 % air, every interval above about 3 bar), the table's value is the
+//! answer; in the other intervals (the air-laden range, where p varies by decades over a
+//! small change of density) the interpolated value is only the start of Newton's method on
+//! ln rho(p) = ln rho*, iterated to the same accuracy. Either way the result depends on rho
+//! alone (bit-for-bit reproducible runs) and is within far less than the pressure error the
+//! integrator allows (rtol x beta_eff); the mass balance does not depend on it at all (it
+//! is a linear invariant of the mass equations). The interpolant is C1 in rho, and d rho /
+//! dp comes from its slope (from the density law where Newton polished the value), so the
+//! Jacobian is consistent with the residual.
+//!
 //! Below the floor density (the density at [`P_FLOOR`], where `fluid.rs` stops the air
 //! law) the pressure is the floor and the density state the floor's, as the Newton
-//! inversion returns there (after fifty clamped iterations: chambers of the mesh that
-//! expand faster than they fill sit there). Above the tabulated range (trial Newton
-//! iterates with absurd densities) the exact inversion is used.
+//! inversion of `fluid.rs` returns there (after fifty clamped iterations: chambers of the
+//! mesh that expand faster than they fill sit there). Above the tabulated range (trial
+//! Newton iterates with absurd densities) the Newton inversion of `fluid.rs` is used.
 
 use crate::fluid::{DensityState, Fluid, P_FLOOR};
 
@@ -29,6 +35,8 @@ pub const TABLE_MAX_PRESSURE: f64 = 1e9;
 pub const RELATIVE_ACCURACY: f64 = 1e-10;
 /// ... plus this absolute part [Pa].
 pub const ABSOLUTE_ACCURACY: f64 = 1e-6;
+/// Intervals of the table.
+pub const INTERVALS: usize = 8192;
 
 /// p(u), u = ln rho, on a uniform grid of u with the slopes dp/du.
 #[derive(Debug, Clone)]
@@ -38,26 +46,23 @@ pub struct PressureTable {
     inv_du: f64,
     /// (p, dp/du * du) at each node.
     nodes: Vec<[f64; 2]>,
+    /// Whether the interpolant is accurate enough on each interval to be the answer.
+    accurate: Vec<bool>,
     /// The floor pressure and the density state there.
     floor: (f64, DensityState),
 }
 
 impl PressureTable {
     /// Tabulate the inverse of `fluid`'s density law from the floor pressure to
-    /// [`TABLE_MAX_PRESSURE`], refining until [`RELATIVE_ACCURACY`] holds (at most 2^20
-    /// nodes; a fluid that needs more keeps the last table, whose midpoint error is then
-    /// larger but still bounded, and is reported by [`PressureTable::worst_error`]).
+    /// [`TABLE_MAX_PRESSURE`] on [`INTERVALS`] intervals of ln rho.
     pub fn new(fluid: &Fluid) -> Self {
         let u_lo = fluid.density(P_FLOOR).rho.ln();
         let u_hi = fluid.density(TABLE_MAX_PRESSURE).rho.ln();
-        let mut intervals = 1024;
-        loop {
-            let table = Self::with_intervals(fluid, u_lo, u_hi, intervals);
-            if table.worst_error(fluid) <= 1.0 || intervals >= 1 << 20 {
-                return table;
-            }
-            intervals *= 2;
-        }
+        let mut table = Self::with_intervals(fluid, u_lo, u_hi, INTERVALS);
+        table.accurate = (0..INTERVALS)
+            .map(|i| table.midpoint_error(fluid, i) <= 1.0)
+            .collect();
+        table
     }
 
     fn with_intervals(fluid: &Fluid, u_lo: f64, u_hi: f64, intervals: usize) -> Self {
@@ -75,21 +80,31 @@ impl PressureTable {
             du,
             inv_du: 1.0 / du,
             nodes,
+            accurate: vec![false; intervals],
             floor: fluid.pressure_at_density(fluid.density(P_FLOOR).rho),
         }
     }
 
-    /// Largest midpoint error over the table, in units of the required accuracy (<= 1 when
-    /// the table meets it).
-    pub fn worst_error(&self, fluid: &Fluid) -> f64 {
-        (0..self.nodes.len() - 1)
-            .map(|i| {
-                let rho = (self.u0 + (i as f64 + 0.5) * self.du).exp();
-                let exact = fluid.pressure_at_density(rho).0;
-                let (p, _) = self.lookup(rho.ln()).expect("a midpoint is inside the table");
-                (p - exact).abs() / (RELATIVE_ACCURACY * exact + ABSOLUTE_ACCURACY)
-            })
-            .fold(0.0, f64::max)
+    /// Midpoint error of the interpolant on interval `i`, in units of the required accuracy.
+    fn midpoint_error(&self, fluid: &Fluid, i: usize) -> f64 {
+        let rho = (self.u0 + (i as f64 + 0.5) * self.du).exp();
+        let exact = fluid.pressure_at_density(rho).0;
+        let (p, _, _) = self.lookup(rho.ln()).expect("a midpoint is inside the table");
+        (p - exact).abs() / (RELATIVE_ACCURACY * exact + ABSOLUTE_ACCURACY)
+    }
+
+    /// Share of the intervals on which the interpolant is the answer.
+    pub fn accurate_share(&self) -> f64 {
+        self.accurate.iter().filter(|&&a| a).count() as f64 / self.accurate.len() as f64
+    }
+
+    /// The lowest pressure above which every interval is answered by the table [Pa].
+    pub fn accurate_above(&self) -> f64 {
+        let last_polished = self.accurate.iter().rposition(|a| !a);
+        match last_polished {
+            None => self.nodes[0][0],
+            Some(i) => self.nodes[(i + 1).min(self.nodes.len() - 1)][0],
+        }
     }
 
     /// Number of nodes.
@@ -101,9 +116,9 @@ impl PressureTable {
         self.nodes.is_empty()
     }
 
-    /// (p, dp/du) at u = ln rho, None outside the table.
+    /// (p, dp/du, interval) at u = ln rho, None outside the table.
     #[inline]
-    fn lookup(&self, u: f64) -> Option<(f64, f64)> {
+    fn lookup(&self, u: f64) -> Option<(f64, f64, usize)> {
         let x = (u - self.u0) * self.inv_du;
         if !(x >= 0.0 && x <= (self.nodes.len() - 1) as f64) {
             return None;
@@ -122,12 +137,11 @@ impl PressureTable {
             + (3.0 * t2 - 4.0 * t + 1.0) * m0
             + (3.0 * t2 - 2.0 * t) * m1)
             * self.inv_du;
-        Some((p, dp))
+        Some((p, dp, i))
     }
 
     /// The pressure at density `rho` and the density state there, as
-    /// [`Fluid::pressure_at_density`] (to the table's accuracy), with d rho / dp from the
-    /// interpolant's own slope.
+    /// [`Fluid::pressure_at_density`] (to the table's accuracy).
     #[inline]
     pub fn pressure_at_density(&self, fluid: &Fluid, rho: f64) -> (f64, DensityState) {
         if rho > 0.0 {
@@ -135,8 +149,8 @@ impl PressureTable {
             if u < self.u0 {
                 return self.floor;
             }
-            if let Some((p, dpdu)) = self.lookup(u) {
-                if dpdu > 0.0 {
+            if let Some((p, dpdu, i)) = self.lookup(u) {
+                if self.accurate[i] && dpdu > 0.0 {
                     return (
                         p,
                         DensityState {
@@ -145,9 +159,40 @@ impl PressureTable {
                         },
                     );
                 }
+                if let Some(polished) = Self::newton(fluid, u, p) {
+                    return polished;
+                }
             }
         }
         fluid.pressure_at_density(rho)
+    }
+
+    /// One step of Newton's method on ln rho(p) = u from the interpolated p (more if that
+    /// step is unexpectedly large); None if it fails (then the caller falls back on
+    /// `fluid.rs`). Where the table is not accurate enough by itself its midpoint error is
+    /// still below 1e-6 of p (8192 intervals), so one step leaves an error of order 1e-12:
+    /// Newton converges quadratically.
+    fn newton(fluid: &Fluid, u: f64, mut p: f64) -> Option<(f64, DensityState)> {
+        for _ in 0..8 {
+            let d = fluid.density(p);
+            // d ln rho / dp = rho' / rho
+            let step = (d.rho.ln() - u) * d.rho / d.drho_dp;
+            let next = p - step;
+            if !(next.is_finite() && next > P_FLOOR) {
+                return None;
+            }
+            p = next;
+            if step.abs() <= 1e-6 * p {
+                return Some((
+                    p,
+                    DensityState {
+                        rho: u.exp(),
+                        drho_dp: d.drho_dp,
+                    },
+                ));
+            }
+        }
+        None
     }
 }
 
@@ -163,7 +208,22 @@ mod tests {
             c.air_volume_fraction = alpha;
             let fluid = Fluid::from_config(&c);
             let table = PressureTable::new(&fluid);
-            assert!(table.worst_error(&fluid) <= 1.0, "alpha {alpha}");
+            eprintln!(
+                "alpha {alpha}: {:.1} % of the intervals answered by the table, all above {:.3e} Pa",
+                100.0 * table.accurate_share(),
+                table.accurate_above()
+            );
+            // Between the samples too, in both kinds of interval.
+            for k in 0..997 {
+                let p = P_FLOOR * (TABLE_MAX_PRESSURE / P_FLOOR).powf((k as f64 + 0.37) / 997.0);
+                let rho = fluid.density(p).rho;
+                let (back, _) = table.pressure_at_density(&fluid, rho);
+                let exact = fluid.pressure_at_density(rho).0;
+                assert!(
+                    (back - exact).abs() <= 2.0 * (RELATIVE_ACCURACY * exact + ABSOLUTE_ACCURACY),
+                    "alpha {alpha} p {p}: {back} vs {exact}"
+                );
+            }
             for p in [150.0, 5e3, 9e4, 1.12e5, 1e6, 2e7, 4.7e7, 5e8] {
                 let rho = fluid.density(p).rho;
                 let (back, d) = table.pressure_at_density(&fluid, rho);

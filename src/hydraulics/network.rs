@@ -160,12 +160,69 @@ pub struct Network {
     pub centre_offsets: [[f64; 2]; 2],
     /// Column stem of each groove in the tables' CSV files (`groove{i}_{plate}_{port}`).
     groove_labels: Vec<String>,
+    /// The smoothed orifice tables, and for each connection the index of its table (orifices
+    /// only).
+    orifices: Arc<Vec<SmoothOrifice>>,
+    orifice_of: Vec<usize>,
+    /// The smoothed tip tables of G and N.
+    tips: Arc<[SmoothTip; 2]>,
 }
 
-#[inline]
-fn lin(t: &PeriodicTable, (i, j, f): (usize, usize, f64)) -> f64 {
-    let v = &t.values;
-    v[i] + f * (v[j] - v[i])
+/// A table of the right-hand side, interpolated by the monotone C1 cubic through its
+/// samples ([`PeriodicTable::monotone_slopes`]), packed as (value, slope x dphi) per sample
+/// for the lookup.
+///
+/// Why not linear interpolation: its slope jumps at every sample, and a chamber open to a
+/// port follows the opening area quasi-statically (its pressure difference goes with
+/// 1 / A^2), so every sample was a small front the error control had to resolve: measured
+/// on the reference pump at rtol 1e-7, the steps were spread evenly over the shaft angle
+/// at about 5 us and grew with the number of samples (6518 / 8572 / 13079 steps per
+/// revolution at 0.5 / 0.25 / 0.125 deg).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SmoothTable {
+    nodes: Vec<[f64; 2]>,
+}
+
+impl SmoothTable {
+    pub fn new(table: &PeriodicTable, dphi: f64) -> Self {
+        let slopes = table.monotone_slopes(dphi);
+        Self {
+            nodes: table
+                .values
+                .iter()
+                .zip(&slopes.values)
+                .map(|(&v, &m)| [v, m * dphi])
+                .collect(),
+        }
+    }
+
+    /// The interpolant at the located angle; exactly zero between two zero samples.
+    #[inline]
+    pub fn at(&self, (i, j, t): (usize, usize, f64)) -> f64 {
+        let [y0, m0] = self.nodes[i];
+        let [y1, m1] = self.nodes[j];
+        if y0 == y1 && m0 == 0.0 && m1 == 0.0 {
+            return y0;
+        }
+        let t2 = t * t;
+        let t3 = t2 * t;
+        let h01 = 3.0 * t2 - 2.0 * t3;
+        y0 + h01 * (y1 - y0) + (t3 - 2.0 * t2 + t) * m0 + (t3 - t2) * m1
+    }
+}
+
+/// Area and hydraulic diameter of one orifice source, smoothed.
+#[derive(Debug, Clone, PartialEq)]
+struct SmoothOrifice {
+    area: SmoothTable,
+    hydraulic_diameter: SmoothTable,
+}
+
+/// The tip tables of one gear's leading tooth, smoothed.
+#[derive(Debug, Clone, PartialEq)]
+struct SmoothTip {
+    gap: SmoothTable,
+    sealing_length: SmoothTable,
 }
 
 #[inline]
@@ -287,7 +344,39 @@ impl Network {
                 });
             }
         }
+        let dphi = tables.dphi;
+        let mut sources: Vec<OrificeSource> = Vec::new();
+        let orifice_of = connections
+            .iter()
+            .map(|c| match c.law {
+                Law::Orifice { source } => {
+                    sources.iter().position(|s| *s == source).unwrap_or_else(|| {
+                        sources.push(source);
+                        sources.len() - 1
+                    })
+                }
+                _ => usize::MAX,
+            })
+            .collect();
+        let orifices = sources
+            .iter()
+            .map(|&source| {
+                let t = Self::orifice_table_of(&tables, source);
+                SmoothOrifice {
+                    area: SmoothTable::new(&t.area, dphi),
+                    hydraulic_diameter: SmoothTable::new(&t.hydraulic_diameter, dphi),
+                }
+            })
+            .collect();
+        let tip = |ch: &crate::geometry::ChamberTables| SmoothTip {
+            gap: SmoothTable::new(&ch.tip_gap, dphi),
+            sealing_length: SmoothTable::new(&ch.tip_sealing_length, dphi),
+        };
+        let tips = Arc::new([tip(&tables.drive), tip(&tables.driven)]);
         Self {
+            orifices: Arc::new(orifices),
+            orifice_of,
+            tips,
             tables,
             eos: Arc::new(PressureTable::new(&fluid)),
             fluid,
@@ -315,7 +404,7 @@ impl Network {
     pub fn tip_gap(&self, gear: Gear, k: usize, phi: f64, loc: (usize, usize, f64)) -> f64 {
         let e = self.centre_offsets[gear as usize];
         if e == [0.0, 0.0] {
-            return lin(&self.tables.chamber(gear).tip_gap, loc);
+            return self.tips[gear as usize].gap.at(loc);
         }
         self.tables.tip_gap_eccentric(gear, k, phi, e).max(0.5e-6)
     }
@@ -347,8 +436,14 @@ impl Network {
         }
     }
 
-    fn orifice_table(&self, source: OrificeSource) -> &OrificeTable {
-        let t = &self.tables;
+    /// Covered length of the tip land of tooth `k` of `gear` (Eq. 6 l_tip) [m], smoothed as
+    /// the right-hand side reads it.
+    #[inline]
+    pub fn tip_sealing_length(&self, gear: Gear, loc: (usize, usize, f64)) -> f64 {
+        self.tips[gear as usize].sealing_length.at(loc)
+    }
+
+    fn orifice_table_of(t: &SurfaceTables, source: OrificeSource) -> &OrificeTable {
         match source {
             OrificeSource::Inlet(g) => &t.chamber(g).inlet,
             OrificeSource::Outlet(g) => &t.chamber(g).outlet,
@@ -389,6 +484,7 @@ impl Network {
     #[allow(clippy::too_many_arguments)]
     fn connection_flow(
         &self,
+        index: usize,
         conn: &Connection,
         (pa, rho_a): (f64, f64),
         (pb, rho_b): (f64, f64),
@@ -400,18 +496,17 @@ impl Network {
         let rho = 0.5 * (rho_a + rho_b);
         let mu = || self.fluid.viscosity(0.5 * (pa + pb));
         let (q, dq) = match conn.law {
-            Law::Orifice { source } => {
-                let table = self.orifice_table(source);
-                let area = lin(&table.area, loc);
+            Law::Orifice { .. } => {
+                let table = &self.orifices[self.orifice_of[index]];
+                let area = table.area.at(loc);
                 if area <= 0.0 {
                     return (0.0, 0.0, 0.0);
                 }
-                let dh = lin(&table.hydraulic_diameter, loc);
+                let dh = table.hydraulic_diameter.at(loc);
                 self.law.flow(area, dh, dp, rho, mu() / rho)
             }
             Law::TipLeakage { gear } => {
-                let ch = self.tables.chamber(gear);
-                let seal = lin(&ch.tip_sealing_length, loc);
+                let seal = self.tip_sealing_length(gear, loc);
                 if seal <= 0.0 {
                     return (0.0, 0.0, 0.0);
                 }
@@ -508,8 +603,15 @@ impl Network {
         for (index, conn) in self.connections.iter().enumerate() {
             let a = end(conn.a, &scratch.rho);
             let b = end(conn.b, &scratch.rho);
-            let (mdot, g, q) =
-                self.connection_flow(conn, a, b, scratch.loc[conn.phase], scratch.phi, op.omega);
+            let (mdot, g, q) = self.connection_flow(
+                index,
+                conn,
+                a,
+                b,
+                scratch.loc[conn.phase],
+                scratch.phi,
+                op.omega,
+            );
             scratch.conductance[index] = g;
             if let Node::Chamber(a) = conn.a {
                 scratch.net_mass[a] -= mdot;

@@ -391,7 +391,7 @@ impl LoadModel {
                 let motion = [-motion_sign * sa, motion_sign * ca];
                 let (ahead, behind) = (p[offset + k], p[offset + (k + 1) % z]);
                 // Tip (Eq. 29-31): shear on the covered land, against the motion.
-                let seal = lin(&t.chamber(gear).tip_sealing_length, loc);
+                let seal = network.tip_sealing_length(gear, loc);
                 if seal > 0.0 {
                     let gap = network.tip_gap(gear, k, phi, loc);
                     let mu = fluid.viscosity(0.5 * (ahead + behind));

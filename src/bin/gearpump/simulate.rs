@@ -20,8 +20,8 @@ use std::time::Instant;
 #[derive(Args, Clone, Debug)]
 pub struct SolverArgs {
     /// Relative tolerance of the integrator on the chamber masses (a pressure error of
-    /// rtol x bulk modulus: about 130 Pa at 200 bar for the default).
-    #[arg(long, default_value_t = 1e-7)]
+    /// rtol x bulk modulus: about 1.3 kPa at 200 bar for the default).
+    #[arg(long, default_value_t = 1e-6)]
     pub rtol: f64,
     /// Sample spacing of the surface tables [deg].
     #[arg(long = "dphi", default_value_t = 0.25)]
