@@ -10,10 +10,10 @@
 //!
 //! Accuracy: the interpolant is checked against the Newton inverse at every interval
 //! midpoint (where a cubic Hermite errs most). Where it agrees to [`RELATIVE_ACCURACY`] of
-//! the pressure plus [`ABSOLUTE_ACCURACY`] (the liquid range: measured for the Table 4
-//! fluid with 0.1 % air, every interval above about 3 bar), the table's value is the
-//! answer; in the other intervals (the air-laden range, where p varies by decades over a
-//! small change of density) the interpolated value is only the start of Newton's method on
+//! the pressure plus [`ABSOLUTE_ACCURACY`] (everywhere for the Table 4 fluid with 0.1 % to 5 %
+//! air and without air at [`INTERVALS`]; below 1.5 bar with 1e-6 air), the table's value is the answer; in the other intervals (for a
+//! fluid whose knee between the air-laden and the liquid range is sharper, p varies by
+//! decades over a small change of density there) the interpolated value is only the start of Newton's method on
 //! ln rho(p) = ln rho*, iterated to the same accuracy. Either way the result depends on rho
 //! alone (bit-for-bit reproducible runs) and is within far less than the pressure error the
 //! integrator allows (rtol x beta_eff); the mass balance does not depend on it at all (it
@@ -28,6 +28,7 @@
 //! Newton iterates with absurd densities) the Newton inversion of `fluid.rs` is used.
 
 use crate::fluid::{DensityState, Fluid, P_FLOOR};
+use std::sync::{Arc, Mutex};
 
 /// Highest tabulated pressure [Pa].
 pub const TABLE_MAX_PRESSURE: f64 = 1e9;
@@ -35,8 +36,10 @@ pub const TABLE_MAX_PRESSURE: f64 = 1e9;
 pub const RELATIVE_ACCURACY: f64 = 1e-10;
 /// ... plus this absolute part [Pa].
 pub const ABSOLUTE_ACCURACY: f64 = 1e-6;
-/// Intervals of the table.
-pub const INTERVALS: usize = 8192;
+/// Intervals of the table: enough for the Table 4 fluid with up to 5 % air to be answered
+/// by the table everywhere (1 MB, built once per fluid and process, see
+/// [`PressureTable::shared`]).
+pub const INTERVALS: usize = 65536;
 
 /// p(u), u = ln rho, on a uniform grid of u with the slopes dp/du.
 #[derive(Debug, Clone)]
@@ -83,6 +86,25 @@ impl PressureTable {
             accurate: vec![false; intervals],
             floor: fluid.pressure_at_density(fluid.density(P_FLOOR).rho),
         }
+    }
+
+    /// The table of `fluid`, built on first use and shared by every network of the process
+    /// with the same density law (building it takes some 0.1 s).
+    pub fn shared(fluid: &Fluid) -> Arc<Self> {
+        type Key = [u64; 4];
+        static CACHE: Mutex<Vec<(Key, Arc<PressureTable>)>> = Mutex::new(Vec::new());
+        let key = [fluid.rho_0, fluid.beta_0, fluid.k_l, fluid.alpha_0].map(f64::to_bits);
+        let mut cache = CACHE.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some((_, t)) = cache.iter().find(|(k, _)| *k == key) {
+            return t.clone();
+        }
+        let table = Arc::new(Self::new(fluid));
+        // A handful of fluids per process at most; keep the newest few.
+        if cache.len() >= 8 {
+            cache.remove(0);
+        }
+        cache.push((key, table.clone()));
+        table
     }
 
     /// Midpoint error of the interpolant on interval `i`, in units of the required accuracy.
@@ -170,7 +192,7 @@ impl PressureTable {
     /// One step of Newton's method on ln rho(p) = u from the interpolated p (more if that
     /// step is unexpectedly large); None if it fails (then the caller falls back on
     /// `fluid.rs`). Where the table is not accurate enough by itself its midpoint error is
-    /// still below 1e-6 of p (8192 intervals), so one step leaves an error of order 1e-12:
+    /// still below 1e-6 of p, so one step leaves an error of order 1e-12:
     /// Newton converges quadratically.
     fn newton(fluid: &Fluid, u: f64, mut p: f64) -> Option<(f64, DensityState)> {
         for _ in 0..8 {

@@ -123,6 +123,17 @@ pub struct Scratch {
     pub conductance: Vec<f64>,
     /// dp_i/dm_i = 1 / (rho'_i V_i).
     pub capacity_inv: Vec<f64>,
+    /// Tip gaps of every tooth at `phi` (G's then N's), from [`Network::tip_gaps`].
+    tip_gap: Vec<f64>,
+    /// The connections with a non-zero conductance at the last evaluation: the
+    /// Jacobian-vector products (n of them per Jacobian) visit only these (most orifices
+    /// are closed at any angle).
+    active: Vec<u32>,
+    /// Pressure, density and net mass inflow of the extended nodes (chambers, then inlet,
+    /// outlet, drain).
+    ext_p: Vec<f64>,
+    ext_rho: Vec<f64>,
+    ext_net: Vec<f64>,
     /// Densities of the boundaries (inlet, outlet, drain) at the pressures they were last
     /// evaluated at: the boundary pressures change only with the inputs, and the density law
     /// costs two `powf`.
@@ -163,9 +174,12 @@ pub struct Network {
     /// The smoothed orifice tables, and for each connection the index of its table (orifices
     /// only).
     orifices: Arc<Vec<SmoothOrifice>>,
-    orifice_of: Vec<usize>,
+    /// The connections as the right-hand side reads them, in the order of `connections`.
+    compiled: Vec<Compiled>,
     /// The smoothed tip tables of G and N.
     tips: Arc<[SmoothTip; 2]>,
+    /// (cos, sin) of k pitches, k in 0..z, for the eccentric tip gaps.
+    pitch_rotations: Vec<[f64; 2]>,
 }
 
 /// A table of the right-hand side, interpolated by the monotone C1 cubic through its
@@ -209,6 +223,26 @@ impl SmoothTable {
         let h01 = 3.0 * t2 - 2.0 * t3;
         y0 + h01 * (y1 - y0) + (t3 - 2.0 * t2 + t) * m0 + (t3 - t2) * m1
     }
+}
+
+/// A connection laid out for the right-hand side: ends as indices into the extended node
+/// arrays (chambers 0..2z, then inlet, outlet, drain), its table phase and its law.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Compiled {
+    a: u32,
+    b: u32,
+    phase: u32,
+    kind: Kind,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Kind {
+    /// Index of the smoothed orifice table.
+    Orifice(u32),
+    /// Tip leakage of gear 0 (G) or 1 (N).
+    Tip(u32),
+    Side(f64),
+    Radial(f64),
 }
 
 /// Area and hydraulic diameter of one orifice source, smoothed.
@@ -346,16 +380,29 @@ impl Network {
         }
         let dphi = tables.dphi;
         let mut sources: Vec<OrificeSource> = Vec::new();
-        let orifice_of = connections
+        let node = |n: Node| match n {
+            Node::Chamber(c) => c as u32,
+            Node::Inlet => 2 * z as u32,
+            Node::Outlet => 2 * z as u32 + 1,
+            Node::Drain => 2 * z as u32 + 2,
+        };
+        let compiled = connections
             .iter()
-            .map(|c| match c.law {
-                Law::Orifice { source } => {
-                    sources.iter().position(|s| *s == source).unwrap_or_else(|| {
-                        sources.push(source);
-                        sources.len() - 1
-                    })
-                }
-                _ => usize::MAX,
+            .map(|c| Compiled {
+                a: node(c.a),
+                b: node(c.b),
+                phase: c.phase as u32,
+                kind: match c.law {
+                    Law::Orifice { source } => Kind::Orifice(
+                        sources.iter().position(|s| *s == source).unwrap_or_else(|| {
+                            sources.push(source);
+                            sources.len() - 1
+                        }) as u32,
+                    ),
+                    Law::TipLeakage { gear } => Kind::Tip(gear as u32),
+                    Law::SideLeakage { conductance } => Kind::Side(conductance),
+                    Law::RadialLeakage { conductance } => Kind::Radial(conductance),
+                },
             })
             .collect();
         let orifices = sources
@@ -373,12 +420,20 @@ impl Network {
             sealing_length: SmoothTable::new(&ch.tip_sealing_length, dphi),
         };
         let tips = Arc::new([tip(&tables.drive), tip(&tables.driven)]);
+        let pitch = tables.pitch();
+        let pitch_rotations = (0..z)
+            .map(|k| {
+                let (s, c) = (k as f64 * pitch).sin_cos();
+                [c, s]
+            })
+            .collect();
         Self {
+            pitch_rotations,
             orifices: Arc::new(orifices),
-            orifice_of,
+            compiled,
             tips,
             tables,
-            eos: Arc::new(PressureTable::new(&fluid)),
+            eos: PressureTable::shared(&fluid),
             fluid,
             law,
             connections,
@@ -409,6 +464,43 @@ impl Network {
         self.tables.tip_gap_eccentric(gear, k, phi, e).max(0.5e-6)
     }
 
+    /// Local tip gaps of every tooth at shaft angle `phi`, G's teeth then N's, into `out`
+    /// (2 z values), as [`Network::tip_gap`] gives them one by one, with `loc` the located
+    /// chamber phases (`prepare_volumes`). With a displaced centre e the gap is
+    /// R - |e + r_a u| = R - sqrt(r_a^2 + 2 r_a e.u + |e|^2): the tooth directions u of
+    /// successive teeth differ by one pitch, so one `sin_cos` per gear and a rotation per
+    /// tooth replace a `sin_cos` and a `hypot` per tooth (the cost of the tip-gap
+    /// trigonometry was half of a load evaluation with displaced centres).
+    pub fn tip_gaps(&self, phi: f64, loc: &[(usize, usize, f64)], out: &mut [f64]) {
+        let z = self.teeth;
+        let s = &self.tables.summary;
+        let r = s.tip_radius_m;
+        for (gi, gear) in [Gear::Drive, Gear::Driven].into_iter().enumerate() {
+            let e = self.centre_offsets[gi];
+            let out = &mut out[gi * z..(gi + 1) * z];
+            if e == [0.0, 0.0] {
+                for k in 0..z {
+                    out[k] = self.tips[gi].gap.at(loc[k]);
+                }
+                continue;
+            }
+            let e2 = e[0] * e[0] + e[1] * e[1];
+            let (sb, cb) = match gear {
+                Gear::Drive => (-phi).sin_cos(),
+                Gear::Driven => (s.driven_rotation_offset_rad + phi).sin_cos(),
+            };
+            for (k, [ck, sk]) in self.pitch_rotations.iter().enumerate() {
+                // Tooth angle a = b + k pitch (G) or b - k pitch (N).
+                let (ca, sa) = match gear {
+                    Gear::Drive => (cb * ck - sb * sk, sb * ck + cb * sk),
+                    Gear::Driven => (cb * ck + sb * sk, sb * ck - cb * sk),
+                };
+                let reach = (r * r + 2.0 * r * (e[0] * ca + e[1] * sa) + e2).sqrt();
+                out[k] = (s.bore_radius_m - reach).max(0.5e-6);
+            }
+        }
+    }
+
     /// Number of chambers (2 z).
     pub fn chambers(&self) -> usize {
         2 * self.teeth
@@ -426,6 +518,11 @@ impl Network {
             net_mass: vec![0.0; n],
             conductance: vec![0.0; self.connections.len()],
             capacity_inv: vec![0.0; n],
+            tip_gap: vec![0.0; n],
+            active: Vec::with_capacity(self.connections.len()),
+            ext_p: vec![0.0; n + 3],
+            ext_rho: vec![0.0; n + 3],
+            ext_net: vec![0.0; n + 3],
             boundary_density: [(
                 f64::NAN,
                 DensityState {
@@ -477,59 +574,6 @@ impl Network {
             .sum()
     }
 
-    /// Mass flow of connection `conn` [kg/s], d(mdot)/d(p_a - p_b) and the volumetric flow
-    /// [m3/s], given the pressures and densities of its two ends. Closed orifices (zero area,
-    /// most of them at any angle) return before any fluid property is evaluated.
-    #[inline]
-    #[allow(clippy::too_many_arguments)]
-    fn connection_flow(
-        &self,
-        index: usize,
-        conn: &Connection,
-        (pa, rho_a): (f64, f64),
-        (pb, rho_b): (f64, f64),
-        loc: (usize, usize, f64),
-        phi: f64,
-        omega: f64,
-    ) -> (f64, f64, f64) {
-        let dp = pa - pb;
-        let rho = 0.5 * (rho_a + rho_b);
-        let mu = || self.fluid.viscosity(0.5 * (pa + pb));
-        let (q, dq) = match conn.law {
-            Law::Orifice { .. } => {
-                let table = &self.orifices[self.orifice_of[index]];
-                let area = table.area.at(loc);
-                if area <= 0.0 {
-                    return (0.0, 0.0, 0.0);
-                }
-                let dh = table.hydraulic_diameter.at(loc);
-                self.law.flow(area, dh, dp, rho, mu() / rho)
-            }
-            Law::TipLeakage { gear } => {
-                let seal = self.tip_sealing_length(gear, loc);
-                if seal <= 0.0 {
-                    return (0.0, 0.0, 0.0);
-                }
-                let gap = self.tip_gap(gear, conn.phase, phi, loc);
-                let s = &self.tables.summary;
-                tip_leakage(
-                    s.face_width_m,
-                    gap,
-                    seal,
-                    self.tables.leakage.tip_land_width,
-                    mu(),
-                    omega * s.tip_radius_m,
-                    dp,
-                )
-            }
-            Law::SideLeakage { conductance } | Law::RadialLeakage { conductance } => {
-                let g = conductance * self.fluid.mu_0 / mu();
-                (g * dp, g)
-            }
-        };
-        (rho * q, rho * dq, q)
-    }
-
     /// Chamber volumes and dV/dphi at `phi` into `scratch` (also returned as slices).
     pub fn prepare_volumes(&self, phi: f64, scratch: &mut Scratch) {
         scratch.phi = phi;
@@ -547,6 +591,7 @@ impl Network {
                 scratch.dvolume[offset + k] = dv;
             }
         }
+        self.tip_gaps(phi, &scratch.loc, &mut scratch.tip_gap);
     }
 
     /// The pressure at density `rho` [Pa] and the density state there (the tabulated
@@ -584,53 +629,96 @@ impl Network {
         scratch: &mut Scratch,
         dmdt: &mut [f64],
     ) -> FlowSummary {
-        let z = self.teeth;
-        scratch.net_mass.iter_mut().for_each(|m| *m = 0.0);
+        let n = self.chambers();
         let mut flows = FlowSummary::default();
-        let boundary_rho = [
-            scratch.boundary_density(&self.fluid, 0, op.p_inlet).rho,
-            scratch.boundary_density(&self.fluid, 1, op.p_outlet).rho,
-            scratch
-                .boundary_density(&self.fluid, 2, self.drain_pressure)
-                .rho,
-        ];
-        let end = |node: Node, rho: &[f64]| match node {
-            Node::Chamber(c) => (p[c], rho[c]),
-            Node::Inlet => (op.p_inlet, boundary_rho[0]),
-            Node::Outlet => (op.p_outlet, boundary_rho[1]),
-            Node::Drain => (self.drain_pressure, boundary_rho[2]),
-        };
-        for (index, conn) in self.connections.iter().enumerate() {
-            let a = end(conn.a, &scratch.rho);
-            let b = end(conn.b, &scratch.rho);
-            let (mdot, g, q) = self.connection_flow(
-                index,
-                conn,
-                a,
-                b,
-                scratch.loc[conn.phase],
-                scratch.phi,
-                op.omega,
-            );
-            scratch.conductance[index] = g;
-            if let Node::Chamber(a) = conn.a {
-                scratch.net_mass[a] -= mdot;
-            }
-            match conn.b {
-                Node::Chamber(b) => scratch.net_mass[b] += mdot,
-                Node::Outlet => flows.mass_to_outlet += mdot,
-                Node::Inlet => flows.mass_from_inlet -= mdot,
-                Node::Drain => flows.mass_to_drain += mdot,
-            }
-            match conn.law {
-                Law::TipLeakage { .. } => flows.tip_leakage += q.abs(),
-                Law::SideLeakage { .. } => flows.side_leakage += q.abs(),
-                Law::RadialLeakage { .. } => flows.radial_leakage += q,
-                Law::Orifice { .. } => {}
-            }
+        let boundary = [op.p_inlet, op.p_outlet, self.drain_pressure];
+        for (slot, &pb) in boundary.iter().enumerate() {
+            scratch.ext_rho[n + slot] = scratch.boundary_density(&self.fluid, slot, pb).rho;
+            scratch.ext_p[n + slot] = pb;
         }
+        scratch.ext_p[..n].copy_from_slice(&p[..n]);
+        scratch.ext_rho[..n].copy_from_slice(&scratch.rho);
+        scratch.ext_net.iter_mut().for_each(|m| *m = 0.0);
+        scratch.active.clear();
+        let s = &self.tables.summary;
+        let tip_speed = op.omega * s.tip_radius_m;
+        let constant_viscosity = self.fluid.viscosity_pressure_coefficient == 0.0;
+        let (ext_p, ext_rho) = (&scratch.ext_p, &scratch.ext_rho);
+        for (index, c) in self.compiled.iter().enumerate() {
+            let loc = scratch.loc[c.phase as usize];
+            // Closed orifices (most of them at any angle) are skipped before anything else.
+            let orifice = match c.kind {
+                Kind::Orifice(t) => {
+                    let table = &self.orifices[t as usize];
+                    let area = table.area.at(loc);
+                    if area <= 0.0 {
+                        scratch.conductance[index] = 0.0;
+                        continue;
+                    }
+                    Some((table, area))
+                }
+                _ => None,
+            };
+            let (ia, ib) = (c.a as usize, c.b as usize);
+            let (pa, pb) = (ext_p[ia], ext_p[ib]);
+            let dp = pa - pb;
+            let rho = 0.5 * (ext_rho[ia] + ext_rho[ib]);
+            let mu = if constant_viscosity {
+                self.fluid.mu_0
+            } else {
+                self.fluid.viscosity(0.5 * (pa + pb))
+            };
+            let (q, dq) = match (c.kind, orifice) {
+                // Eq. 2-5
+                (Kind::Orifice(_), Some((table, area))) => {
+                    let dh = table.hydraulic_diameter.at(loc);
+                    self.law.flow(area, dh, dp, rho, mu / rho)
+                }
+                (Kind::Tip(gear), _) => {
+                    let seal = self.tips[gear as usize].sealing_length.at(loc);
+                    if seal <= 0.0 {
+                        scratch.conductance[index] = 0.0;
+                        continue;
+                    }
+                    let gap = scratch.tip_gap[gear as usize * self.teeth + c.phase as usize];
+                    let (q, dq) = tip_leakage(
+                        s.face_width_m,
+                        gap,
+                        seal,
+                        self.tables.leakage.tip_land_width,
+                        mu,
+                        tip_speed,
+                        dp,
+                    ); // Eq. 6
+                    flows.tip_leakage += q.abs();
+                    (q, dq)
+                }
+                (Kind::Side(conductance), _) => {
+                    let g = conductance * self.fluid.mu_0 / mu; // Eq. 7
+                    flows.side_leakage += (g * dp).abs();
+                    (g * dp, g)
+                }
+                (Kind::Radial(conductance), _) => {
+                    let g = conductance * self.fluid.mu_0 / mu; // Eq. 8
+                    flows.radial_leakage += g * dp;
+                    (g * dp, g)
+                }
+                (Kind::Orifice(_), None) => unreachable!("an open orifice has its table"),
+            };
+            let (mdot, g) = (rho * q, rho * dq);
+            scratch.conductance[index] = g;
+            if g != 0.0 {
+                scratch.active.push(index as u32);
+            }
+            scratch.ext_net[ia] -= mdot;
+            scratch.ext_net[ib] += mdot;
+        }
+        flows.mass_from_inlet = -scratch.ext_net[n];
+        flows.mass_to_outlet = scratch.ext_net[n + 1];
+        flows.mass_to_drain = scratch.ext_net[n + 2];
         // Eq. 1 in mass form.
-        dmdt[..2 * z].copy_from_slice(&scratch.net_mass);
+        dmdt[..n].copy_from_slice(&scratch.ext_net[..n]);
+        scratch.net_mass.copy_from_slice(&scratch.ext_net[..n]);
         // dp/dm at fixed volume, for the Jacobian.
         for ((cap, drho), v) in scratch
             .capacity_inv
@@ -655,26 +743,36 @@ impl Network {
         let n = self.chambers();
         out[..n].iter_mut().for_each(|o| *o = 0.0);
         let mut boundary = [0.0; 3];
-        for (index, conn) in self.connections.iter().enumerate() {
-            let g = scratch.conductance[index];
-            let dpa = match conn.a {
-                Node::Chamber(a) => v[a] * scratch.capacity_inv[a],
-                _ => 0.0,
-            };
-            let dpb = match conn.b {
-                Node::Chamber(b) => v[b] * scratch.capacity_inv[b],
-                Node::Outlet => outlet_dp,
-                _ => 0.0,
-            };
-            let dm = g * (dpa - dpb);
-            if let Node::Chamber(a) = conn.a {
-                out[a] -= dm;
+        // Pressure perturbation of each extended node: chambers from their masses, the
+        // outlet from `outlet_dp`, the inlet and drain none.
+        let dp_of = |i: usize| {
+            if i < n {
+                v[i] * scratch.capacity_inv[i]
+            } else if i == n + 1 {
+                outlet_dp
+            } else {
+                0.0
             }
-            match conn.b {
-                Node::Chamber(b) => out[b] += dm,
-                Node::Outlet => boundary[0] += dm,
-                Node::Inlet => boundary[1] -= dm,
-                Node::Drain => boundary[2] += dm,
+        };
+        for &index in &scratch.active {
+            let index = index as usize;
+            let c = &self.compiled[index];
+            let (ia, ib) = (c.a as usize, c.b as usize);
+            let dm = scratch.conductance[index] * (dp_of(ia) - dp_of(ib));
+            if ia < n {
+                out[ia] -= dm;
+            } else {
+                boundary[[1, 0, 2][ia - n]] += if ia == n { dm } else { -dm };
+            }
+            if ib < n {
+                out[ib] += dm;
+            } else {
+                // (to outlet, from inlet, to drain)
+                match ib - n {
+                    0 => boundary[1] -= dm,
+                    1 => boundary[0] += dm,
+                    _ => boundary[2] += dm,
+                }
             }
         }
         boundary

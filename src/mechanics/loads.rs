@@ -70,6 +70,10 @@ use crate::hydraulics::leakage::gap_shear_stress;
 use crate::hydraulics::{Network, Operating};
 use serde::{Deserialize, Serialize};
 
+/// Teeth per gear the load evaluation keeps its scratch for on the stack (pump definitions
+/// allow 6 to 40).
+const MAX_TEETH: usize = 40;
+
 /// The loads on one gear at one instant (fixed frame; forces [N], moments [N m] CCW positive
 /// about the gear's own centre, axial forces +z towards the rear plate).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
@@ -321,6 +325,28 @@ impl LoadModel {
         self.twist
     }
 
+    /// Where chamber `k` reads its tables at shaft angle `phi` (`loc0` is chamber 0's).
+    #[inline]
+    fn chamber_loc(
+        &self,
+        t: &SurfaceTables,
+        phi: f64,
+        loc0: (usize, usize, f64),
+        k: usize,
+    ) -> (usize, usize, f64) {
+        let n = t.samples();
+        match self.pitch_samples {
+            // Chamber k reads its table k pitches earlier: the same fraction, whole
+            // samples back (exact when the pitch is a multiple of the table step).
+            Some(q) => {
+                let shift = (k * q) % n;
+                let i = (loc0.0 + n - shift) % n;
+                (i, if i + 1 == n { 0 } else { i + 1 }, loc0.2)
+            }
+            None => PeriodicTable::locate(n, t.dphi, t.chamber_phase(phi, k)),
+        }
+    }
+
     /// All loads at shaft angle `phi` with chamber pressures `p` (G0..G(z-1), N0..N(z-1))
     /// and the boundary conditions `op`. `network` must share the tables this model was
     /// built from (its gaps and gear-centre offsets may differ: they are read at each call).
@@ -364,19 +390,25 @@ impl LoadModel {
         // Half-pitch rotation from a tooth to the chamber ahead of it: -pitch/2 for G
         // (which turns clockwise), +pitch/2 for N.
         let (sh, ch_) = (0.5 * pitch).sin_cos();
+        // Local tip gaps of all teeth at once (one sin_cos per gear, `Network::tip_gaps`).
+        // On the stack for the teeth counts a pump definition allows.
+        let (mut locs_stack, mut gaps_stack) = ([(0, 0, 0.0); MAX_TEETH], [0.0; 2 * MAX_TEETH]);
+        let (mut locs_heap, mut gaps_heap) = (Vec::new(), Vec::new());
+        let (locs, gaps): (&mut [(usize, usize, f64)], &mut [f64]) = if z <= MAX_TEETH {
+            (&mut locs_stack[..z], &mut gaps_stack[..2 * z])
+        } else {
+            locs_heap.resize(z, (0, 0, 0.0));
+            gaps_heap.resize(2 * z, 0.0);
+            (&mut locs_heap, &mut gaps_heap)
+        };
+        for (k, l) in locs.iter_mut().enumerate() {
+            *l = self.chamber_loc(t, phi, loc0, k);
+        }
+        network.tip_gaps(phi, locs, gaps);
         let mut side_couette = [0.0; 2];
         let mut radial_couette = [0.0; 2];
         for k in 0..z {
-            let loc = match self.pitch_samples {
-                // Chamber k reads its table k pitches earlier: the same fraction, whole
-                // samples back (exact when the pitch is a multiple of the table step).
-                Some(q) => {
-                    let shift = (k * q) % n;
-                    let i = (loc0.0 + n - shift) % n;
-                    (i, if i + 1 == n { 0 } else { i + 1 }, loc0.2)
-                }
-                None => PeriodicTable::locate(n, t.dphi, t.chamber_phase(phi, k)),
-            };
+            let loc = locs[k];
             // Pressure loads (Eq. 14-28, 43-50, 60-62).
             add_packed(&mut g, &mut nn, &self.packed[0], p[k], loc);
             add_packed(&mut g, &mut nn, &self.packed[1], p[z + k], loc);
@@ -393,7 +425,7 @@ impl LoadModel {
                 // Tip (Eq. 29-31): shear on the covered land, against the motion.
                 let seal = network.tip_sealing_length(gear, loc);
                 if seal > 0.0 {
-                    let gap = network.tip_gap(gear, k, phi, loc);
+                    let gap = gaps[gi * z + k];
                     let mu = fluid.viscosity(0.5 * (ahead + behind));
                     // Eq. 29-30: b l_tip (mu u / h + h/2 dp / l_tip). The Poiseuille part,
                     // b h/2 dp, does not depend on the covered length; it fades out below 5 %
