@@ -72,7 +72,11 @@ fn step_histogram(pump: &PumpDefinition, tables: Arc<SurfaceTables>, parameters:
             "  {lo:6.2} - {hi:6.2}       {:6}   {:5.1} %   {:.2e}    {:.2e}",
             count[b],
             100.0 * count[b] as f64 / log.len() as f64,
-            if count[b] > 0 { sum[b] / count[b] as f64 } else { 0.0 },
+            if count[b] > 0 {
+                sum[b] / count[b] as f64
+            } else {
+                0.0
+            },
             smallest[b]
         );
     }

@@ -868,11 +868,7 @@ impl PumpModel {
         let (mut volume, mut dvolume) = (vec![0.0; n], vec![0.0; n]);
         self.network.volumes(y[0], &mut volume, &mut dvolume);
         (0..n)
-            .map(|c| {
-                self.network
-                    .pressure_at_density(y[1 + c] / volume[c])
-                    .0
-            })
+            .map(|c| self.network.pressure_at_density(y[1 + c] / volume[c]).0)
             .collect()
     }
 
@@ -1092,9 +1088,9 @@ impl PumpModel {
                 volumes: [buf[q0], buf[q0 + 1]],
             };
             let [delivery, suction] = match self.tracker.recent[1] {
-                Some(prev) if ts > prev.t => [0, 1].map(|i| {
-                    (sample.volumes[i] - prev.volumes[i]) / (ts - prev.t)
-                }),
+                Some(prev) if ts > prev.t => {
+                    [0, 1].map(|i| (sample.volumes[i] - prev.volumes[i]) / (ts - prev.t))
+                }
                 _ => [point.boundary.delivery, point.boundary.suction],
             };
             self.tracker.recent = [self.tracker.recent[1], Some(sample)];

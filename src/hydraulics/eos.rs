@@ -111,7 +111,9 @@ impl PressureTable {
     fn midpoint_error(&self, fluid: &Fluid, i: usize) -> f64 {
         let rho = (self.u0 + (i as f64 + 0.5) * self.du).exp();
         let exact = fluid.pressure_at_density(rho).0;
-        let (p, _, _) = self.lookup(rho.ln()).expect("a midpoint is inside the table");
+        let (p, _, _) = self
+            .lookup(rho.ln())
+            .expect("a midpoint is inside the table");
         (p - exact).abs() / (RELATIVE_ACCURACY * exact + ABSOLUTE_ACCURACY)
     }
 
@@ -255,7 +257,10 @@ mod tests {
                     "alpha {alpha} p {p}: {back} vs {}",
                     exact.0
                 );
-                assert!((d.drho_dp / exact.1.drho_dp - 1.0).abs() < 1e-6, "alpha {alpha} p {p}");
+                assert!(
+                    (d.drho_dp / exact.1.drho_dp - 1.0).abs() < 1e-6,
+                    "alpha {alpha} p {p}"
+                );
             }
             // Below the floor density: the floor, as the Newton inverse.
             let thin = 0.5 * fluid.density(P_FLOOR).rho;

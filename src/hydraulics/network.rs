@@ -393,12 +393,14 @@ impl Network {
                 b: node(c.b),
                 phase: c.phase as u32,
                 kind: match c.law {
-                    Law::Orifice { source } => Kind::Orifice(
-                        sources.iter().position(|s| *s == source).unwrap_or_else(|| {
-                            sources.push(source);
-                            sources.len() - 1
-                        }) as u32,
-                    ),
+                    Law::Orifice { source } => {
+                        Kind::Orifice(sources.iter().position(|s| *s == source).unwrap_or_else(
+                            || {
+                                sources.push(source);
+                                sources.len() - 1
+                            },
+                        ) as u32)
+                    }
                     Law::TipLeakage { gear } => Kind::Tip(gear as u32),
                     Law::SideLeakage { conductance } => Kind::Side(conductance),
                     Law::RadialLeakage { conductance } => Kind::Radial(conductance),

@@ -66,7 +66,6 @@
 //! | `sector_area` | m2 | (pi / z)(r_f^2 - r_s^2) | area of one root sector |
 
 use crate::geometry::{Gear, LoadCoefficients, PeriodicTable, SurfaceTables};
-use crate::hydraulics::leakage::gap_shear_stress;
 use crate::hydraulics::{Network, Operating};
 use serde::{Deserialize, Serialize};
 
@@ -390,6 +389,10 @@ impl LoadModel {
         // Half-pitch rotation from a tooth to the chamber ahead of it: -pitch/2 for G
         // (which turns clockwise), +pitch/2 for N.
         let (sh, ch_) = (0.5 * pitch).sin_cos();
+        let constant_viscosity = fluid.viscosity_pressure_coefficient == 0.0;
+        let tip_speed = omega * s.tip_radius_m;
+        let inv_fade_length = 1.0 / (0.05 * land);
+        let radial_shear_per_pa = 0.5 * h / self.radial_length;
         // Local tip gaps of all teeth at once (one sin_cos per gear, `Network::tip_gaps`).
         // On the stack for the teeth counts a pump definition allows.
         let (mut locs_stack, mut gaps_stack) = ([(0, 0, 0.0); MAX_TEETH], [0.0; 2 * MAX_TEETH]);
@@ -424,16 +427,21 @@ impl LoadModel {
                 let (ahead, behind) = (p[offset + k], p[offset + (k + 1) % z]);
                 // Tip (Eq. 29-31): shear on the covered land, against the motion.
                 let seal = network.tip_sealing_length(gear, loc);
-                if seal > 0.0 {
-                    let gap = gaps[gi * z + k];
-                    let mu = fluid.viscosity(0.5 * (ahead + behind));
+                let gap = gaps[gi * z + k];
+                if seal > 0.0 && gap > 0.0 {
+                    let mu = if constant_viscosity {
+                        fluid.mu_0
+                    } else {
+                        fluid.viscosity(0.5 * (ahead + behind))
+                    };
                     // Eq. 29-30: b l_tip (mu u / h + h/2 dp / l_tip). The Poiseuille part,
                     // b h/2 dp, does not depend on the covered length; it fades out below 5 %
                     // of the land as the leakage conductance does (`tip_leakage`), so that a
                     // round-off sliver of cover does not carry the full pressure drop.
-                    let fade = (seal / (0.05 * land)).min(1.0);
-                    let couette = gap_shear_stress(gap, 0.0, mu, omega * s.tip_radius_m); // Eq. 29
-                    let poiseuille = gap_shear_stress(gap, ahead - behind, mu, 0.0); // Eq. 29
+                    let fade = (seal * inv_fade_length).min(1.0);
+                    // Eq. 29 (`leakage::gap_shear_stress` with u = 0 and with dp = 0, inlined)
+                    let couette = mu * tip_speed / gap;
+                    let poiseuille = 0.5 * gap * (ahead - behind);
                     let f = s.face_width_m * (couette * seal + poiseuille * fade); // Eq. 30
                     loads.tip_friction_force[0] -= f * motion[0]; // Eq. 51-52
                     loads.tip_friction_force[1] -= f * motion[1];
@@ -447,14 +455,22 @@ impl LoadModel {
                     loads.side_friction_force[1] -= f * motion[1];
                     loads.side_friction_moment +=
                         resist * 2.0 * 0.5 * h * dp * self.tooth_r2_extent; // Eq. 35-37
-                    side_couette[gi] += fluid.viscosity(0.5 * (ahead + behind));
+                    side_couette[gi] += if constant_viscosity {
+                        fluid.mu_0
+                    } else {
+                        fluid.viscosity(0.5 * (ahead + behind))
+                    };
                     // Radial leakage (Eq. 38-41, 55-59) under chamber k, centred half a
                     // pitch ahead of tooth k.
                     let pc = p[offset + k];
-                    radial_couette[gi] += fluid.viscosity(0.5 * (pc + network.drain_pressure));
+                    radial_couette[gi] += if constant_viscosity {
+                        fluid.mu_0
+                    } else {
+                        fluid.viscosity(0.5 * (pc + network.drain_pressure))
+                    };
                     let cc = ca * ch_ - motion_sign * sa * sh;
                     let sc = sa * ch_ + motion_sign * ca * sh;
-                    let tau = 0.5 * h * (pc - network.drain_pressure) / self.radial_length; // Eq. 55
+                    let tau = radial_shear_per_pa * (pc - network.drain_pressure); // Eq. 55
                     let f = 2.0 * tau * self.sector_area; // Eq. 57, both faces
                     loads.radial_friction_force[0] -= f * cc; // Eq. 58-59, inwards
                     loads.radial_friction_force[1] -= f * sc;
