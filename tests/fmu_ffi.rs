@@ -241,9 +241,11 @@ fn fmu_state_rolls_back_bit_for_bit_and_serialized_state_restores_in_a_fresh_ins
 
     // A serialized state restarts BDF at order one: over the next 30 steps the
     // continuation differs from the in-memory one only by integration error. Measured at
-    // the default rtol 1e-7: delivered volume within 1.6e-12 m3 (1.1e-7 of the
-    // displacement), chamber pressures within 9.1e-5 of the outlet pressure; asserted
-    // within 1e-6 and 1e-3.
+    // rtol 1e-7: delivered volume within 1.6e-12 m3 (1.1e-7 of the displacement), chamber
+    // pressures within 9.1e-5 of the outlet pressure; at the default rtol 1e-6 the
+    // pressures within 2.0e-3 (the integration error grows faster than rtol at one
+    // instant: a restarted step sequence also shifts the fast pressure transients in
+    // time); asserted within 1e-6 and 1e-2.
     let displacement = 14.5e-6;
     let (mut dv, mut dp) = (0.0f64, 0.0f64);
     for (a, b) in from_bytes_fresh.iter().zip(&first) {
@@ -254,7 +256,7 @@ fn fmu_state_rolls_back_bit_for_bit_and_serialized_state_restores_in_a_fresh_ins
     }
     eprintln!("serialized vs in-memory continuation: |dV| {dv:e} m3, max |dp| / p_out {dp:e}");
     assert!(dv < 1e-6 * displacement, "{dv:e}");
-    assert!(dp < 1e-3, "{dp:e}");
+    assert!(dp < 1e-2, "{dp:e}");
 }
 
 /// `inputs.linear`: with constant inputs the run is the held one, bit for bit; after a drop

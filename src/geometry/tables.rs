@@ -345,7 +345,7 @@ mod tests {
         // An opening-like area: zero, a ramp with a kink, a plateau, zero again.
         let area = |phi: f64| {
             let x = phi.to_degrees();
-            if x < 30.0 || x > 200.0 {
+            if !(30.0..=200.0).contains(&x) {
                 0.0
             } else if x < 60.0 {
                 (x - 30.0) * 1e-7

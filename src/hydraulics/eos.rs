@@ -228,9 +228,10 @@ mod tests {
     #[test]
     fn table_agrees_with_the_newton_inverse() {
         for alpha in [1e-3, 1e-6, 0.0, 0.05] {
-            let mut c = config::Fluid::default();
-            c.air_volume_fraction = alpha;
-            let fluid = Fluid::from_config(&c);
+            let fluid = Fluid::from_config(&config::Fluid {
+                air_volume_fraction: alpha,
+                ..Default::default()
+            });
             let table = PressureTable::new(&fluid);
             eprintln!(
                 "alpha {alpha}: {:.1} % of the intervals answered by the table, all above {:.3e} Pa",
