@@ -252,6 +252,9 @@ struct Shared {
     boundary: BoundaryRates,
     /// Right-hand side written by a Jacobian-vector product that had to re-linearise.
     dy_buffer: Vec<f64>,
+    /// Scratch of the output evaluations (`PumpModel::point_outputs`), kept apart from the
+    /// solver's linearisation in `scratch`.
+    output_scratch: Scratch,
 }
 
 /// The outlet port as a control volume coupled to a transmission line (TLM, as in Hopsan
@@ -681,6 +684,7 @@ impl PumpModel {
             tlm,
             boundary: BoundaryRates::default(),
             dy_buffer: Vec::new(),
+            output_scratch: network.scratch(),
         }));
         let (s1, s2) = (shared.clone(), shared.clone());
         let rhs: RhsFn = Box::new(move |y, t, dy| lock(&s1).evaluate(y, t, dy));
@@ -906,9 +910,20 @@ impl PumpModel {
     /// Flows and torque of the state `y` at time `t`.
     fn point_outputs(&self, y: &[f64], t: f64, dy: &mut [f64]) -> PointOutputs {
         let (flows, boundary, inputs, p) = {
-            let mut s = lock(&self.shared);
+            let mut guard = lock(&self.shared);
+            let s = &mut *guard;
+            // Evaluate in the output scratch, leaving the solver's linearisation in place:
+            // the next Jacobian-vector product at the solver's state then needs no new
+            // evaluation (an output sample every table step used to cost one).
+            std::mem::swap(&mut s.scratch, &mut s.output_scratch);
+            let solver_point = s.linearised_at.take();
+            let solver_rates = (s.flows, s.boundary);
             s.evaluate(y, t, dy);
-            (s.flows, s.boundary, s.ramp.at(t), s.pressure.clone())
+            let result = (s.flows, s.boundary, s.ramp.at(t), s.pressure.clone());
+            std::mem::swap(&mut s.scratch, &mut s.output_scratch);
+            s.linearised_at = solver_point;
+            (s.flows, s.boundary) = solver_rates;
+            result
         };
         let mut op = inputs.operating();
         op.p_outlet = boundary.p_outlet;
