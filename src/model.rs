@@ -20,7 +20,7 @@
 //! pump at 1500 rev/min, 200 bar, against rtol 1e-9 (`gearpump simulate --json --rtol R
 //! --trace`): at 1e-6 the mean flow agrees to 3e-7, the mean torque to 1e-6, the peak
 //! chamber pressure to 0.07 %, the flow non-uniformity to 1 % (0.1541 vs 0.1528) and no
-//! sampled flow is off by more than 0.04 L/min (0.2 %), with 4400 steps per revolution
+//! sampled flow is off by more than 0.042 L/min (0.2 %), with 4400 steps per revolution
 //! against 7800 at 1e-7; at 1e-5 (2560 steps) single sampled flows were off by 1 L/min
 //! and the non-uniformity by 28 %.
 //! Measured before settling on masses: pressure states with an absolute tolerance of 10 Pa
