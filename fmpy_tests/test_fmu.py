@@ -38,11 +38,9 @@ def run_mean_step_average(result):
     return float(np.mean(result["outlet.Q_avg"]))
 
 
-# outlet.Q is the instantaneous delivery flow at the communication points, outlet.Q_avg the
-# exact average over each step (delivered volume / step). Measured at the default rtol 1e-7:
-# the run means of outlet.Q and outlet.Q_avg within 0.07 % and 0.03 % of the periodic
-# steady state. (At rtol 1e-6 outlet.Q had one-sample spikes and its sampled mean was off by
-# up to 0.85 %: the step average is the robust measure of delivered flow.)
+# outlet.Q is the delivery flow at the communication points (averaged over the last table
+# step of rotation, from the delivered-volume quadrature), outlet.Q_avg the exact average
+# over each communication step (delivered volume / step).
 
 
 def test_mean_flow_agrees_with_gearpump_simulate(fmpy_run, gearpump):

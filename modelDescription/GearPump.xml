@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="GearPump" guid="{2ba75db4-45c3-54ba-8cb8-645f01d4b8fd}" description="External gear pump, lumped parameters per tooth-space volume: gearpump reference pump (helical, 14.5 cm3/rev) (z = 12)" version="0.1.0" generationTool="gearpump 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="GearPump" guid="{fa2d80f7-c6a3-50ac-a1d9-54f7a81b8269}" description="External gear pump, lumped parameters per tooth-space volume: gearpump reference pump (helical, 14.5 cm3/rev) (z = 12)" version="0.1.0" generationTool="gearpump 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="GearPump" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -57,7 +57,7 @@
     <Category name="logStatusFatal" description="Calls that returned fmi2Fatal (internal errors)"/>
     <Category name="logAll" description="Every message"/>
   </LogCategories>
-  <DefaultExperiment startTime="0.0" stopTime="0.2" tolerance="1e-7" stepSize="0.0001"/>
+  <DefaultExperiment startTime="0.0" stopTime="0.2" tolerance="1e-6" stepSize="0.0001"/>
   <ModelVariables>
     <ScalarVariable name="inlet.p" valueReference="1" description="Inlet port pressure, absolute" causality="input" variability="continuous">
       <Real unit="Pa" displayUnit="bar" start="112000.0"/>
@@ -74,10 +74,10 @@
     <ScalarVariable name="outlet.Zc" valueReference="5" description="TLM characteristic impedance of the line at the outlet (used when outlet.tlm), &gt; 0" causality="input" variability="continuous">
       <Real unit="Pa.s/m3" start="12000000000.0"/>
     </ScalarVariable>
-    <ScalarVariable name="outlet.Q" valueReference="10" description="Delivery flow into the outlet port at the communication point" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="outlet.Q" valueReference="10" description="Delivery flow into the outlet port at the communication point: volume delivered since the latest table sample at least one table step (solver.table_step of rotation) back, over that time (robust to the solver tolerance; the orifice flow itself with the shaft stopped)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m3/s" displayUnit="l/min"/>
     </ScalarVariable>
-    <ScalarVariable name="inlet.Q" valueReference="11" description="Suction flow from the inlet port at the communication point" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="inlet.Q" valueReference="11" description="Suction flow from the inlet port at the communication point: volume sucked since the latest table sample at least one table step back, over that time" causality="output" variability="continuous" initial="calculated">
       <Real unit="m3/s" displayUnit="l/min"/>
     </ScalarVariable>
     <ScalarVariable name="outlet.Q_avg" valueReference="12" description="Delivery flow averaged over the last communication step" causality="output" variability="continuous" initial="calculated">
@@ -342,7 +342,7 @@
       <Real unit="1" start="1000.0"/>
     </ScalarVariable>
     <ScalarVariable name="solver.rtol" valueReference="130" description="Relative tolerance of the chamber pressures (BDF error control)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" start="1e-7"/>
+      <Real unit="1" start="1e-6"/>
     </ScalarVariable>
     <ScalarVariable name="solver.table_step" valueReference="131" description="Shaft-angle spacing of the surface tables" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" displayUnit="deg" start="0.004363323129985824"/>

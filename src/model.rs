@@ -11,12 +11,18 @@
 //!
 //! Tolerances: the error of a chamber mass is bounded by rtol (|m| + m_ref), m_ref the mass
 //! of the smallest chamber volume at the inlet density. A relative mass error e is a
-//! pressure error of e beta_eff: about 130 Pa at 200 bar for rtol 1e-7, 15 Pa at the inlet.
-//! The default is 1e-7 because the instantaneous port flows are sensitive to it: a chamber
-//! wide open to a port passes litres per minute per kPa of pressure error. Measured on the
-//! reference pump at 1500 rev/min, 200 bar: delivery-flow non-uniformity 2.01 / 0.236 /
-//! 0.214 at rtol 1e-6 / 1e-7 / 1e-8 (spurious one-sample spikes at 1e-6), while the mean
-//! flow agrees to 3e-6 across all three.
+//! pressure error of e beta_eff: about 1.3 kPa at 200 bar for rtol 1e-6, 150 Pa at the
+//! inlet. The instantaneous orifice flow of a chamber wide open to a port amplifies that
+//! error (several L/min per kPa), so the reported port flows are sample-window averages
+//! of the delivered and sucked volumes (quadrature states; see
+//! [`StepOutputs::delivery_flow`] and [`RevolutionTrace::delivery_flow`]), which stay
+//! within the tolerance. The default 1e-6 is chosen from measurements on the reference
+//! pump at 1500 rev/min, 200 bar, against rtol 1e-9 (`gearpump simulate --json --rtol R
+//! --trace`): at 1e-6 the mean flow agrees to 3e-7, the mean torque to 1e-6, the peak
+//! chamber pressure to 0.07 %, the flow non-uniformity to 1 % (0.1541 vs 0.1528) and no
+//! sampled flow is off by more than 0.042 L/min (0.2 %), with 4400 steps per revolution
+//! against 7800 at 1e-7; at 1e-5 (2560 steps) single sampled flows were off by 1 L/min
+//! and the non-uniformity by 28 %.
 //! Measured before settling on masses: pressure states with an absolute tolerance of 10 Pa
 //! gave 1e-3 mass-balance errors per revolution in air-laden (soft) chambers, log-pressure
 //! states 8e-6; masses close it to round-off because the balance is then a linear
@@ -85,7 +91,7 @@ pub enum ModelError {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ModelParameters {
     /// Relative tolerance of the chamber masses (a pressure error of rtol x bulk modulus).
-    /// Default 1e-7.
+    /// Default 1e-6 (see the module documentation for the measurements behind it).
     pub rtol: f64,
     /// Sample spacing of the surface tables [rad]. Default 0.25 deg.
     pub table_step: f64,
@@ -111,7 +117,7 @@ pub enum OutletCoupling {
 impl Default for ModelParameters {
     fn default() -> Self {
         Self {
-            rtol: 1e-7,
+            rtol: 1e-6,
             table_step: 0.25f64.to_radians(),
             outlet_coupling: OutletCoupling::Pressure,
             micromotion: MicromotionMode::FixedCentres,
@@ -244,6 +250,11 @@ struct Shared {
     tlm: Option<OutletTlm>,
     /// Rates of the boundary quadratures at the last evaluation.
     boundary: BoundaryRates,
+    /// Right-hand side written by a Jacobian-vector product that had to re-linearise.
+    dy_buffer: Vec<f64>,
+    /// Scratch of the output evaluations (`PumpModel::point_outputs`), kept apart from the
+    /// solver's linearisation in `scratch`.
+    output_scratch: Scratch,
 }
 
 /// The outlet port as a control volume coupled to a transmission line (TLM, as in Hopsan
@@ -289,7 +300,7 @@ impl Shared {
         let fluid = &network.fluid;
         // With TLM the outlet pressure is the port volume's, from its mass.
         let port = self.tlm.map(|tlm| {
-            let (p, d) = fluid.pressure_at_density(y[1 + n] / tlm.volume);
+            let (p, d) = network.pressure_at_density(y[1 + n] / tlm.volume);
             (tlm, p, d)
         });
         if let Some((_, p, _)) = port {
@@ -299,8 +310,9 @@ impl Shared {
         network.pressures_from_masses(&y[1..1 + n], &mut self.scratch, &mut self.pressure);
         let flows = network.mass_rates(&self.pressure, &op, &mut self.scratch, &mut dy[1..1 + n]);
         dy[0] = inputs.omega;
-        let rho_out = fluid.density(op.p_outlet).rho;
-        let rho_in = fluid.density(inputs.p_inlet).rho;
+        // The boundary densities memoised by mass_rates at these pressures.
+        let rho_out = self.scratch.boundary_density(fluid, 1, op.p_outlet).rho;
+        let rho_in = self.scratch.boundary_density(fluid, 0, inputs.p_inlet).rho;
         let (delivery, mass_out) = match port {
             Some((tlm, p, d)) => {
                 let q_line = (p - tlm.c) / tlm.zc;
@@ -339,24 +351,29 @@ impl Shared {
         let n = self.network.chambers();
         let fresh = matches!(&self.linearised_at, Some((tt, yy)) if *tt == t && yy.as_slice() == y);
         if !fresh {
-            let mut dy = vec![0.0; y.len()];
+            let mut dy = std::mem::take(&mut self.dy_buffer);
+            dy.resize(y.len(), 0.0);
             self.evaluate(y, t, &mut dy);
+            self.dy_buffer = dy;
         }
         out[0] = 0.0;
         let q0 = self.quadrature_start();
         let fluid = &self.network.fluid;
         // With TLM: the outlet pressure moves with the port mass, dp = dm / (rho' V).
-        let port = self.tlm.map(|tlm| {
-            let p = self.boundary.p_outlet;
-            let d = fluid.density(p);
-            (tlm, p, d, v[1 + n] / (d.drho_dp * tlm.volume))
-        });
+        let port = match self.tlm {
+            Some(tlm) => {
+                let p = self.boundary.p_outlet;
+                let d = self.scratch.boundary_density(fluid, 1, p);
+                Some((tlm, p, d, v[1 + n] / (d.drho_dp * tlm.volume)))
+            }
+            None => None,
+        };
         let outlet_dp = port.map_or(0.0, |(.., dp)| dp);
         let b = self
             .network
             .jvp(&self.scratch, &v[1..1 + n], &mut out[1..1 + n], outlet_dp);
         let inputs = self.ramp.at(t);
-        let rho_in = fluid.density(inputs.p_inlet).rho;
+        let rho_in = self.scratch.boundary_density(fluid, 0, inputs.p_inlet).rho;
         // The quadrature rows, so that the linear invariant (mass) holds for every Newton
         // iterate, not only at convergence.
         let (delivery, mass_out) = match port {
@@ -367,7 +384,10 @@ impl Shared {
                 out[1 + n] = b[0] - dm_line;
                 (dp / tlm.zc, dm_line)
             }
-            None => (b[0] / fluid.density(inputs.p_outlet).rho, b[0]),
+            None => (
+                b[0] / self.scratch.boundary_density(fluid, 1, inputs.p_outlet).rho,
+                b[0],
+            ),
         };
         out[q0..q0 + 5].copy_from_slice(&[delivery, b[1] / rho_in, mass_out, b[1], b[2]]);
     }
@@ -390,9 +410,22 @@ pub struct StepOutputs {
     pub shaft_angle: f64,
     /// Pressure at the outlet interface [Pa]: the input, or with TLM the port volume's.
     pub outlet_pressure: f64,
-    /// Delivery flow into the outlet port at the communication point [m3/s] (outlet density).
+    /// Delivery flow into the outlet port at the communication point [m3/s] (outlet
+    /// density), averaged over the last one to two table steps of shaft rotation: the
+    /// delivered volume (a quadrature state) since the latest uniform-angle sample at
+    /// least one table step behind, over the time since (0.25-0.5 deg of rotation by
+    /// default, 28-56 us at 1500 rev/min). Why not the orifice flow at the instant: a
+    /// chamber wide open to a port passes several L/min per kPa of pressure difference, so
+    /// the instantaneous orifice flows amplify the integration error of the chamber
+    /// pressures (rtol x beta_eff, 13 kPa at rtol 1e-5: a non-uniformity of 10-24 instead
+    /// of 0.16 was measured), while the delivered volume is a quadrature whose error stays
+    /// within the tolerance. The window spans less than 2 % of a tooth period at the
+    /// default table step. Without such a window (start of a run, shaft at rest) it is
+    /// the instantaneous orifice flow. With a transmission-line outlet it is the flow into
+    /// the line at the instant, (p_port - c) / Zc, a smooth function of the port pressure.
     pub delivery_flow: f64,
-    /// Suction flow from the inlet port at the communication point [m3/s] (inlet density).
+    /// Suction flow from the inlet port at the communication point [m3/s] (inlet
+    /// density), averaged as [`StepOutputs::delivery_flow`].
     pub suction_flow: f64,
     /// Delivery flow averaged over the last step [m3/s].
     pub delivery_flow_avg: f64,
@@ -479,6 +512,11 @@ pub struct RevolutionTrace {
     /// Shaft angle within the revolution [rad].
     pub angle: Vec<f64>,
     pub time: Vec<f64>,
+    /// Delivery and suction flows averaged over the sample interval that ends at this
+    /// sample [m3/s]: delivered (sucked) volume over the interval / its duration, from the
+    /// quadrature states. Unlike the orifice flows at an instant, this does not amplify the
+    /// error of the chamber pressures (see [`StepOutputs::delivery_flow`]). The first
+    /// sample of a run, which has no interval behind it, holds the instantaneous flow.
     pub delivery_flow: Vec<f64>,
     pub suction_flow: Vec<f64>,
     pub torque: Vec<f64>,
@@ -517,6 +555,19 @@ struct RevolutionTracker {
     next_sample: u64,
     samples_per_rev: u64,
     trace: RevolutionTrace,
+    /// The last two uniform-angle samples (older first): the windows of the sample-averaged
+    /// port flows (see [`StepOutputs::delivery_flow`]).
+    #[serde(default)]
+    recent: [Option<FlowSample>; 2],
+}
+
+/// Time, shaft angle and the delivered and sucked volumes (quadrature states) at one
+/// uniform-angle sample.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+struct FlowSample {
+    t: f64,
+    phi: f64,
+    volumes: [f64; 2],
 }
 
 /// A saved model state (in memory, exact).
@@ -570,6 +621,9 @@ pub struct PumpModel {
     /// Whether the centres follow the mean loads with a lag: with
     /// [`MicromotionMode::Converged`], except inside [`PumpModel::converge_micromotion`].
     follow_loads: bool,
+    /// Debug record of the accepted internal steps, (shaft angle at the start, step size),
+    /// when switched on by [`PumpModel::record_steps`].
+    step_log: Option<Vec<(f64, f64)>>,
 }
 
 fn lock(shared: &Mutex<Shared>) -> std::sync::MutexGuard<'_, Shared> {
@@ -630,6 +684,8 @@ impl PumpModel {
             pressure: vec![0.0; n],
             tlm,
             boundary: BoundaryRates::default(),
+            dy_buffer: Vec::new(),
+            output_scratch: network.scratch(),
         }));
         let (s1, s2) = (shared.clone(), shared.clone());
         let rhs: RhsFn = Box::new(move |y, t, dy| lock(&s1).evaluate(y, t, dy));
@@ -672,6 +728,7 @@ impl PumpModel {
                 next_sample: 0,
                 samples_per_rev,
                 trace: RevolutionTrace::default(),
+                recent: [None; 2],
             },
             last: None,
             last_trace: RevolutionTrace::default(),
@@ -683,6 +740,7 @@ impl PumpModel {
             loads,
             bearings,
             follow_loads: parameters_micromotion == MicromotionMode::Converged,
+            step_log: None,
         };
         model.outputs = model.instantaneous_outputs();
         Ok(model)
@@ -815,12 +873,7 @@ impl PumpModel {
         let (mut volume, mut dvolume) = (vec![0.0; n], vec![0.0; n]);
         self.network.volumes(y[0], &mut volume, &mut dvolume);
         (0..n)
-            .map(|c| {
-                self.network
-                    .fluid
-                    .pressure_at_density(y[1 + c] / volume[c])
-                    .0
-            })
+            .map(|c| self.network.pressure_at_density(y[1 + c] / volume[c]).0)
             .collect()
     }
 
@@ -843,12 +896,35 @@ impl PumpModel {
         self.integrator.statistics()
     }
 
+    /// Debug option: record every accepted internal step as (driving-shaft angle at its
+    /// start [rad], step size [s]) from now on (`on = false` stops and clears the record).
+    /// For the step-size histograms of the simulate bench; not part of a saved state.
+    pub fn record_steps(&mut self, on: bool) {
+        self.step_log = on.then(Vec::new);
+    }
+
+    /// The steps recorded since [`PumpModel::record_steps`] was switched on.
+    pub fn step_log(&self) -> &[(f64, f64)] {
+        self.step_log.as_deref().unwrap_or(&[])
+    }
+
     /// Flows and torque of the state `y` at time `t`.
     fn point_outputs(&self, y: &[f64], t: f64, dy: &mut [f64]) -> PointOutputs {
         let (flows, boundary, inputs, p) = {
-            let mut s = lock(&self.shared);
+            let mut guard = lock(&self.shared);
+            let s = &mut *guard;
+            // Evaluate in the output scratch, leaving the solver's linearisation in place:
+            // the next Jacobian-vector product at the solver's state then needs no new
+            // evaluation (an output sample every table step used to cost one).
+            std::mem::swap(&mut s.scratch, &mut s.output_scratch);
+            let solver_point = s.linearised_at.take();
+            let solver_rates = (s.flows, s.boundary);
             s.evaluate(y, t, dy);
-            (s.flows, s.boundary, s.ramp.at(t), s.pressure.clone())
+            let result = (s.flows, s.boundary, s.ramp.at(t), s.pressure.clone());
+            std::mem::swap(&mut s.scratch, &mut s.output_scratch);
+            s.linearised_at = solver_point;
+            (s.flows, s.boundary) = solver_rates;
+            result
         };
         let mut op = inputs.operating();
         op.p_outlet = boundary.p_outlet;
@@ -872,12 +948,24 @@ impl PumpModel {
             ..
         } = self.point_outputs(&y, t, &mut dy);
         self.dy = dy;
+        let [mut delivery_flow, suction_flow] = self
+            .windowed_flows(t, &y)
+            .unwrap_or([boundary.delivery, boundary.suction]);
+        if matches!(
+            self.parameters.outlet_coupling,
+            OutletCoupling::TransmissionLine
+        ) {
+            // With a transmission-line outlet the flow into the line, (p_port - c) / Zc, is
+            // a smooth function of the port volume's pressure (no wide-open orifice in
+            // between): report it at the instant, as the line receives it.
+            delivery_flow = boundary.delivery;
+        }
         StepOutputs {
             time: t,
             shaft_angle: y[0],
             outlet_pressure: boundary.p_outlet,
-            delivery_flow: boundary.delivery,
-            suction_flow: boundary.suction,
+            delivery_flow,
+            suction_flow,
             delivery_flow_avg: self.outputs.delivery_flow_avg,
             suction_flow_avg: self.outputs.suction_flow_avg,
             delivered_volume: y[self.q0],
@@ -888,6 +976,34 @@ impl PumpModel {
             pressure_torque: loads.pressure_torque,
             loads,
         }
+    }
+
+    /// Delivery and suction flows averaged from the latest uniform-angle sample at least one
+    /// table step of rotation behind the state (t, y) (see [`StepOutputs::delivery_flow`]);
+    /// None without such a sample or when the window is stale (more than 2.5 table steps
+    /// at the present speed: the shaft slowed down or stopped).
+    fn windowed_flows(&self, t: f64, y: &[f64]) -> Option<[f64; 2]> {
+        let dphi_sample = TAU / self.tracker.samples_per_rev as f64;
+        let omega = self.inputs_at(t).omega;
+        if omega <= 0.0 {
+            return None;
+        }
+        let start = self
+            .tracker
+            .recent
+            .iter()
+            .rev()
+            .flatten()
+            .find(|s| y[0] - s.phi >= dphi_sample * (1.0 - 1e-9))?;
+        let dt = t - start.t;
+        if !(dt > 0.0 && dt * omega <= 2.5 * dphi_sample) {
+            return None;
+        }
+        let q0 = self.q0;
+        Some([
+            (y[q0] - start.volumes[0]) / dt,
+            (y[q0 + 1] - start.volumes[1]) / dt,
+        ])
     }
 
     /// Integrate to `t_end`. On error the model stays at the last accepted internal step
@@ -961,6 +1077,9 @@ impl PumpModel {
     /// pressure extremes, uniform-angle samples, completed revolutions.
     fn after_step(&mut self, t0: f64, phi0: f64, t1: f64) -> Result<(), ModelError> {
         let phi1 = self.y[0];
+        if let Some(log) = self.step_log.as_mut() {
+            log.push((phi0, t1 - t0));
+        }
         let dphi_sample = TAU / self.tracker.samples_per_rev as f64;
         let mut buf = vec![0.0; self.y.len()];
         let mut dbuf = vec![0.0; self.y.len()];
@@ -987,11 +1106,24 @@ impl PumpModel {
                 completed = true;
             }
             let point = self.point_outputs(&buf, ts, &mut dbuf);
+            let q0 = self.q0;
+            let sample = FlowSample {
+                t: ts,
+                phi: buf[0],
+                volumes: [buf[q0], buf[q0 + 1]],
+            };
+            let [delivery, suction] = match self.tracker.recent[1] {
+                Some(prev) if ts > prev.t => {
+                    [0, 1].map(|i| (sample.volumes[i] - prev.volumes[i]) / (ts - prev.t))
+                }
+                _ => [point.boundary.delivery, point.boundary.suction],
+            };
+            self.tracker.recent = [self.tracker.recent[1], Some(sample)];
             let tr = &mut self.tracker.trace;
             tr.angle.push(k as f64 * dphi_sample);
             tr.time.push(ts);
-            tr.delivery_flow.push(point.boundary.delivery);
-            tr.suction_flow.push(point.boundary.suction);
+            tr.delivery_flow.push(delivery);
+            tr.suction_flow.push(suction);
             tr.outlet_pressure.push(point.boundary.p_outlet);
             let l = &point.loads;
             tr.torque.push(l.shaft_torque);

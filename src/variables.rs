@@ -719,7 +719,7 @@ pub fn pump_model_info(pump: &PumpDefinition) -> ModelInfo {
         Continuous,
         "m3/s",
         Some("l/min"),
-        "Delivery flow into the outlet port at the communication point",
+        "Delivery flow into the outlet port at the communication point: volume delivered since the latest table sample at least one table step (solver.table_step of rotation) back, over that time (robust to the solver tolerance; the orifice flow itself with the shaft stopped)",
     ));
     v.push(output(
         vr::INLET_Q,
@@ -727,7 +727,7 @@ pub fn pump_model_info(pump: &PumpDefinition) -> ModelInfo {
         Continuous,
         "m3/s",
         Some("l/min"),
-        "Suction flow from the inlet port at the communication point",
+        "Suction flow from the inlet port at the communication point: volume sucked since the latest table sample at least one table step back, over that time",
     ));
     v.push(output(
         vr::OUTLET_Q_AVG,

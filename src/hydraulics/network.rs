@@ -27,10 +27,11 @@
 //! equations, which BDF preserves exactly (to the Newton tolerance): the mass balance closes
 //! to round-off whatever the time step, instead of to the integration error.
 
+use super::eos::PressureTable;
 use super::leakage::{radial_leakage_conductance, side_leakage_conductance, tip_leakage};
 use super::orifice::OrificeLaw;
 use crate::config::{PortSide, PumpDefinition};
-use crate::fluid::Fluid;
+use crate::fluid::{DensityState, Fluid};
 use crate::geometry::{Gear, OrificeTable, PeriodicTable, SurfaceTables};
 use serde::Serialize;
 use std::sync::Arc;
@@ -122,6 +123,34 @@ pub struct Scratch {
     pub conductance: Vec<f64>,
     /// dp_i/dm_i = 1 / (rho'_i V_i).
     pub capacity_inv: Vec<f64>,
+    /// Tip gaps of every tooth at `phi` (G's then N's), from [`Network::tip_gaps`].
+    tip_gap: Vec<f64>,
+    /// The connections with a non-zero conductance at the last evaluation: the
+    /// Jacobian-vector products (n of them per Jacobian) visit only these (most orifices
+    /// are closed at any angle).
+    active: Vec<u32>,
+    /// Pressure, density and net mass inflow of the extended nodes (chambers, then inlet,
+    /// outlet, drain).
+    ext_p: Vec<f64>,
+    ext_rho: Vec<f64>,
+    ext_net: Vec<f64>,
+    /// Densities of the boundaries (inlet, outlet, drain) at the pressures they were last
+    /// evaluated at: the boundary pressures change only with the inputs, and the density law
+    /// costs two `powf`.
+    boundary_density: [(f64, DensityState); 3],
+}
+
+impl Scratch {
+    /// Density of boundary `slot` (0 inlet, 1 outlet, 2 drain) at pressure `p`, memoised.
+    #[inline]
+    pub fn boundary_density(&mut self, fluid: &Fluid, slot: usize, p: f64) -> DensityState {
+        let (p_memo, d) = &mut self.boundary_density[slot];
+        if *p_memo != p {
+            *p_memo = p;
+            *d = fluid.density(p);
+        }
+        *d
+    }
 }
 
 /// The network: its connections, the tables and the fluid.
@@ -129,6 +158,8 @@ pub struct Scratch {
 pub struct Network {
     pub tables: Arc<SurfaceTables>,
     pub fluid: Fluid,
+    /// The tabulated inverse of the fluid's density law (see `eos`).
+    pub eos: Arc<PressureTable>,
     pub law: OrificeLaw,
     pub connections: Vec<Connection>,
     pub teeth: usize,
@@ -140,12 +171,92 @@ pub struct Network {
     pub centre_offsets: [[f64; 2]; 2],
     /// Column stem of each groove in the tables' CSV files (`groove{i}_{plate}_{port}`).
     groove_labels: Vec<String>,
+    /// The smoothed orifice tables, and for each connection the index of its table (orifices
+    /// only).
+    orifices: Arc<Vec<SmoothOrifice>>,
+    /// The connections as the right-hand side reads them, in the order of `connections`.
+    compiled: Vec<Compiled>,
+    /// The smoothed tip tables of G and N.
+    tips: Arc<[SmoothTip; 2]>,
+    /// (cos, sin) of k pitches, k in 0..z, for the eccentric tip gaps.
+    pitch_rotations: Vec<[f64; 2]>,
 }
 
-#[inline]
-fn lin(t: &PeriodicTable, (i, j, f): (usize, usize, f64)) -> f64 {
-    let v = &t.values;
-    v[i] + f * (v[j] - v[i])
+/// A table of the right-hand side, interpolated by the monotone C1 cubic through its
+/// samples ([`PeriodicTable::monotone_slopes`]), packed as (value, slope x dphi) per sample
+/// for the lookup.
+///
+/// Why not linear interpolation: its slope jumps at every sample, and a chamber open to a
+/// port follows the opening area quasi-statically (its pressure difference goes with
+/// 1 / A^2), so every sample was a small front the error control had to resolve: measured
+/// on the reference pump at rtol 1e-7, the steps were spread evenly over the shaft angle
+/// at about 5 us and grew with the number of samples (6518 / 8572 / 13079 steps per
+/// revolution at 0.5 / 0.25 / 0.125 deg).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SmoothTable {
+    nodes: Vec<[f64; 2]>,
+}
+
+impl SmoothTable {
+    pub fn new(table: &PeriodicTable, dphi: f64) -> Self {
+        let slopes = table.monotone_slopes(dphi);
+        Self {
+            nodes: table
+                .values
+                .iter()
+                .zip(&slopes.values)
+                .map(|(&v, &m)| [v, m * dphi])
+                .collect(),
+        }
+    }
+
+    /// The interpolant at the located angle; exactly zero between two zero samples.
+    #[inline]
+    pub fn at(&self, (i, j, t): (usize, usize, f64)) -> f64 {
+        let [y0, m0] = self.nodes[i];
+        let [y1, m1] = self.nodes[j];
+        if y0 == y1 && m0 == 0.0 && m1 == 0.0 {
+            return y0;
+        }
+        let t2 = t * t;
+        let t3 = t2 * t;
+        let h01 = 3.0 * t2 - 2.0 * t3;
+        y0 + h01 * (y1 - y0) + (t3 - 2.0 * t2 + t) * m0 + (t3 - t2) * m1
+    }
+}
+
+/// A connection laid out for the right-hand side: ends as indices into the extended node
+/// arrays (chambers 0..2z, then inlet, outlet, drain), its table phase and its law.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Compiled {
+    a: u32,
+    b: u32,
+    phase: u32,
+    kind: Kind,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Kind {
+    /// Index of the smoothed orifice table.
+    Orifice(u32),
+    /// Tip leakage of gear 0 (G) or 1 (N).
+    Tip(u32),
+    Side(f64),
+    Radial(f64),
+}
+
+/// Area and hydraulic diameter of one orifice source, smoothed.
+#[derive(Debug, Clone, PartialEq)]
+struct SmoothOrifice {
+    area: SmoothTable,
+    hydraulic_diameter: SmoothTable,
+}
+
+/// The tip tables of one gear's leading tooth, smoothed.
+#[derive(Debug, Clone, PartialEq)]
+struct SmoothTip {
+    gap: SmoothTable,
+    sealing_length: SmoothTable,
 }
 
 #[inline]
@@ -267,8 +378,64 @@ impl Network {
                 });
             }
         }
+        let dphi = tables.dphi;
+        let mut sources: Vec<OrificeSource> = Vec::new();
+        let node = |n: Node| match n {
+            Node::Chamber(c) => c as u32,
+            Node::Inlet => 2 * z as u32,
+            Node::Outlet => 2 * z as u32 + 1,
+            Node::Drain => 2 * z as u32 + 2,
+        };
+        let compiled = connections
+            .iter()
+            .map(|c| Compiled {
+                a: node(c.a),
+                b: node(c.b),
+                phase: c.phase as u32,
+                kind: match c.law {
+                    Law::Orifice { source } => {
+                        Kind::Orifice(sources.iter().position(|s| *s == source).unwrap_or_else(
+                            || {
+                                sources.push(source);
+                                sources.len() - 1
+                            },
+                        ) as u32)
+                    }
+                    Law::TipLeakage { gear } => Kind::Tip(gear as u32),
+                    Law::SideLeakage { conductance } => Kind::Side(conductance),
+                    Law::RadialLeakage { conductance } => Kind::Radial(conductance),
+                },
+            })
+            .collect();
+        let orifices = sources
+            .iter()
+            .map(|&source| {
+                let t = Self::orifice_table_of(&tables, source);
+                SmoothOrifice {
+                    area: SmoothTable::new(&t.area, dphi),
+                    hydraulic_diameter: SmoothTable::new(&t.hydraulic_diameter, dphi),
+                }
+            })
+            .collect();
+        let tip = |ch: &crate::geometry::ChamberTables| SmoothTip {
+            gap: SmoothTable::new(&ch.tip_gap, dphi),
+            sealing_length: SmoothTable::new(&ch.tip_sealing_length, dphi),
+        };
+        let tips = Arc::new([tip(&tables.drive), tip(&tables.driven)]);
+        let pitch = tables.pitch();
+        let pitch_rotations = (0..z)
+            .map(|k| {
+                let (s, c) = (k as f64 * pitch).sin_cos();
+                [c, s]
+            })
+            .collect();
         Self {
+            pitch_rotations,
+            orifices: Arc::new(orifices),
+            compiled,
+            tips,
             tables,
+            eos: PressureTable::shared(&fluid),
             fluid,
             law,
             connections,
@@ -294,9 +461,46 @@ impl Network {
     pub fn tip_gap(&self, gear: Gear, k: usize, phi: f64, loc: (usize, usize, f64)) -> f64 {
         let e = self.centre_offsets[gear as usize];
         if e == [0.0, 0.0] {
-            return lin(&self.tables.chamber(gear).tip_gap, loc);
+            return self.tips[gear as usize].gap.at(loc);
         }
         self.tables.tip_gap_eccentric(gear, k, phi, e).max(0.5e-6)
+    }
+
+    /// Local tip gaps of every tooth at shaft angle `phi`, G's teeth then N's, into `out`
+    /// (2 z values), as [`Network::tip_gap`] gives them one by one, with `loc` the located
+    /// chamber phases (`prepare_volumes`). With a displaced centre e the gap is
+    /// R - |e + r_a u| = R - sqrt(r_a^2 + 2 r_a e.u + |e|^2): the tooth directions u of
+    /// successive teeth differ by one pitch, so one `sin_cos` per gear and a rotation per
+    /// tooth replace a `sin_cos` and a `hypot` per tooth (the cost of the tip-gap
+    /// trigonometry was half of a load evaluation with displaced centres).
+    pub fn tip_gaps(&self, phi: f64, loc: &[(usize, usize, f64)], out: &mut [f64]) {
+        let z = self.teeth;
+        let s = &self.tables.summary;
+        let r = s.tip_radius_m;
+        for (gi, gear) in [Gear::Drive, Gear::Driven].into_iter().enumerate() {
+            let e = self.centre_offsets[gi];
+            let out = &mut out[gi * z..(gi + 1) * z];
+            if e == [0.0, 0.0] {
+                for k in 0..z {
+                    out[k] = self.tips[gi].gap.at(loc[k]);
+                }
+                continue;
+            }
+            let e2 = e[0] * e[0] + e[1] * e[1];
+            let (sb, cb) = match gear {
+                Gear::Drive => (-phi).sin_cos(),
+                Gear::Driven => (s.driven_rotation_offset_rad + phi).sin_cos(),
+            };
+            for (k, [ck, sk]) in self.pitch_rotations.iter().enumerate() {
+                // Tooth angle a = b + k pitch (G) or b - k pitch (N).
+                let (ca, sa) = match gear {
+                    Gear::Drive => (cb * ck - sb * sk, sb * ck + cb * sk),
+                    Gear::Driven => (cb * ck + sb * sk, sb * ck - cb * sk),
+                };
+                let reach = (r * r + 2.0 * r * (e[0] * ca + e[1] * sa) + e2).sqrt();
+                out[k] = (s.bore_radius_m - reach).max(0.5e-6);
+            }
+        }
     }
 
     /// Number of chambers (2 z).
@@ -316,11 +520,29 @@ impl Network {
             net_mass: vec![0.0; n],
             conductance: vec![0.0; self.connections.len()],
             capacity_inv: vec![0.0; n],
+            tip_gap: vec![0.0; n],
+            active: Vec::with_capacity(self.connections.len()),
+            ext_p: vec![0.0; n + 3],
+            ext_rho: vec![0.0; n + 3],
+            ext_net: vec![0.0; n + 3],
+            boundary_density: [(
+                f64::NAN,
+                DensityState {
+                    rho: f64::NAN,
+                    drho_dp: f64::NAN,
+                },
+            ); 3],
         }
     }
 
-    fn orifice_table(&self, source: OrificeSource) -> &OrificeTable {
-        let t = &self.tables;
+    /// Covered length of the tip land of tooth `k` of `gear` (Eq. 6 l_tip) [m], smoothed as
+    /// the right-hand side reads it.
+    #[inline]
+    pub fn tip_sealing_length(&self, gear: Gear, loc: (usize, usize, f64)) -> f64 {
+        self.tips[gear as usize].sealing_length.at(loc)
+    }
+
+    fn orifice_table_of(t: &SurfaceTables, source: OrificeSource) -> &OrificeTable {
         match source {
             OrificeSource::Inlet(g) => &t.chamber(g).inlet,
             OrificeSource::Outlet(g) => &t.chamber(g).outlet,
@@ -354,59 +576,6 @@ impl Network {
             .sum()
     }
 
-    /// Mass flow of connection `conn` [kg/s], d(mdot)/d(p_a - p_b) and the volumetric flow
-    /// [m3/s], given the pressures and densities of its two ends. Closed orifices (zero area,
-    /// most of them at any angle) return before any fluid property is evaluated.
-    #[inline]
-    #[allow(clippy::too_many_arguments)]
-    fn connection_flow(
-        &self,
-        conn: &Connection,
-        (pa, rho_a): (f64, f64),
-        (pb, rho_b): (f64, f64),
-        loc: (usize, usize, f64),
-        phi: f64,
-        omega: f64,
-    ) -> (f64, f64, f64) {
-        let dp = pa - pb;
-        let rho = 0.5 * (rho_a + rho_b);
-        let mu = || self.fluid.viscosity(0.5 * (pa + pb));
-        let (q, dq) = match conn.law {
-            Law::Orifice { source } => {
-                let table = self.orifice_table(source);
-                let area = lin(&table.area, loc);
-                if area <= 0.0 {
-                    return (0.0, 0.0, 0.0);
-                }
-                let dh = lin(&table.hydraulic_diameter, loc);
-                self.law.flow(area, dh, dp, rho, mu() / rho)
-            }
-            Law::TipLeakage { gear } => {
-                let ch = self.tables.chamber(gear);
-                let seal = lin(&ch.tip_sealing_length, loc);
-                if seal <= 0.0 {
-                    return (0.0, 0.0, 0.0);
-                }
-                let gap = self.tip_gap(gear, conn.phase, phi, loc);
-                let s = &self.tables.summary;
-                tip_leakage(
-                    s.face_width_m,
-                    gap,
-                    seal,
-                    self.tables.leakage.tip_land_width,
-                    mu(),
-                    omega * s.tip_radius_m,
-                    dp,
-                )
-            }
-            Law::SideLeakage { conductance } | Law::RadialLeakage { conductance } => {
-                let g = conductance * self.fluid.mu_0 / mu();
-                (g * dp, g)
-            }
-        };
-        (rho * q, rho * dq, q)
-    }
-
     /// Chamber volumes and dV/dphi at `phi` into `scratch` (also returned as slices).
     pub fn prepare_volumes(&self, phi: f64, scratch: &mut Scratch) {
         scratch.phi = phi;
@@ -424,6 +593,14 @@ impl Network {
                 scratch.dvolume[offset + k] = dv;
             }
         }
+        self.tip_gaps(phi, &scratch.loc, &mut scratch.tip_gap);
+    }
+
+    /// The pressure at density `rho` [Pa] and the density state there (the tabulated
+    /// inverse of the fluid's density law, `eos`).
+    #[inline]
+    pub fn pressure_at_density(&self, rho: f64) -> (f64, DensityState) {
+        self.eos.pressure_at_density(&self.fluid, rho)
     }
 
     /// Chamber pressures from chamber masses at the volumes in `scratch`: p = rho^-1(m / V);
@@ -436,9 +613,7 @@ impl Network {
         pressure: &mut [f64],
     ) {
         for c in 0..self.chambers() {
-            let (p, d) = self
-                .fluid
-                .pressure_at_density(masses[c] / scratch.volume[c]);
+            let (p, d) = self.pressure_at_density(masses[c] / scratch.volume[c]);
             pressure[c] = p;
             scratch.rho[c] = d.rho;
             scratch.drho[c] = d.drho_dp;
@@ -456,44 +631,96 @@ impl Network {
         scratch: &mut Scratch,
         dmdt: &mut [f64],
     ) -> FlowSummary {
-        let z = self.teeth;
-        scratch.net_mass.iter_mut().for_each(|m| *m = 0.0);
+        let n = self.chambers();
         let mut flows = FlowSummary::default();
-        let boundary_rho = [
-            self.fluid.density(op.p_inlet).rho,
-            self.fluid.density(op.p_outlet).rho,
-            self.fluid.density(self.drain_pressure).rho,
-        ];
-        let end = |node: Node, rho: &[f64]| match node {
-            Node::Chamber(c) => (p[c], rho[c]),
-            Node::Inlet => (op.p_inlet, boundary_rho[0]),
-            Node::Outlet => (op.p_outlet, boundary_rho[1]),
-            Node::Drain => (self.drain_pressure, boundary_rho[2]),
-        };
-        for (index, conn) in self.connections.iter().enumerate() {
-            let a = end(conn.a, &scratch.rho);
-            let b = end(conn.b, &scratch.rho);
-            let (mdot, g, q) =
-                self.connection_flow(conn, a, b, scratch.loc[conn.phase], scratch.phi, op.omega);
-            scratch.conductance[index] = g;
-            if let Node::Chamber(a) = conn.a {
-                scratch.net_mass[a] -= mdot;
-            }
-            match conn.b {
-                Node::Chamber(b) => scratch.net_mass[b] += mdot,
-                Node::Outlet => flows.mass_to_outlet += mdot,
-                Node::Inlet => flows.mass_from_inlet -= mdot,
-                Node::Drain => flows.mass_to_drain += mdot,
-            }
-            match conn.law {
-                Law::TipLeakage { .. } => flows.tip_leakage += q.abs(),
-                Law::SideLeakage { .. } => flows.side_leakage += q.abs(),
-                Law::RadialLeakage { .. } => flows.radial_leakage += q,
-                Law::Orifice { .. } => {}
-            }
+        let boundary = [op.p_inlet, op.p_outlet, self.drain_pressure];
+        for (slot, &pb) in boundary.iter().enumerate() {
+            scratch.ext_rho[n + slot] = scratch.boundary_density(&self.fluid, slot, pb).rho;
+            scratch.ext_p[n + slot] = pb;
         }
+        scratch.ext_p[..n].copy_from_slice(&p[..n]);
+        scratch.ext_rho[..n].copy_from_slice(&scratch.rho);
+        scratch.ext_net.iter_mut().for_each(|m| *m = 0.0);
+        scratch.active.clear();
+        let s = &self.tables.summary;
+        let tip_speed = op.omega * s.tip_radius_m;
+        let constant_viscosity = self.fluid.viscosity_pressure_coefficient == 0.0;
+        let (ext_p, ext_rho) = (&scratch.ext_p, &scratch.ext_rho);
+        for (index, c) in self.compiled.iter().enumerate() {
+            let loc = scratch.loc[c.phase as usize];
+            // Closed orifices (most of them at any angle) are skipped before anything else.
+            let orifice = match c.kind {
+                Kind::Orifice(t) => {
+                    let table = &self.orifices[t as usize];
+                    let area = table.area.at(loc);
+                    if area <= 0.0 {
+                        scratch.conductance[index] = 0.0;
+                        continue;
+                    }
+                    Some((table, area))
+                }
+                _ => None,
+            };
+            let (ia, ib) = (c.a as usize, c.b as usize);
+            let (pa, pb) = (ext_p[ia], ext_p[ib]);
+            let dp = pa - pb;
+            let rho = 0.5 * (ext_rho[ia] + ext_rho[ib]);
+            let mu = if constant_viscosity {
+                self.fluid.mu_0
+            } else {
+                self.fluid.viscosity(0.5 * (pa + pb))
+            };
+            let (q, dq) = match (c.kind, orifice) {
+                // Eq. 2-5
+                (Kind::Orifice(_), Some((table, area))) => {
+                    let dh = table.hydraulic_diameter.at(loc);
+                    self.law.flow(area, dh, dp, rho, mu / rho)
+                }
+                (Kind::Tip(gear), _) => {
+                    let seal = self.tips[gear as usize].sealing_length.at(loc);
+                    if seal <= 0.0 {
+                        scratch.conductance[index] = 0.0;
+                        continue;
+                    }
+                    let gap = scratch.tip_gap[gear as usize * self.teeth + c.phase as usize];
+                    let (q, dq) = tip_leakage(
+                        s.face_width_m,
+                        gap,
+                        seal,
+                        self.tables.leakage.tip_land_width,
+                        mu,
+                        tip_speed,
+                        dp,
+                    ); // Eq. 6
+                    flows.tip_leakage += q.abs();
+                    (q, dq)
+                }
+                (Kind::Side(conductance), _) => {
+                    let g = conductance * self.fluid.mu_0 / mu; // Eq. 7
+                    flows.side_leakage += (g * dp).abs();
+                    (g * dp, g)
+                }
+                (Kind::Radial(conductance), _) => {
+                    let g = conductance * self.fluid.mu_0 / mu; // Eq. 8
+                    flows.radial_leakage += g * dp;
+                    (g * dp, g)
+                }
+                (Kind::Orifice(_), None) => unreachable!("an open orifice has its table"),
+            };
+            let (mdot, g) = (rho * q, rho * dq);
+            scratch.conductance[index] = g;
+            if g != 0.0 {
+                scratch.active.push(index as u32);
+            }
+            scratch.ext_net[ia] -= mdot;
+            scratch.ext_net[ib] += mdot;
+        }
+        flows.mass_from_inlet = -scratch.ext_net[n];
+        flows.mass_to_outlet = scratch.ext_net[n + 1];
+        flows.mass_to_drain = scratch.ext_net[n + 2];
         // Eq. 1 in mass form.
-        dmdt[..2 * z].copy_from_slice(&scratch.net_mass);
+        dmdt[..n].copy_from_slice(&scratch.ext_net[..n]);
+        scratch.net_mass.copy_from_slice(&scratch.ext_net[..n]);
         // dp/dm at fixed volume, for the Jacobian.
         for ((cap, drho), v) in scratch
             .capacity_inv
@@ -518,26 +745,36 @@ impl Network {
         let n = self.chambers();
         out[..n].iter_mut().for_each(|o| *o = 0.0);
         let mut boundary = [0.0; 3];
-        for (index, conn) in self.connections.iter().enumerate() {
-            let g = scratch.conductance[index];
-            let dpa = match conn.a {
-                Node::Chamber(a) => v[a] * scratch.capacity_inv[a],
-                _ => 0.0,
-            };
-            let dpb = match conn.b {
-                Node::Chamber(b) => v[b] * scratch.capacity_inv[b],
-                Node::Outlet => outlet_dp,
-                _ => 0.0,
-            };
-            let dm = g * (dpa - dpb);
-            if let Node::Chamber(a) = conn.a {
-                out[a] -= dm;
+        // Pressure perturbation of each extended node: chambers from their masses, the
+        // outlet from `outlet_dp`, the inlet and drain none.
+        let dp_of = |i: usize| {
+            if i < n {
+                v[i] * scratch.capacity_inv[i]
+            } else if i == n + 1 {
+                outlet_dp
+            } else {
+                0.0
             }
-            match conn.b {
-                Node::Chamber(b) => out[b] += dm,
-                Node::Outlet => boundary[0] += dm,
-                Node::Inlet => boundary[1] -= dm,
-                Node::Drain => boundary[2] += dm,
+        };
+        for &index in &scratch.active {
+            let index = index as usize;
+            let c = &self.compiled[index];
+            let (ia, ib) = (c.a as usize, c.b as usize);
+            let dm = scratch.conductance[index] * (dp_of(ia) - dp_of(ib));
+            if ia < n {
+                out[ia] -= dm;
+            } else {
+                boundary[[1, 0, 2][ia - n]] += if ia == n { dm } else { -dm };
+            }
+            if ib < n {
+                out[ib] += dm;
+            } else {
+                // (to outlet, from inlet, to drain)
+                match ib - n {
+                    0 => boundary[1] -= dm,
+                    1 => boundary[0] += dm,
+                    _ => boundary[2] += dm,
+                }
             }
         }
         boundary
