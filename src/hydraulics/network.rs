@@ -210,6 +210,12 @@ impl SmoothTable {
         }
     }
 
+    /// The (value, slope x dphi) pairs per sample, for consumers that lay the table out
+    /// their own way (the load evaluation) and evaluate [`SmoothTable::at`]'s cubic.
+    pub fn nodes(&self) -> &[[f64; 2]] {
+        &self.nodes
+    }
+
     /// The interpolant at the located angle; exactly zero between two zero samples.
     #[inline]
     pub fn at(&self, (i, j, t): (usize, usize, f64)) -> f64 {

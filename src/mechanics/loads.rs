@@ -66,7 +66,7 @@
 //! | `sector_area` | m2 | (pi / z)(r_f^2 - r_s^2) | area of one root sector |
 
 use crate::geometry::{Gear, LoadCoefficients, PeriodicTable, SurfaceTables};
-use crate::hydraulics::{Network, Operating};
+use crate::hydraulics::{Network, Operating, SmoothTable};
 use serde::{Deserialize, Serialize};
 
 /// Teeth per gear the load evaluation keeps its scratch for on the stack (pump definitions
@@ -185,73 +185,89 @@ pub struct LoadModel {
     line_of_action: [f64; 2],
     axial_per_transverse: f64,
     twist: f64,
-    helix_shift: f64,
     tooth_polar_moment: f64,
     sector_polar_moment: f64,
     sector_area: f64,
     radial_length: f64,
     tooth_radial_extent: f64,
     tooth_r2_extent: f64,
-    /// The load coefficients of the reference chamber of G and of N, interleaved per sample
-    /// as [on G: fx, fy, M, fz, on N: fx, fy, M, fz] (one cache line per sample), a copy of
-    /// the tables' `load_on_drive` / `load_on_driven` for a fast evaluation.
-    packed: [Vec<[f64; 8]>; 2],
-    /// The tooth pitch in samples when it is a whole number of them (then the chambers'
-    /// table positions are one position shifted by whole samples), else `None`.
-    pitch_samples: Option<usize>,
+    /// (cos, sin) of k pitches, k in 0..z: tooth k's direction from tooth 0's.
+    pitch_rotations: Vec<[f64; 2]>,
+    /// (cos, sin) of the driven gear's rotation offset (N's tooth 0 at phi = 0).
+    driven_offset: [f64; 2],
+    /// (cos, sin) of half the helix shift: the friction acts at mid face width, where the
+    /// sections have turned by Delta / 2.
+    half_helix: [f64; 2],
+    /// (cos, sin) of half a pitch: from a tooth to the middle of the chamber ahead of it.
+    half_pitch: [f64; 2],
+    /// Port load coefficients per sample of the revolution: inlet on G, inlet on N, outlet
+    /// on G, outlet on N, each (fx, fy, M, fz).
+    ports: Vec<[f64; 16]>,
+    layout: Layout,
 }
 
-#[inline]
-fn lin(t: &PeriodicTable, (i, j, f): (usize, usize, f64)) -> f64 {
-    let v = &t.values;
-    v[i] + f * (v[j] - v[i])
+/// One sample of the chamber tables as the load evaluation reads them: the chamber of G's
+/// coefficients on G then on N, each (fx, fy, M, fz), the chamber of N's the same way, then
+/// the tip tables' cubic nodes (value, slope x dphi, as `SmoothTable` holds them) of G's
+/// gap and sealing length, then N's.
+type Block = [f64; 24];
+/// Offset of the tip nodes in a [`Block`].
+const TIP: usize = 16;
+
+/// How the chambers' tables are laid out for the evaluation.
+#[derive(Debug, Clone, PartialEq)]
+enum Layout {
+    /// The pitch is `q` samples and the revolution z q samples (what `build_tables` makes),
+    /// so chamber k, which reads the reference tables k pitches earlier, reads them at the
+    /// same fraction as chamber 0, whole pitches back. Row r (0..=q) holds the z samples
+    /// r, q + r, ..., (z - 1) q + r (modulo z q) contiguously: a load evaluation reads rows
+    /// r and r + 1 (about 4.6 kB for z = 12), block (m - k) mod z for chamber k when the
+    /// shaft is at sample m q + r.
+    Folded { q: usize, rows: Vec<Block> },
+    /// Any other sampling: every chamber locates its own position (the blocks indexed by
+    /// sample).
+    PerChamber { blocks: Vec<Block> },
 }
 
-/// Add p times the load coefficients at `loc` to `g`.
-fn pack(on_g: &LoadCoefficients, on_n: &LoadCoefficients) -> Vec<[f64; 8]> {
-    (0..on_g.force_x.len())
+/// The blocks of every sample of the revolution.
+fn blocks(network: &Network) -> Vec<Block> {
+    let t = &network.tables;
+    let dphi = t.dphi;
+    let tip = |table: &PeriodicTable| SmoothTable::new(table, dphi);
+    let nodes = [
+        tip(&t.drive.tip_gap),
+        tip(&t.drive.tip_sealing_length),
+        tip(&t.driven.tip_gap),
+        tip(&t.driven.tip_sealing_length),
+    ];
+    let coefficients = [
+        &t.drive.load_on_drive,
+        &t.drive.load_on_driven,
+        &t.driven.load_on_drive,
+        &t.driven.load_on_driven,
+    ];
+    (0..t.samples())
         .map(|i| {
-            [
-                on_g.force_x.values[i],
-                on_g.force_y.values[i],
-                on_g.moment.values[i],
-                on_g.force_axial.values[i],
-                on_n.force_x.values[i],
-                on_n.force_y.values[i],
-                on_n.moment.values[i],
-                on_n.force_axial.values[i],
-            ]
+            let mut b = [0.0; 24];
+            for (c, l) in coefficients.iter().enumerate() {
+                b[4 * c..4 * c + 4].copy_from_slice(&four(l, i));
+            }
+            for (c, table) in nodes.iter().enumerate() {
+                b[TIP + 2 * c..TIP + 2 * c + 2].copy_from_slice(&table.nodes()[i]);
+            }
+            b
         })
         .collect()
 }
 
-/// Add p times the packed coefficients at `loc` to the loads on G and on N.
-#[inline]
-fn add_packed(
-    g: &mut GearLoads,
-    n: &mut GearLoads,
-    rows: &[[f64; 8]],
-    p: f64,
-    (i, j, f): (usize, usize, f64),
-) {
-    let (a, b) = (&rows[i], &rows[j]);
-    let v = |c: usize| p * (a[c] + f * (b[c] - a[c]));
-    g.pressure_force[0] += v(0);
-    g.pressure_force[1] += v(1);
-    g.pressure_moment += v(2);
-    g.pressure_axial += v(3);
-    n.pressure_force[0] += v(4);
-    n.pressure_force[1] += v(5);
-    n.pressure_moment += v(6);
-    n.pressure_axial += v(7);
-}
-
-#[inline]
-fn add_pressure(g: &mut GearLoads, c: &LoadCoefficients, p: f64, loc: (usize, usize, f64)) {
-    g.pressure_force[0] += p * lin(&c.force_x, loc);
-    g.pressure_force[1] += p * lin(&c.force_y, loc);
-    g.pressure_moment += p * lin(&c.moment, loc);
-    g.pressure_axial += p * lin(&c.force_axial, loc);
+/// (fx, fy, M, fz) at sample `i`.
+fn four(c: &LoadCoefficients, i: usize) -> [f64; 4] {
+    [
+        c.force_x.values[i],
+        c.force_y.values[i],
+        c.moment.values[i],
+        c.force_axial.values[i],
+    ]
 }
 
 fn median(values: &[f64]) -> f64 {
@@ -260,9 +276,38 @@ fn median(values: &[f64]) -> f64 {
     v[v.len() / 2]
 }
 
+/// Scratch of the evaluation on the stack for the teeth counts a pump definition allows.
+enum Buffer {
+    Stack([f64; 4 * MAX_TEETH]),
+    Heap(Vec<f64>),
+}
+
+impl Buffer {
+    fn new(len: usize) -> Self {
+        if len <= 4 * MAX_TEETH {
+            Buffer::Stack([0.0; 4 * MAX_TEETH])
+        } else {
+            Buffer::Heap(vec![0.0; len])
+        }
+    }
+
+    fn slice(&mut self, len: usize) -> &mut [f64] {
+        match self {
+            Buffer::Stack(a) => &mut a[..len],
+            Buffer::Heap(v) => &mut v[..len],
+        }
+    }
+}
+
 impl LoadModel {
     /// Derive the constants from the network's tables and gaps.
     pub fn new(network: &Network) -> Self {
+        Self::with_layout(network, true)
+    }
+
+    /// `fold`: use the folded layout when the sampling allows it (false: always locate each
+    /// chamber; the tests compare the two).
+    fn with_layout(network: &Network, fold: bool) -> Self {
         let t: &SurfaceTables = &network.tables;
         let s = &t.summary;
         let z = s.teeth as f64;
@@ -280,27 +325,62 @@ impl LoadModel {
         let space_area = median(&t.drive.volume.values) / s.face_width_m;
         let tooth_area =
             (std::f64::consts::PI / z * (big_r * big_r - r_f * r_f) - space_area).max(0.0);
+        let cos_sin = |a: f64| {
+            let (s, c) = a.sin_cos();
+            [c, s]
+        };
+        let n = t.samples();
+        let pitch_samples = {
+            let q = t.pitch() / t.dphi;
+            let r = q.round();
+            (r >= 1.0 && (q - r).abs() < 1e-9 * r).then_some(r as usize)
+        };
+        let blocks = blocks(network);
+        let layout = match pitch_samples {
+            Some(q) if fold && q * network.teeth == n => Layout::Folded {
+                q,
+                rows: (0..=q)
+                    .flat_map(|r| (0..network.teeth).map(move |j| (j * q + r) % n))
+                    .map(|i| blocks[i])
+                    .collect(),
+            },
+            _ => Layout::PerChamber { blocks },
+        };
         Self {
             base_radius,
             line_of_action: [alpha.sin(), -alpha.cos()],
             axial_per_transverse: base_radius * twist,
             twist,
-            helix_shift: s.helix_shift_rad,
             tooth_polar_moment: tooth_area * 0.5 * (r_a * r_a + r_f * r_f),
             sector_polar_moment: std::f64::consts::TAU / z * (r_f.powi(4) - r_s.powi(4)) / 4.0,
             sector_area: std::f64::consts::PI / z * (r_f * r_f - r_s * r_s),
             radial_length: (r_f - r_s).max(1e-6),
             tooth_radial_extent: r_a - r_f,
             tooth_r2_extent: 0.5 * (r_a * r_a - r_f * r_f),
-            pitch_samples: {
-                let q = t.pitch() / t.dphi;
-                let r = q.round();
-                (r >= 1.0 && (q - r).abs() < 1e-9 * r).then_some(r as usize)
-            },
-            packed: [
-                pack(&t.drive.load_on_drive, &t.drive.load_on_driven),
-                pack(&t.driven.load_on_drive, &t.driven.load_on_driven),
-            ],
+            pitch_rotations: (0..network.teeth)
+                .map(|k| cos_sin(k as f64 * t.pitch()))
+                .collect(),
+            driven_offset: cos_sin(s.driven_rotation_offset_rad),
+            half_helix: cos_sin(0.5 * s.helix_shift_rad),
+            half_pitch: cos_sin(0.5 * t.pitch()),
+            ports: (0..n)
+                .map(|i| {
+                    let mut row = [0.0; 16];
+                    for (c, l) in [
+                        &t.inlet_load_on_drive,
+                        &t.inlet_load_on_driven,
+                        &t.outlet_load_on_drive,
+                        &t.outlet_load_on_driven,
+                    ]
+                    .into_iter()
+                    .enumerate()
+                    {
+                        row[4 * c..4 * c + 4].copy_from_slice(&four(l, i));
+                    }
+                    row
+                })
+                .collect(),
+            layout,
         }
     }
 
@@ -324,26 +404,102 @@ impl LoadModel {
         self.twist
     }
 
-    /// Where chamber `k` reads its tables at shaft angle `phi` (`loc0` is chamber 0's).
+    /// The port pressures times their coefficients at sample `i`, (on G, on N) x (fx, fy,
+    /// M, fz), added to `acc`.
     #[inline]
-    fn chamber_loc(
-        &self,
-        t: &SurfaceTables,
-        phi: f64,
-        loc0: (usize, usize, f64),
-        k: usize,
-    ) -> (usize, usize, f64) {
-        let n = t.samples();
-        match self.pitch_samples {
-            // Chamber k reads its table k pitches earlier: the same fraction, whole
-            // samples back (exact when the pitch is a multiple of the table step).
-            Some(q) => {
-                let shift = (k * q) % n;
-                let i = (loc0.0 + n - shift) % n;
-                (i, if i + 1 == n { 0 } else { i + 1 }, loc0.2)
-            }
-            None => PeriodicTable::locate(n, t.dphi, t.chamber_phase(phi, k)),
+    fn add_ports(&self, acc: &mut [f64; 8], i: usize, op: &Operating) {
+        let row = &self.ports[i];
+        for c in 0..8 {
+            acc[c] += op.p_inlet * row[c] + op.p_outlet * row[8 + c];
         }
+    }
+
+    /// Pressure sums (on G, on N) x (fx, fy, M, fz) and the centred tip gaps and sealing
+    /// lengths of every tooth (G's then N's) with the folded layout. Linear interpolation is
+    /// linear in the samples: sum_k p_k (a_k + f (b_k - a_k)) = A + f (B - A) with A, B the
+    /// pressure-weighted sums over the two rows, so the fraction is applied once.
+    #[allow(clippy::too_many_arguments)]
+    fn gather_folded(
+        &self,
+        rows: &[Block],
+        q: usize,
+        z: usize,
+        (i, j, f): (usize, usize, f64),
+        p: &[f64],
+        op: &Operating,
+        gaps: &mut [f64],
+        seals: &mut [f64],
+    ) -> [f64; 8] {
+        let (m, r) = (i / q, i % q);
+        let (row_a, row_b) = (&rows[r * z..(r + 1) * z], &rows[(r + 1) * z..(r + 2) * z]);
+        let (p, gaps, seals) = (&p[..2 * z], &mut gaps[..2 * z], &mut seals[..2 * z]);
+        let (mut sa, mut sb) = ([0.0; 8], [0.0; 8]);
+        self.add_ports(&mut sa, i, op);
+        self.add_ports(&mut sb, j, op);
+        // `SmoothTable::at`'s cubic, its basis functions once for all chambers.
+        let t2 = f * f;
+        let t3 = t2 * f;
+        let h01 = 3.0 * t2 - 2.0 * t3;
+        let (h10, h11) = (t3 - 2.0 * t2 + f, t3 - t2);
+        // Block 0 of a row is read by chamber m, block b by chamber (m - b) mod z.
+        let mut k = m;
+        for (a, b) in row_a.iter().zip(row_b) {
+            let (pg, pn) = (p[k], p[z + k]);
+            for c in 0..8 {
+                sa[c] += pg * a[c] + pn * a[8 + c];
+                sb[c] += pg * b[c] + pn * b[8 + c];
+            }
+            let cubic = |o: usize| a[o] + h01 * (b[o] - a[o]) + h10 * a[o + 1] + h11 * b[o + 1];
+            gaps[k] = cubic(TIP);
+            seals[k] = cubic(TIP + 2);
+            gaps[z + k] = cubic(TIP + 4);
+            seals[z + k] = cubic(TIP + 6);
+            k = if k == 0 { z - 1 } else { k - 1 };
+        }
+        let mut s = [0.0; 8];
+        for c in 0..8 {
+            s[c] = sa[c] + f * (sb[c] - sa[c]);
+        }
+        s
+    }
+
+    /// As [`Self::gather_folded`] for any sampling: every chamber locates itself.
+    #[allow(clippy::too_many_arguments)]
+    fn gather_per_chamber(
+        &self,
+        blocks: &[Block],
+        network: &Network,
+        phi: f64,
+        (i, j, f): (usize, usize, f64),
+        p: &[f64],
+        op: &Operating,
+        gaps: &mut [f64],
+        seals: &mut [f64],
+    ) -> [f64; 8] {
+        let t = &network.tables;
+        let z = network.teeth;
+        let (mut sa, mut sb) = ([0.0; 8], [0.0; 8]);
+        self.add_ports(&mut sa, i, op);
+        self.add_ports(&mut sb, j, op);
+        let mut s = [0.0; 8];
+        for c in 0..8 {
+            s[c] = sa[c] + f * (sb[c] - sa[c]);
+        }
+        for k in 0..z {
+            let loc @ (i, j, f) =
+                PeriodicTable::locate(t.samples(), t.dphi, t.chamber_phase(phi, k));
+            let (a, b) = (&blocks[i], &blocks[j]);
+            let (pg, pn) = (p[k], p[z + k]);
+            for c in 0..8 {
+                s[c] +=
+                    pg * (a[c] + f * (b[c] - a[c])) + pn * (a[8 + c] + f * (b[8 + c] - a[8 + c]));
+            }
+            gaps[k] = network.tip_gap(Gear::Drive, k, phi, loc);
+            gaps[z + k] = network.tip_gap(Gear::Driven, k, phi, loc);
+            seals[k] = network.tip_sealing_length(Gear::Drive, loc);
+            seals[z + k] = network.tip_sealing_length(Gear::Driven, loc);
+        }
+        s
     }
 
     /// All loads at shaft angle `phi` with chamber pressures `p` (G0..G(z-1), N0..N(z-1))
@@ -352,88 +508,97 @@ impl LoadModel {
     pub fn evaluate(&self, network: &Network, phi: f64, p: &[f64], op: &Operating) -> PumpLoads {
         let t = &network.tables;
         let s = &t.summary;
-        let n = t.samples();
         let z = network.teeth;
-        let pitch = t.pitch();
+        let loc = PeriodicTable::locate(t.samples(), t.dphi, phi);
+        let mut buffer = Buffer::new(4 * z);
+        let (gaps, seals) = buffer.slice(4 * z).split_at_mut(2 * z);
+        // Tooth 0's direction at phi (fixed-frame angle -phi for G, offset + phi for N);
+        // tooth k's is k pitches further (counter-clockwise for G, clockwise for N).
+        let (sin, cos) = phi.sin_cos();
+        let [co, so] = self.driven_offset;
+        let tooth0 = [[cos, -sin], [co * cos - so * sin, so * cos + co * sin]];
+        let pressure = match &self.layout {
+            Layout::Folded { q, rows } => {
+                let sums = self.gather_folded(rows, *q, z, loc, p, op, gaps, seals);
+                // Displaced centres: R - |e + r_a u| (as `Network::tip_gaps`, with the
+                // tooth directions of this evaluation).
+                let (r_a, bore) = (s.tip_radius_m, s.bore_radius_m);
+                for (gi, sigma) in [(0, 1.0), (1, -1.0)] {
+                    let e = network.centre_offsets[gi];
+                    if e == [0.0, 0.0] {
+                        continue;
+                    }
+                    let e2 = e[0] * e[0] + e[1] * e[1];
+                    let [c0, s0] = tooth0[gi];
+                    // e.u_k = cos(k pitch) e.u_0 + sigma sin(k pitch) e.perp(u_0).
+                    let (along, across) = (e[0] * c0 + e[1] * s0, e[1] * c0 - e[0] * s0);
+                    for (gap, [ck, sk]) in gaps[gi * z..(gi + 1) * z]
+                        .iter_mut()
+                        .zip(&self.pitch_rotations)
+                    {
+                        let reach =
+                            (r_a * r_a + 2.0 * r_a * (ck * along + sigma * sk * across) + e2)
+                                .sqrt();
+                        *gap = (bore - reach).max(0.5e-6);
+                    }
+                }
+                sums
+            }
+            Layout::PerChamber { blocks } => {
+                self.gather_per_chamber(blocks, network, phi, loc, p, op, gaps, seals)
+            }
+        };
+        let on = |o: usize| GearLoads {
+            pressure_force: [pressure[o], pressure[o + 1]],
+            pressure_moment: pressure[o + 2],
+            pressure_axial: pressure[o + 3],
+            ..Default::default()
+        };
+        // Pressure loads (Eq. 14-28, 43-50, 60-62).
+        let (mut g, mut nn) = (on(0), on(4));
+
         let omega = op.omega.abs();
         let fluid = &network.fluid;
         let h = network.lateral_gap;
         let land = t.leakage.tip_land_width.max(f64::MIN_POSITIVE);
-        let (mut g, mut nn) = (GearLoads::default(), GearLoads::default());
-
-        let loc = PeriodicTable::locate(n, t.dphi, phi);
-        let loc0 = loc;
-        for (pb, on_g, on_n) in [
-            (op.p_inlet, &t.inlet_load_on_drive, &t.inlet_load_on_driven),
-            (
-                op.p_outlet,
-                &t.outlet_load_on_drive,
-                &t.outlet_load_on_driven,
-            ),
-        ] {
-            add_pressure(&mut g, on_g, pb, loc);
-            add_pressure(&mut nn, on_n, pb, loc);
-        }
-        // Friction directions at mid face width (the sections turn by Delta over b). The
-        // tooth angles step by one pitch: rotate (cos, sin) instead of calling sin_cos.
-        let phi_mid = phi + 0.5 * self.helix_shift;
-        let (sp, cp) = pitch.sin_cos();
-        let mut rot_g = {
-            let (s0, c0) = t.tooth_angle(Gear::Drive, 0, phi_mid).sin_cos();
-            [c0, s0]
-        };
-        let mut rot_n = {
-            let (s0, c0) = t.tooth_angle(Gear::Driven, 0, phi_mid).sin_cos();
-            [c0, s0]
-        };
-        // Half-pitch rotation from a tooth to the chamber ahead of it: -pitch/2 for G
-        // (which turns clockwise), +pitch/2 for N.
-        let (sh, ch_) = (0.5 * pitch).sin_cos();
         let constant_viscosity = fluid.viscosity_pressure_coefficient == 0.0;
         let tip_speed = omega * s.tip_radius_m;
         let inv_fade_length = 1.0 / (0.05 * land);
         let radial_shear_per_pa = 0.5 * h / self.radial_length;
-        // Local tip gaps of all teeth at once (one sin_cos per gear, `Network::tip_gaps`).
-        // On the stack for the teeth counts a pump definition allows.
-        let (mut locs_stack, mut gaps_stack) = ([(0, 0, 0.0); MAX_TEETH], [0.0; 2 * MAX_TEETH]);
-        let (mut locs_heap, mut gaps_heap) = (Vec::new(), Vec::new());
-        let (locs, gaps): (&mut [(usize, usize, f64)], &mut [f64]) = if z <= MAX_TEETH {
-            (&mut locs_stack[..z], &mut gaps_stack[..2 * z])
-        } else {
-            locs_heap.resize(z, (0, 0, 0.0));
-            gaps_heap.resize(2 * z, 0.0);
-            (&mut locs_heap, &mut gaps_heap)
-        };
-        for (k, l) in locs.iter_mut().enumerate() {
-            *l = self.chamber_loc(t, phi, loc0, k);
-        }
-        network.tip_gaps(phi, locs, gaps);
-        let mut side_couette = [0.0; 2];
-        let mut radial_couette = [0.0; 2];
-        for k in 0..z {
-            let loc = locs[k];
-            // Pressure loads (Eq. 14-28, 43-50, 60-62).
-            add_packed(&mut g, &mut nn, &self.packed[0], p[k], loc);
-            add_packed(&mut g, &mut nn, &self.packed[1], p[z + k], loc);
-            for (gi, gear, offset) in [(0, Gear::Drive, 0), (1, Gear::Driven, z)] {
-                let (loads, [ca, sa], motion_sign, resist) = if gi == 0 {
-                    (&mut g, rot_g, -1.0, 1.0)
+        let p_drain = network.drain_pressure;
+        let [chx, shx] = self.half_helix;
+        let [chp, shp] = self.half_pitch;
+        for (gi, loads) in [(0, &mut g), (1, &mut nn)] {
+            // G turns clockwise: its tooth k + 1 is one pitch counter-clockwise of tooth k
+            // (sigma = 1), its teeth move clockwise, a resisting moment is CCW. N the
+            // opposite.
+            let (sigma, resist) = if gi == 0 { (1.0, 1.0) } else { (-1.0, -1.0) };
+            let motion_sign = -sigma;
+            // Friction directions at mid face width (the sections turn by Delta over b).
+            let [c, sn] = tooth0[gi];
+            let (c0, s0) = (
+                c * chx - motion_sign * sn * shx,
+                sn * chx + motion_sign * c * shx,
+            );
+            let off = gi * z;
+            let pg = &p[off..off + z];
+            let (seals, gaps) = (&seals[off..off + z], &gaps[off..off + z]);
+            // Sums of f_k (cos k pitch, sin k pitch): sum_k f_k u_k is their image in the
+            // fixed frame, u_k = cos(k pitch) u_0 + sigma sin(k pitch) perp(u_0).
+            let (mut tip, mut side, mut radial) = ([0.0; 2], [0.0; 2], [0.0; 2]);
+            let (mut tip_sum, mut dp_sum, mut mu_side, mut mu_radial) = (0.0, 0.0, 0.0, 0.0);
+            for k in 0..z {
+                let [ck, sk] = self.pitch_rotations[k];
+                let (ahead, behind) = (pg[k], pg[if k + 1 == z { 0 } else { k + 1 }]);
+                let dp = ahead - behind;
+                let mu = if constant_viscosity {
+                    fluid.mu_0
                 } else {
-                    (&mut nn, rot_n, 1.0, -1.0)
+                    fluid.viscosity(0.5 * (ahead + behind))
                 };
-                // Unit vector of the motion of the tooth at fixed-frame angle a; a resisting
-                // moment is CCW for G (which turns clockwise), CW for N.
-                let motion = [-motion_sign * sa, motion_sign * ca];
-                let (ahead, behind) = (p[offset + k], p[offset + (k + 1) % z]);
                 // Tip (Eq. 29-31): shear on the covered land, against the motion.
-                let seal = network.tip_sealing_length(gear, loc);
-                let gap = gaps[gi * z + k];
+                let (seal, gap) = (seals[k], gaps[k]);
                 if seal > 0.0 && gap > 0.0 {
-                    let mu = if constant_viscosity {
-                        fluid.mu_0
-                    } else {
-                        fluid.viscosity(0.5 * (ahead + behind))
-                    };
                     // Eq. 29-30: b l_tip (mu u / h + h/2 dp / l_tip). The Poiseuille part,
                     // b h/2 dp, does not depend on the covered length; it fades out below 5 %
                     // of the land as the leakage conductance does (`tip_leakage`), so that a
@@ -441,52 +606,54 @@ impl LoadModel {
                     let fade = (seal * inv_fade_length).min(1.0);
                     // Eq. 29 (`leakage::gap_shear_stress` with u = 0 and with dp = 0, inlined)
                     let couette = mu * tip_speed / gap;
-                    let poiseuille = 0.5 * gap * (ahead - behind);
+                    let poiseuille = 0.5 * gap * dp;
                     let f = s.face_width_m * (couette * seal + poiseuille * fade); // Eq. 30
-                    loads.tip_friction_force[0] -= f * motion[0]; // Eq. 51-52
-                    loads.tip_friction_force[1] -= f * motion[1];
-                    loads.tip_friction_moment += resist * f * s.tip_radius_m; // Eq. 31
+                    tip[0] += f * ck;
+                    tip[1] += f * sk;
+                    tip_sum += f;
                 }
                 if h > 0.0 {
                     // Side faces (Eq. 33-37), both plates: pressure part per tooth.
-                    let dp = ahead - behind;
                     let f = 2.0 * 0.5 * h * dp * self.tooth_radial_extent; // Eq. 34, 36-37
-                    loads.side_friction_force[0] -= f * motion[0]; // Eq. 53-54
-                    loads.side_friction_force[1] -= f * motion[1];
-                    loads.side_friction_moment +=
-                        resist * 2.0 * 0.5 * h * dp * self.tooth_r2_extent; // Eq. 35-37
-                    side_couette[gi] += if constant_viscosity {
-                        fluid.mu_0
-                    } else {
-                        fluid.viscosity(0.5 * (ahead + behind))
-                    };
+                    side[0] += f * ck;
+                    side[1] += f * sk;
+                    dp_sum += dp;
+                    mu_side += mu;
                     // Radial leakage (Eq. 38-41, 55-59) under chamber k, centred half a
                     // pitch ahead of tooth k.
-                    let pc = p[offset + k];
-                    radial_couette[gi] += if constant_viscosity {
+                    mu_radial += if constant_viscosity {
                         fluid.mu_0
                     } else {
-                        fluid.viscosity(0.5 * (pc + network.drain_pressure))
+                        fluid.viscosity(0.5 * (ahead + p_drain))
                     };
-                    let cc = ca * ch_ - motion_sign * sa * sh;
-                    let sc = sa * ch_ + motion_sign * ca * sh;
-                    let tau = radial_shear_per_pa * (pc - network.drain_pressure); // Eq. 55
+                    let tau = radial_shear_per_pa * (ahead - p_drain); // Eq. 55
                     let f = 2.0 * tau * self.sector_area; // Eq. 57, both faces
-                    loads.radial_friction_force[0] -= f * cc; // Eq. 58-59, inwards
-                    loads.radial_friction_force[1] -= f * sc;
+                    radial[0] += f * ck;
+                    radial[1] += f * sk;
                 }
             }
-            // Next tooth: G's tooth k+1 is one pitch counter-clockwise, N's one clockwise.
-            rot_g = [rot_g[0] * cp - rot_g[1] * sp, rot_g[1] * cp + rot_g[0] * sp];
-            rot_n = [rot_n[0] * cp + rot_n[1] * sp, rot_n[1] * cp - rot_n[0] * sp];
-        }
-        if h > 0.0 {
-            // Couette parts: sum of mu over the teeth / sectors times the polar moments.
-            for (gi, loads, resist) in [(0, &mut g, 1.0), (1, &mut nn, -1.0)] {
-                loads.side_friction_moment +=
-                    resist * 2.0 * omega / h * side_couette[gi] * self.tooth_polar_moment; // Eq. 33-37
-                loads.radial_friction_moment +=
-                    resist * 2.0 * omega / h * radial_couette[gi] * self.sector_polar_moment;
+            let fixed = |[cs, ss]: [f64; 2]| [c0 * cs - sigma * s0 * ss, s0 * cs + sigma * c0 * ss];
+            // Against the motion, whose direction is motion_sign perp(u_k).
+            let against = |v: [f64; 2]| {
+                let w = fixed(v);
+                [motion_sign * w[1], -motion_sign * w[0]]
+            };
+            loads.tip_friction_force = against(tip); // Eq. 51-52
+            loads.tip_friction_moment = resist * tip_sum * s.tip_radius_m; // Eq. 31
+            if h > 0.0 {
+                loads.side_friction_force = against(side); // Eq. 53-54
+                                                           // Eq. 35-37, pressure part, and the Couette part: sum of mu over the teeth
+                                                           // times the polar moment of a tooth (Eq. 33-37).
+                loads.side_friction_moment = resist * 2.0 * 0.5 * h * dp_sum * self.tooth_r2_extent
+                    + resist * 2.0 * omega / h * mu_side * self.tooth_polar_moment;
+                // Inwards, from the middles of the chambers, half a pitch ahead of the teeth
+                // (-pitch/2 for G, which turns clockwise, +pitch/2 for N). Eq. 58-59.
+                let w = fixed(radial);
+                let sp = motion_sign * shp;
+                loads.radial_friction_force =
+                    [-(w[0] * chp - w[1] * sp), -(w[1] * chp + w[0] * sp)];
+                loads.radial_friction_moment =
+                    resist * 2.0 * omega / h * mu_radial * self.sector_polar_moment;
                 // Eq. 38-41
             }
         }
