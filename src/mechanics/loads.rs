@@ -65,13 +65,10 @@
 //! | `sector_polar_moment` | m^4 | (2 pi / z)(r_f^4 - r_s^4) / 4 | polar moment of one root sector |
 //! | `sector_area` | m2 | (pi / z)(r_f^2 - r_s^2) | area of one root sector |
 
+use crate::fluid::Fluid;
 use crate::geometry::{Gear, LoadCoefficients, PeriodicTable, SurfaceTables};
 use crate::hydraulics::{Network, Operating, SmoothTable};
 use serde::{Deserialize, Serialize};
-
-/// Teeth per gear the load evaluation keeps its scratch for on the stack (pump definitions
-/// allow 6 to 40).
-const MAX_TEETH: usize = 40;
 
 /// The loads on one gear at one instant (fixed frame; forces [N], moments [N m] CCW positive
 /// about the gear's own centre, axial forces +z towards the rear plate).
@@ -276,26 +273,126 @@ fn median(values: &[f64]) -> f64 {
     v[v.len() / 2]
 }
 
-/// Scratch of the evaluation on the stack for the teeth counts a pump definition allows.
-enum Buffer {
-    Stack([f64; 4 * MAX_TEETH]),
-    Heap(Vec<f64>),
+/// What the friction of the teeth needs at one evaluation (constants of the call).
+struct ToothFriction<'a> {
+    fluid: &'a Fluid,
+    constant_viscosity: bool,
+    face_width: f64,
+    tip_speed: f64,
+    inv_fade_length: f64,
+    lateral_gap: f64,
+    tooth_radial_extent: f64,
+    radial_force_per_pa: f64,
+    p_drain: f64,
 }
 
-impl Buffer {
-    fn new(len: usize) -> Self {
-        if len <= 4 * MAX_TEETH {
-            Buffer::Stack([0.0; 4 * MAX_TEETH])
+/// Sums over one gear's teeth: forces as sum_k f_k (cos k pitch, sin k pitch) (turned into
+/// the fixed frame once, in `evaluate`), moments as sums of magnitudes.
+#[derive(Debug, Clone, Copy, Default)]
+struct FrictionSums {
+    tip: [f64; 2],
+    side: [f64; 2],
+    radial: [f64; 2],
+    tip_sum: f64,
+    dp_sum: f64,
+    mu_side: f64,
+    mu_radial: f64,
+}
+
+impl ToothFriction<'_> {
+    #[inline]
+    fn viscosity(&self, p: f64) -> f64 {
+        if self.constant_viscosity {
+            self.fluid.mu_0
         } else {
-            Buffer::Heap(vec![0.0; len])
+            self.fluid.viscosity(p)
         }
     }
 
-    fn slice(&mut self, len: usize) -> &mut [f64] {
-        match self {
-            Buffer::Stack(a) => &mut a[..len],
-            Buffer::Heap(v) => &mut v[..len],
+    /// Add tooth k (at `rotation` = (cos, sin) of k pitches from tooth 0) with the chamber
+    /// ahead of it at `ahead`, the one behind at `behind`, its covered tip land `seal` and
+    /// local tip gap `gap`.
+    #[inline(always)]
+    fn add(
+        &self,
+        sums: &mut FrictionSums,
+        [ck, sk]: [f64; 2],
+        ahead: f64,
+        behind: f64,
+        seal: f64,
+        gap: f64,
+    ) {
+        let dp = ahead - behind;
+        let mu = self.viscosity(0.5 * (ahead + behind));
+        // Tip (Eq. 29-31): shear on the covered land, against the motion.
+        if seal > 0.0 && gap > 0.0 {
+            // Eq. 29-30: b l_tip (mu u / h + h/2 dp / l_tip). The Poiseuille part, b h/2 dp,
+            // does not depend on the covered length; it fades out below 5 % of the land as
+            // the leakage conductance does (`tip_leakage`), so that a round-off sliver of
+            // cover does not carry the full pressure drop.
+            let fade = (seal * self.inv_fade_length).min(1.0);
+            // Eq. 29 (`leakage::gap_shear_stress` with u = 0 and with dp = 0, inlined)
+            let couette = mu * self.tip_speed / gap;
+            let poiseuille = 0.5 * gap * dp;
+            let f = self.face_width * (couette * seal + poiseuille * fade); // Eq. 30
+            sums.tip[0] += f * ck;
+            sums.tip[1] += f * sk;
+            sums.tip_sum += f;
         }
+        if self.lateral_gap > 0.0 {
+            // Side faces (Eq. 33-37), both plates: pressure part per tooth.
+            let f = 2.0 * 0.5 * self.lateral_gap * dp * self.tooth_radial_extent; // Eq. 34, 36-37
+            sums.side[0] += f * ck;
+            sums.side[1] += f * sk;
+            sums.dp_sum += dp;
+            sums.mu_side += mu;
+            // Radial leakage (Eq. 38-41, 55-59) under the chamber ahead of the tooth.
+            sums.mu_radial += self.viscosity(0.5 * (ahead + self.p_drain));
+            let f = self.radial_force_per_pa * (ahead - self.p_drain); // Eq. 55, 57
+            sums.radial[0] += f * ck;
+            sums.radial[1] += f * sk;
+        }
+    }
+}
+
+/// A gear's displaced centre as its tip gaps need it: R - |e + r_a u_k| (as
+/// `Network::tip_gaps`, with the tooth directions of the evaluation).
+#[derive(Debug, Clone, Copy)]
+struct Displaced {
+    displaced: bool,
+    /// e.u_0 and e.perp(u_0) [m], sigma (+1 for G, -1 for N), |e|^2, r_a, R.
+    along: f64,
+    across: f64,
+    sigma: f64,
+    e2: f64,
+    r_a: f64,
+    bore: f64,
+}
+
+impl Displaced {
+    fn new(network: &Network, gi: usize, [c0, s0]: [f64; 2]) -> Self {
+        let e = network.centre_offsets[gi];
+        let s = &network.tables.summary;
+        Self {
+            displaced: e != [0.0, 0.0],
+            along: e[0] * c0 + e[1] * s0,
+            across: e[1] * c0 - e[0] * s0,
+            sigma: if gi == 0 { 1.0 } else { -1.0 },
+            e2: e[0] * e[0] + e[1] * e[1],
+            r_a: s.tip_radius_m,
+            bore: s.bore_radius_m,
+        }
+    }
+
+    /// The gap of the tooth at `rotation` from tooth 0, `None` when centred (the table's).
+    #[inline(always)]
+    fn gap(&self, [ck, sk]: [f64; 2]) -> Option<f64> {
+        self.displaced.then(|| {
+            // e.u_k = cos(k pitch) e.u_0 + sigma sin(k pitch) e.perp(u_0).
+            let eu = ck * self.along + self.sigma * sk * self.across;
+            let reach = (self.r_a * self.r_a + 2.0 * self.r_a * eu + self.e2).sqrt();
+            (self.bore - reach).max(0.5e-6)
+        })
     }
 }
 
@@ -414,28 +511,30 @@ impl LoadModel {
         }
     }
 
-    /// Pressure sums (on G, on N) x (fx, fy, M, fz) and the centred tip gaps and sealing
-    /// lengths of every tooth (G's then N's) with the folded layout. Linear interpolation is
-    /// linear in the samples: sum_k p_k (a_k + f (b_k - a_k)) = A + f (B - A) with A, B the
-    /// pressure-weighted sums over the two rows, so the fraction is applied once.
+    /// Pressure sums (on G, on N) x (fx, fy, M, fz) and the friction sums of both gears
+    /// with the folded layout. Linear interpolation is linear in the samples:
+    /// sum_k p_k (a_k + f (b_k - a_k)) = A + f (B - A) with A, B the pressure-weighted sums
+    /// over the two rows, so the fraction is applied once.
     #[allow(clippy::too_many_arguments)]
+    #[inline]
     fn gather_folded(
         &self,
         rows: &[Block],
         q: usize,
-        z: usize,
         (i, j, f): (usize, usize, f64),
         p: &[f64],
         op: &Operating,
-        gaps: &mut [f64],
-        seals: &mut [f64],
-    ) -> [f64; 8] {
+        friction: &ToothFriction,
+        displaced: &[Displaced; 2],
+    ) -> ([f64; 8], [FrictionSums; 2]) {
+        let z = self.pitch_rotations.len();
         let (m, r) = (i / q, i % q);
         let (row_a, row_b) = (&rows[r * z..(r + 1) * z], &rows[(r + 1) * z..(r + 2) * z]);
-        let (p, gaps, seals) = (&p[..2 * z], &mut gaps[..2 * z], &mut seals[..2 * z]);
+        let p = &p[..2 * z];
         let (mut sa, mut sb) = ([0.0; 8], [0.0; 8]);
         self.add_ports(&mut sa, i, op);
         self.add_ports(&mut sb, j, op);
+        let mut sums = [FrictionSums::default(); 2];
         // `SmoothTable::at`'s cubic, its basis functions once for all chambers.
         let t2 = f * f;
         let t3 = t2 * f;
@@ -450,17 +549,26 @@ impl LoadModel {
                 sb[c] += pg * b[c] + pn * b[8 + c];
             }
             let cubic = |o: usize| a[o] + h01 * (b[o] - a[o]) + h10 * a[o + 1] + h11 * b[o + 1];
-            gaps[k] = cubic(TIP);
-            seals[k] = cubic(TIP + 2);
-            gaps[z + k] = cubic(TIP + 4);
-            seals[z + k] = cubic(TIP + 6);
+            let rotation = self.pitch_rotations[k];
+            let next = if k + 1 == z { 0 } else { k + 1 };
+            // Tooth k of each gear at the location of chamber k (`Network::tip_gaps`).
+            for (gi, (pk, pnext, gap, seal)) in [
+                (pg, p[next], TIP, TIP + 2),
+                (pn, p[z + next], TIP + 4, TIP + 6),
+            ]
+            .into_iter()
+            .enumerate()
+            {
+                let gap = displaced[gi].gap(rotation).unwrap_or_else(|| cubic(gap));
+                friction.add(&mut sums[gi], rotation, pk, pnext, cubic(seal), gap);
+            }
             k = if k == 0 { z - 1 } else { k - 1 };
         }
         let mut s = [0.0; 8];
         for c in 0..8 {
             s[c] = sa[c] + f * (sb[c] - sa[c]);
         }
-        s
+        (s, sums)
     }
 
     /// As [`Self::gather_folded`] for any sampling: every chamber locates itself.
@@ -473,9 +581,8 @@ impl LoadModel {
         (i, j, f): (usize, usize, f64),
         p: &[f64],
         op: &Operating,
-        gaps: &mut [f64],
-        seals: &mut [f64],
-    ) -> [f64; 8] {
+        friction: &ToothFriction,
+    ) -> ([f64; 8], [FrictionSums; 2]) {
         let t = &network.tables;
         let z = network.teeth;
         let (mut sa, mut sb) = ([0.0; 8], [0.0; 8]);
@@ -485,6 +592,7 @@ impl LoadModel {
         for c in 0..8 {
             s[c] = sa[c] + f * (sb[c] - sa[c]);
         }
+        let mut sums = [FrictionSums::default(); 2];
         for k in 0..z {
             let loc @ (i, j, f) =
                 PeriodicTable::locate(t.samples(), t.dphi, t.chamber_phase(phi, k));
@@ -494,12 +602,19 @@ impl LoadModel {
                 s[c] +=
                     pg * (a[c] + f * (b[c] - a[c])) + pn * (a[8 + c] + f * (b[8 + c] - a[8 + c]));
             }
-            gaps[k] = network.tip_gap(Gear::Drive, k, phi, loc);
-            gaps[z + k] = network.tip_gap(Gear::Driven, k, phi, loc);
-            seals[k] = network.tip_sealing_length(Gear::Drive, loc);
-            seals[z + k] = network.tip_sealing_length(Gear::Driven, loc);
+            let next = (k + 1) % z;
+            for (gi, gear) in [Gear::Drive, Gear::Driven].into_iter().enumerate() {
+                friction.add(
+                    &mut sums[gi],
+                    self.pitch_rotations[k],
+                    p[gi * z + k],
+                    p[gi * z + next],
+                    network.tip_sealing_length(gear, loc),
+                    network.tip_gap(gear, k, phi, loc),
+                );
+            }
         }
-        s
+        (s, sums)
     }
 
     /// All loads at shaft angle `phi` with chamber pressures `p` (G0..G(z-1), N0..N(z-1))
@@ -508,44 +623,35 @@ impl LoadModel {
     pub fn evaluate(&self, network: &Network, phi: f64, p: &[f64], op: &Operating) -> PumpLoads {
         let t = &network.tables;
         let s = &t.summary;
-        let z = network.teeth;
         let loc = PeriodicTable::locate(t.samples(), t.dphi, phi);
-        let mut buffer = Buffer::new(4 * z);
-        let (gaps, seals) = buffer.slice(4 * z).split_at_mut(2 * z);
         // Tooth 0's direction at phi (fixed-frame angle -phi for G, offset + phi for N);
         // tooth k's is k pitches further (counter-clockwise for G, clockwise for N).
         let (sin, cos) = phi.sin_cos();
         let [co, so] = self.driven_offset;
         let tooth0 = [[cos, -sin], [co * cos - so * sin, so * cos + co * sin]];
-        let pressure = match &self.layout {
+        let omega = op.omega.abs();
+        let fluid = &network.fluid;
+        let h = network.lateral_gap;
+        let land = t.leakage.tip_land_width.max(f64::MIN_POSITIVE);
+        let friction = ToothFriction {
+            fluid,
+            constant_viscosity: fluid.viscosity_pressure_coefficient == 0.0,
+            face_width: s.face_width_m,
+            tip_speed: omega * s.tip_radius_m,
+            inv_fade_length: 1.0 / (0.05 * land),
+            lateral_gap: h,
+            tooth_radial_extent: self.tooth_radial_extent,
+            // Eq. 55 and 57: 2 faces x the wall shear (h/2) dp / L over the sector.
+            radial_force_per_pa: 2.0 * (0.5 * h / self.radial_length) * self.sector_area,
+            p_drain: network.drain_pressure,
+        };
+        let (pressure, sums) = match &self.layout {
             Layout::Folded { q, rows } => {
-                let sums = self.gather_folded(rows, *q, z, loc, p, op, gaps, seals);
-                // Displaced centres: R - |e + r_a u| (as `Network::tip_gaps`, with the
-                // tooth directions of this evaluation).
-                let (r_a, bore) = (s.tip_radius_m, s.bore_radius_m);
-                for (gi, sigma) in [(0, 1.0), (1, -1.0)] {
-                    let e = network.centre_offsets[gi];
-                    if e == [0.0, 0.0] {
-                        continue;
-                    }
-                    let e2 = e[0] * e[0] + e[1] * e[1];
-                    let [c0, s0] = tooth0[gi];
-                    // e.u_k = cos(k pitch) e.u_0 + sigma sin(k pitch) e.perp(u_0).
-                    let (along, across) = (e[0] * c0 + e[1] * s0, e[1] * c0 - e[0] * s0);
-                    for (gap, [ck, sk]) in gaps[gi * z..(gi + 1) * z]
-                        .iter_mut()
-                        .zip(&self.pitch_rotations)
-                    {
-                        let reach =
-                            (r_a * r_a + 2.0 * r_a * (ck * along + sigma * sk * across) + e2)
-                                .sqrt();
-                        *gap = (bore - reach).max(0.5e-6);
-                    }
-                }
-                sums
+                let displaced = [0, 1].map(|gi| Displaced::new(network, gi, tooth0[gi]));
+                self.gather_folded(rows, *q, loc, p, op, &friction, &displaced)
             }
             Layout::PerChamber { blocks } => {
-                self.gather_per_chamber(blocks, network, phi, loc, p, op, gaps, seals)
+                self.gather_per_chamber(blocks, network, phi, loc, p, op, &friction)
             }
         };
         let on = |o: usize| GearLoads {
@@ -557,18 +663,10 @@ impl LoadModel {
         // Pressure loads (Eq. 14-28, 43-50, 60-62).
         let (mut g, mut nn) = (on(0), on(4));
 
-        let omega = op.omega.abs();
-        let fluid = &network.fluid;
-        let h = network.lateral_gap;
-        let land = t.leakage.tip_land_width.max(f64::MIN_POSITIVE);
-        let constant_viscosity = fluid.viscosity_pressure_coefficient == 0.0;
-        let tip_speed = omega * s.tip_radius_m;
-        let inv_fade_length = 1.0 / (0.05 * land);
-        let radial_shear_per_pa = 0.5 * h / self.radial_length;
-        let p_drain = network.drain_pressure;
         let [chx, shx] = self.half_helix;
         let [chp, shp] = self.half_pitch;
         for (gi, loads) in [(0, &mut g), (1, &mut nn)] {
+            let sums = &sums[gi];
             // G turns clockwise: its tooth k + 1 is one pitch counter-clockwise of tooth k
             // (sigma = 1), its teeth move clockwise, a resisting moment is CCW. N the
             // opposite.
@@ -580,80 +678,31 @@ impl LoadModel {
                 c * chx - motion_sign * sn * shx,
                 sn * chx + motion_sign * c * shx,
             );
-            let off = gi * z;
-            let pg = &p[off..off + z];
-            let (seals, gaps) = (&seals[off..off + z], &gaps[off..off + z]);
-            // Sums of f_k (cos k pitch, sin k pitch): sum_k f_k u_k is their image in the
-            // fixed frame, u_k = cos(k pitch) u_0 + sigma sin(k pitch) perp(u_0).
-            let (mut tip, mut side, mut radial) = ([0.0; 2], [0.0; 2], [0.0; 2]);
-            let (mut tip_sum, mut dp_sum, mut mu_side, mut mu_radial) = (0.0, 0.0, 0.0, 0.0);
-            for k in 0..z {
-                let [ck, sk] = self.pitch_rotations[k];
-                let (ahead, behind) = (pg[k], pg[if k + 1 == z { 0 } else { k + 1 }]);
-                let dp = ahead - behind;
-                let mu = if constant_viscosity {
-                    fluid.mu_0
-                } else {
-                    fluid.viscosity(0.5 * (ahead + behind))
-                };
-                // Tip (Eq. 29-31): shear on the covered land, against the motion.
-                let (seal, gap) = (seals[k], gaps[k]);
-                if seal > 0.0 && gap > 0.0 {
-                    // Eq. 29-30: b l_tip (mu u / h + h/2 dp / l_tip). The Poiseuille part,
-                    // b h/2 dp, does not depend on the covered length; it fades out below 5 %
-                    // of the land as the leakage conductance does (`tip_leakage`), so that a
-                    // round-off sliver of cover does not carry the full pressure drop.
-                    let fade = (seal * inv_fade_length).min(1.0);
-                    // Eq. 29 (`leakage::gap_shear_stress` with u = 0 and with dp = 0, inlined)
-                    let couette = mu * tip_speed / gap;
-                    let poiseuille = 0.5 * gap * dp;
-                    let f = s.face_width_m * (couette * seal + poiseuille * fade); // Eq. 30
-                    tip[0] += f * ck;
-                    tip[1] += f * sk;
-                    tip_sum += f;
-                }
-                if h > 0.0 {
-                    // Side faces (Eq. 33-37), both plates: pressure part per tooth.
-                    let f = 2.0 * 0.5 * h * dp * self.tooth_radial_extent; // Eq. 34, 36-37
-                    side[0] += f * ck;
-                    side[1] += f * sk;
-                    dp_sum += dp;
-                    mu_side += mu;
-                    // Radial leakage (Eq. 38-41, 55-59) under chamber k, centred half a
-                    // pitch ahead of tooth k.
-                    mu_radial += if constant_viscosity {
-                        fluid.mu_0
-                    } else {
-                        fluid.viscosity(0.5 * (ahead + p_drain))
-                    };
-                    let tau = radial_shear_per_pa * (ahead - p_drain); // Eq. 55
-                    let f = 2.0 * tau * self.sector_area; // Eq. 57, both faces
-                    radial[0] += f * ck;
-                    radial[1] += f * sk;
-                }
-            }
+            // sum_k f_k u_k from the sums of f_k (cos k pitch, sin k pitch), with
+            // u_k = cos(k pitch) u_0 + sigma sin(k pitch) perp(u_0).
             let fixed = |[cs, ss]: [f64; 2]| [c0 * cs - sigma * s0 * ss, s0 * cs + sigma * c0 * ss];
             // Against the motion, whose direction is motion_sign perp(u_k).
             let against = |v: [f64; 2]| {
                 let w = fixed(v);
                 [motion_sign * w[1], -motion_sign * w[0]]
             };
-            loads.tip_friction_force = against(tip); // Eq. 51-52
-            loads.tip_friction_moment = resist * tip_sum * s.tip_radius_m; // Eq. 31
+            loads.tip_friction_force = against(sums.tip); // Eq. 51-52
+            loads.tip_friction_moment = resist * sums.tip_sum * s.tip_radius_m; // Eq. 31
             if h > 0.0 {
-                loads.side_friction_force = against(side); // Eq. 53-54
-                                                           // Eq. 35-37, pressure part, and the Couette part: sum of mu over the teeth
-                                                           // times the polar moment of a tooth (Eq. 33-37).
-                loads.side_friction_moment = resist * 2.0 * 0.5 * h * dp_sum * self.tooth_r2_extent
-                    + resist * 2.0 * omega / h * mu_side * self.tooth_polar_moment;
+                loads.side_friction_force = against(sums.side); // Eq. 53-54
+                                                                // Eq. 35-37, pressure part, and the Couette part: the sum of mu over the
+                                                                // teeth times the polar moment of a tooth (Eq. 33-37).
+                loads.side_friction_moment =
+                    resist * 2.0 * 0.5 * h * sums.dp_sum * self.tooth_r2_extent
+                        + resist * 2.0 * omega / h * sums.mu_side * self.tooth_polar_moment;
                 // Inwards, from the middles of the chambers, half a pitch ahead of the teeth
                 // (-pitch/2 for G, which turns clockwise, +pitch/2 for N). Eq. 58-59.
-                let w = fixed(radial);
+                let w = fixed(sums.radial);
                 let sp = motion_sign * shp;
                 loads.radial_friction_force =
                     [-(w[0] * chp - w[1] * sp), -(w[1] * chp + w[0] * sp)];
                 loads.radial_friction_moment =
-                    resist * 2.0 * omega / h * mu_radial * self.sector_polar_moment;
+                    resist * 2.0 * omega / h * sums.mu_radial * self.sector_polar_moment;
                 // Eq. 38-41
             }
         }
