@@ -70,6 +70,10 @@ use crate::geometry::{Gear, LoadCoefficients, PeriodicTable, SurfaceTables};
 use crate::hydraulics::{Network, Operating, SmoothTable};
 use serde::{Deserialize, Serialize};
 
+/// Teeth per gear the load evaluation keeps its per-tooth scratch for on the stack (pump
+/// definitions allow 6 to 40).
+const MAX_TEETH: usize = 40;
+
 /// The loads on one gear at one instant (fixed frame; forces [N], moments [N m] CCW positive
 /// about the gear's own centre, axial forces +z towards the rear plate).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
@@ -300,32 +304,25 @@ struct FrictionSums {
 }
 
 impl ToothFriction<'_> {
+    /// The friction sums of one gear's teeth: `rotations` (cos, sin) of k pitches from
+    /// tooth 0, `p` the pressures of the chambers ahead of teeth 0..z and again chamber 0
+    /// (tooth k's chamber behind is k + 1), `gap` and `seal` the local tip gaps and covered
+    /// tip lands, `tip` scratch of z values.
     #[inline]
-    fn viscosity(&self, p: f64) -> f64 {
-        if self.constant_viscosity {
-            self.fluid.mu_0
-        } else {
-            self.fluid.viscosity(p)
-        }
-    }
-
-    /// Add tooth k (at `rotation` = (cos, sin) of k pitches from tooth 0) with the chamber
-    /// ahead of it at `ahead`, the one behind at `behind`, its covered tip land `seal` and
-    /// local tip gap `gap`.
-    #[inline(always)]
-    fn add(
+    fn sums(
         &self,
-        sums: &mut FrictionSums,
-        [ck, sk]: [f64; 2],
-        ahead: f64,
-        behind: f64,
-        seal: f64,
-        gap: f64,
-    ) {
-        let dp = ahead - behind;
-        let mu = self.viscosity(0.5 * (ahead + behind));
-        // Tip (Eq. 29-31): shear on the covered land, against the motion.
-        if seal > 0.0 && gap > 0.0 {
+        rotations: &[[f64; 2]],
+        p: &[f64],
+        gap: &[f64],
+        seal: &[f64],
+        tip: &mut [f64],
+    ) -> FrictionSums {
+        let z = gap.len();
+        let (p, seal, tip, rotations) = (&p[..z + 1], &seal[..z], &mut tip[..z], &rotations[..z]);
+        // Tip (Eq. 29-31): shear on the covered land, against the motion. The map first (its
+        // division vectorises), the sums after.
+        let tip_force = |k: usize, mu: f64| {
+            let (gap, seal, dp) = (gap[k], seal[k], p[k] - p[k + 1]);
             // Eq. 29-30: b l_tip (mu u / h + h/2 dp / l_tip). The Poiseuille part, b h/2 dp,
             // does not depend on the covered length; it fades out below 5 % of the land as
             // the leakage conductance does (`tip_leakage`), so that a round-off sliver of
@@ -335,23 +332,51 @@ impl ToothFriction<'_> {
             let couette = mu * self.tip_speed / gap;
             let poiseuille = 0.5 * gap * dp;
             let f = self.face_width * (couette * seal + poiseuille * fade); // Eq. 30
+            if seal > 0.0 && gap > 0.0 {
+                f
+            } else {
+                0.0
+            }
+        };
+        if self.constant_viscosity {
+            for (k, t) in tip.iter_mut().enumerate() {
+                *t = tip_force(k, self.fluid.mu_0);
+            }
+        } else {
+            for (k, t) in tip.iter_mut().enumerate() {
+                *t = tip_force(k, self.fluid.viscosity(0.5 * (p[k] + p[k + 1])));
+            }
+        }
+        let mut sums = FrictionSums::default();
+        for (k, (&f, &[ck, sk])) in tip.iter().zip(rotations).enumerate() {
             sums.tip[0] += f * ck;
             sums.tip[1] += f * sk;
             sums.tip_sum += f;
-        }
-        if self.lateral_gap > 0.0 {
-            // Side faces (Eq. 33-37), both plates: pressure part per tooth.
-            let f = 2.0 * 0.5 * self.lateral_gap * dp * self.tooth_radial_extent; // Eq. 34, 36-37
-            sums.side[0] += f * ck;
-            sums.side[1] += f * sk;
+            // Side faces (Eq. 33-37, both plates): sum of dp (cos, sin); times
+            // h (r_a - r_f) below. Radial leakage (Eq. 38-41, 55-59) under the chamber
+            // ahead of the tooth: sum of (p - p_drain) (cos, sin).
+            let dp = p[k] - p[k + 1];
+            sums.side[0] += dp * ck;
+            sums.side[1] += dp * sk;
             sums.dp_sum += dp;
-            sums.mu_side += mu;
-            // Radial leakage (Eq. 38-41, 55-59) under the chamber ahead of the tooth.
-            sums.mu_radial += self.viscosity(0.5 * (ahead + self.p_drain));
-            let f = self.radial_force_per_pa * (ahead - self.p_drain); // Eq. 55, 57
-            sums.radial[0] += f * ck;
-            sums.radial[1] += f * sk;
+            let dr = p[k] - self.p_drain;
+            sums.radial[0] += dr * ck;
+            sums.radial[1] += dr * sk;
         }
+        // Eq. 34, 36-37: (h/2) dp (r_a - r_f) per face; Eq. 55, 57.
+        let side = 2.0 * 0.5 * self.lateral_gap * self.tooth_radial_extent;
+        sums.side = sums.side.map(|v| side * v);
+        sums.radial = sums.radial.map(|v| self.radial_force_per_pa * v);
+        if self.constant_viscosity {
+            sums.mu_side = z as f64 * self.fluid.mu_0;
+            sums.mu_radial = sums.mu_side;
+        } else {
+            for k in 0..z {
+                sums.mu_side += self.fluid.viscosity(0.5 * (p[k] + p[k + 1]));
+                sums.mu_radial += self.fluid.viscosity(0.5 * (p[k] + self.p_drain));
+            }
+        }
+        sums
     }
 }
 
@@ -370,6 +395,7 @@ struct Displaced {
 }
 
 impl Displaced {
+    #[inline]
     fn new(network: &Network, gi: usize, [c0, s0]: [f64; 2]) -> Self {
         let e = network.centre_offsets[gi];
         let s = &network.tables.summary;
@@ -384,15 +410,13 @@ impl Displaced {
         }
     }
 
-    /// The gap of the tooth at `rotation` from tooth 0, `None` when centred (the table's).
-    #[inline(always)]
-    fn gap(&self, [ck, sk]: [f64; 2]) -> Option<f64> {
-        self.displaced.then(|| {
-            // e.u_k = cos(k pitch) e.u_0 + sigma sin(k pitch) e.perp(u_0).
-            let eu = ck * self.along + self.sigma * sk * self.across;
-            let reach = (self.r_a * self.r_a + 2.0 * self.r_a * eu + self.e2).sqrt();
-            (self.bore - reach).max(0.5e-6)
-        })
+    /// The gap of the tooth at `rotation` from tooth 0.
+    #[inline]
+    fn gap(&self, [ck, sk]: [f64; 2]) -> f64 {
+        // e.u_k = cos(k pitch) e.u_0 + sigma sin(k pitch) e.perp(u_0).
+        let eu = ck * self.along + self.sigma * sk * self.across;
+        let reach = (self.r_a * self.r_a + 2.0 * self.r_a * eu + self.e2).sqrt();
+        (self.bore - reach).max(0.5e-6)
     }
 }
 
@@ -511,10 +535,11 @@ impl LoadModel {
         }
     }
 
-    /// Pressure sums (on G, on N) x (fx, fy, M, fz) and the friction sums of both gears
-    /// with the folded layout. Linear interpolation is linear in the samples:
-    /// sum_k p_k (a_k + f (b_k - a_k)) = A + f (B - A) with A, B the pressure-weighted sums
-    /// over the two rows, so the fraction is applied once.
+    /// Pressure sums (on G, on N) x (fx, fy, M, fz), and the centred tip gaps and covered
+    /// tip lands of every tooth (G's then N's) into `gap` and `seal`, with the folded
+    /// layout. Linear interpolation is linear in the samples: sum_k p_k (a_k + f (b_k -
+    /// a_k)) = A + f (B - A) with A, B the pressure-weighted sums over the two rows, so the
+    /// fraction is applied once.
     #[allow(clippy::too_many_arguments)]
     #[inline]
     fn gather_folded(
@@ -524,23 +549,23 @@ impl LoadModel {
         (i, j, f): (usize, usize, f64),
         p: &[f64],
         op: &Operating,
-        friction: &ToothFriction,
-        displaced: &[Displaced; 2],
-    ) -> ([f64; 8], [FrictionSums; 2]) {
+        gap: &mut [f64],
+        seal: &mut [f64],
+    ) -> [f64; 8] {
         let z = self.pitch_rotations.len();
         let (m, r) = (i / q, i % q);
         let (row_a, row_b) = (&rows[r * z..(r + 1) * z], &rows[(r + 1) * z..(r + 2) * z]);
-        let p = &p[..2 * z];
+        let (p, gap, seal) = (&p[..2 * z], &mut gap[..2 * z], &mut seal[..2 * z]);
         let (mut sa, mut sb) = ([0.0; 8], [0.0; 8]);
         self.add_ports(&mut sa, i, op);
         self.add_ports(&mut sb, j, op);
-        let mut sums = [FrictionSums::default(); 2];
         // `SmoothTable::at`'s cubic, its basis functions once for all chambers.
         let t2 = f * f;
         let t3 = t2 * f;
         let h01 = 3.0 * t2 - 2.0 * t3;
         let (h10, h11) = (t3 - 2.0 * t2 + f, t3 - t2);
-        // Block 0 of a row is read by chamber m, block b by chamber (m - b) mod z.
+        // Block 0 of a row is read by chamber m, block b by chamber (m - b) mod z. Tooth k
+        // reads its tip tables at chamber k's location (`Network::tip_gaps`).
         let mut k = m;
         for (a, b) in row_a.iter().zip(row_b) {
             let (pg, pn) = (p[k], p[z + k]);
@@ -549,29 +574,21 @@ impl LoadModel {
                 sb[c] += pg * b[c] + pn * b[8 + c];
             }
             let cubic = |o: usize| a[o] + h01 * (b[o] - a[o]) + h10 * a[o + 1] + h11 * b[o + 1];
-            let rotation = self.pitch_rotations[k];
-            let next = if k + 1 == z { 0 } else { k + 1 };
-            // Tooth k of each gear at the location of chamber k (`Network::tip_gaps`).
-            for (gi, (pk, pnext, gap, seal)) in [
-                (pg, p[next], TIP, TIP + 2),
-                (pn, p[z + next], TIP + 4, TIP + 6),
-            ]
-            .into_iter()
-            .enumerate()
-            {
-                let gap = displaced[gi].gap(rotation).unwrap_or_else(|| cubic(gap));
-                friction.add(&mut sums[gi], rotation, pk, pnext, cubic(seal), gap);
-            }
+            gap[k] = cubic(TIP);
+            seal[k] = cubic(TIP + 2);
+            gap[z + k] = cubic(TIP + 4);
+            seal[z + k] = cubic(TIP + 6);
             k = if k == 0 { z - 1 } else { k - 1 };
         }
         let mut s = [0.0; 8];
         for c in 0..8 {
             s[c] = sa[c] + f * (sb[c] - sa[c]);
         }
-        (s, sums)
+        s
     }
 
-    /// As [`Self::gather_folded`] for any sampling: every chamber locates itself.
+    /// As [`Self::gather_folded`] for any sampling: every chamber locates itself; the gaps
+    /// with displaced centres too.
     #[allow(clippy::too_many_arguments)]
     fn gather_per_chamber(
         &self,
@@ -581,8 +598,9 @@ impl LoadModel {
         (i, j, f): (usize, usize, f64),
         p: &[f64],
         op: &Operating,
-        friction: &ToothFriction,
-    ) -> ([f64; 8], [FrictionSums; 2]) {
+        gap: &mut [f64],
+        seal: &mut [f64],
+    ) -> [f64; 8] {
         let t = &network.tables;
         let z = network.teeth;
         let (mut sa, mut sb) = ([0.0; 8], [0.0; 8]);
@@ -592,7 +610,6 @@ impl LoadModel {
         for c in 0..8 {
             s[c] = sa[c] + f * (sb[c] - sa[c]);
         }
-        let mut sums = [FrictionSums::default(); 2];
         for k in 0..z {
             let loc @ (i, j, f) =
                 PeriodicTable::locate(t.samples(), t.dphi, t.chamber_phase(phi, k));
@@ -602,19 +619,12 @@ impl LoadModel {
                 s[c] +=
                     pg * (a[c] + f * (b[c] - a[c])) + pn * (a[8 + c] + f * (b[8 + c] - a[8 + c]));
             }
-            let next = (k + 1) % z;
             for (gi, gear) in [Gear::Drive, Gear::Driven].into_iter().enumerate() {
-                friction.add(
-                    &mut sums[gi],
-                    self.pitch_rotations[k],
-                    p[gi * z + k],
-                    p[gi * z + next],
-                    network.tip_sealing_length(gear, loc),
-                    network.tip_gap(gear, k, phi, loc),
-                );
+                gap[gi * z + k] = network.tip_gap(gear, k, phi, loc);
+                seal[gi * z + k] = network.tip_sealing_length(gear, loc);
             }
         }
-        (s, sums)
+        s
     }
 
     /// All loads at shaft angle `phi` with chamber pressures `p` (G0..G(z-1), N0..N(z-1))
@@ -623,12 +633,53 @@ impl LoadModel {
     pub fn evaluate(&self, network: &Network, phi: f64, p: &[f64], op: &Operating) -> PumpLoads {
         let t = &network.tables;
         let s = &t.summary;
+        let z = network.teeth;
         let loc = PeriodicTable::locate(t.samples(), t.dphi, phi);
         // Tooth 0's direction at phi (fixed-frame angle -phi for G, offset + phi for N);
         // tooth k's is k pitches further (counter-clockwise for G, clockwise for N).
         let (sin, cos) = phi.sin_cos();
         let [co, so] = self.driven_offset;
         let tooth0 = [[cos, -sin], [co * cos - so * sin, so * cos + co * sin]];
+        // Per-tooth scratch: gaps, covered lands, tip forces (2 z each), the pressures ahead
+        // of the teeth with chamber 0 repeated (2 (z + 1)).
+        let len = 8 * z + 2;
+        let (mut stack, mut heap) = ([0.0; 8 * MAX_TEETH + 2], Vec::new());
+        let buffer: &mut [f64] = if len <= stack.len() {
+            &mut stack[..len]
+        } else {
+            heap.resize(len, 0.0);
+            &mut heap
+        };
+        let (gap, rest) = buffer.split_at_mut(2 * z);
+        let (seal, rest) = rest.split_at_mut(2 * z);
+        let (tip, ahead) = rest.split_at_mut(2 * z);
+        let pressure = match &self.layout {
+            Layout::Folded { q, rows } => {
+                let sums = self.gather_folded(rows, *q, loc, p, op, gap, seal);
+                // Displaced centres: R - |e + r_a u_k| (as `Network::tip_gaps`, with the
+                // tooth directions of this evaluation).
+                for gi in 0..2 {
+                    let d = Displaced::new(network, gi, tooth0[gi]);
+                    if d.displaced {
+                        for (g, &rotation) in gap[gi * z..(gi + 1) * z]
+                            .iter_mut()
+                            .zip(&self.pitch_rotations)
+                        {
+                            *g = d.gap(rotation);
+                        }
+                    }
+                }
+                sums
+            }
+            Layout::PerChamber { blocks } => {
+                self.gather_per_chamber(blocks, network, phi, loc, p, op, gap, seal)
+            }
+        };
+        for gi in 0..2 {
+            let a = &mut ahead[gi * (z + 1)..(gi + 1) * (z + 1)];
+            a[..z].copy_from_slice(&p[gi * z..(gi + 1) * z]);
+            a[z] = a[0];
+        }
         let omega = op.omega.abs();
         let fluid = &network.fluid;
         let h = network.lateral_gap;
@@ -645,15 +696,15 @@ impl LoadModel {
             radial_force_per_pa: 2.0 * (0.5 * h / self.radial_length) * self.sector_area,
             p_drain: network.drain_pressure,
         };
-        let (pressure, sums) = match &self.layout {
-            Layout::Folded { q, rows } => {
-                let displaced = [0, 1].map(|gi| Displaced::new(network, gi, tooth0[gi]));
-                self.gather_folded(rows, *q, loc, p, op, &friction, &displaced)
-            }
-            Layout::PerChamber { blocks } => {
-                self.gather_per_chamber(blocks, network, phi, loc, p, op, &friction)
-            }
-        };
+        let sums = [0, 1].map(|gi| {
+            friction.sums(
+                &self.pitch_rotations,
+                &ahead[gi * (z + 1)..(gi + 1) * (z + 1)],
+                &gap[gi * z..(gi + 1) * z],
+                &seal[gi * z..(gi + 1) * z],
+                &mut tip[gi * z..(gi + 1) * z],
+            )
+        });
         let on = |o: usize| GearLoads {
             pressure_force: [pressure[o], pressure[o + 1]],
             pressure_moment: pressure[o + 2],
