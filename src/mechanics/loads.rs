@@ -70,9 +70,11 @@ use crate::geometry::{Gear, LoadCoefficients, PeriodicTable, SurfaceTables};
 use crate::hydraulics::{Network, Operating, SmoothTable};
 use serde::{Deserialize, Serialize};
 
-/// Teeth per gear the load evaluation keeps its per-tooth scratch for on the stack (pump
-/// definitions allow 6 to 40).
-const MAX_TEETH: usize = 40;
+/// Teeth per gear up to which the load evaluation keeps its per-tooth scratch on the stack
+/// (pump definitions allow 6 to 40; above this the scratch is allocated). Small because
+/// the scratch is zeroed at every call: for 40 teeth that memset was ~6 % of an
+/// evaluation of a 12-tooth pump.
+const STACK_TEETH: usize = 16;
 
 /// The loads on one gear at one instant (fixed frame; forces [N], moments [N m] CCW positive
 /// about the gear's own centre, axial forces +z towards the rear plate).
@@ -209,8 +211,8 @@ pub struct LoadModel {
 
 /// One sample of the chamber tables as the load evaluation reads them: the chamber of G's
 /// coefficients on G then on N, each (fx, fy, M, fz), the chamber of N's the same way, then
-/// the tip tables' cubic nodes (value, slope x dphi, as `SmoothTable` holds them) of G's
-/// gap and sealing length, then N's.
+/// the tip tables' cubic nodes (value, slope x dphi, as `SmoothTable` holds them) of the
+/// gaps, (y_G, y_N, m_G, m_N), and of the sealing lengths the same way.
 type Block = [f64; 24];
 /// Offset of the tip nodes in a [`Block`].
 const TIP: usize = 16;
@@ -237,8 +239,8 @@ fn blocks(network: &Network) -> Vec<Block> {
     let tip = |table: &PeriodicTable| SmoothTable::new(table, dphi);
     let nodes = [
         tip(&t.drive.tip_gap),
-        tip(&t.drive.tip_sealing_length),
         tip(&t.driven.tip_gap),
+        tip(&t.drive.tip_sealing_length),
         tip(&t.driven.tip_sealing_length),
     ];
     let coefficients = [
@@ -254,7 +256,10 @@ fn blocks(network: &Network) -> Vec<Block> {
                 b[4 * c..4 * c + 4].copy_from_slice(&four(l, i));
             }
             for (c, table) in nodes.iter().enumerate() {
-                b[TIP + 2 * c..TIP + 2 * c + 2].copy_from_slice(&table.nodes()[i]);
+                // Values and slopes of G and N side by side: (y_G, y_N, m_G, m_N).
+                let [y, m] = table.nodes()[i];
+                let o = TIP + 4 * (c / 2) + c % 2;
+                (b[o], b[o + 2]) = (y, m);
             }
             b
         })
@@ -298,31 +303,29 @@ struct FrictionSums {
     side: [f64; 2],
     radial: [f64; 2],
     tip_sum: f64,
-    dp_sum: f64,
     mu_side: f64,
     mu_radial: f64,
 }
 
 impl ToothFriction<'_> {
-    /// The friction sums of one gear's teeth: `rotations` (cos, sin) of k pitches from
-    /// tooth 0, `p` the pressures of the chambers ahead of teeth 0..z and again chamber 0
-    /// (tooth k's chamber behind is k + 1), `gap` and `seal` the local tip gaps and covered
-    /// tip lands, `tip` scratch of z values.
+    /// The friction sums of both gears' teeth, computed side by side (G, N) in two lanes:
+    /// `rotations` (cos, sin) of k pitches from tooth 0, `p` the pressures of the chambers
+    /// ahead of teeth 0..z and again chamber 0 (tooth k's chamber behind is k + 1), `gap`
+    /// and `seal` the local tip gaps and covered tip lands, `tip` scratch of z pairs.
     #[inline]
     fn sums(
         &self,
         rotations: &[[f64; 2]],
-        p: &[f64],
-        gap: &[f64],
-        seal: &[f64],
-        tip: &mut [f64],
-    ) -> FrictionSums {
+        p: &[[f64; 2]],
+        gap: &[[f64; 2]],
+        seal: &[[f64; 2]],
+        tip: &mut [[f64; 2]],
+    ) -> [FrictionSums; 2] {
         let z = gap.len();
         let (p, seal, tip, rotations) = (&p[..z + 1], &seal[..z], &mut tip[..z], &rotations[..z]);
         // Tip (Eq. 29-31): shear on the covered land, against the motion. The map first (its
         // division vectorises), the sums after.
-        let tip_force = |k: usize, mu: f64| {
-            let (gap, seal, dp) = (gap[k], seal[k], p[k] - p[k + 1]);
+        let tip_force = |gap: f64, seal: f64, dp: f64, mu: f64| {
             // Eq. 29-30: b l_tip (mu u / h + h/2 dp / l_tip). The Poiseuille part, b h/2 dp,
             // does not depend on the covered length; it fades out below 5 % of the land as
             // the leakage conductance does (`tip_leakage`), so that a round-off sliver of
@@ -338,45 +341,62 @@ impl ToothFriction<'_> {
                 0.0
             }
         };
-        if self.constant_viscosity {
-            for (k, t) in tip.iter_mut().enumerate() {
-                *t = tip_force(k, self.fluid.mu_0);
-            }
-        } else {
-            for (k, t) in tip.iter_mut().enumerate() {
-                *t = tip_force(k, self.fluid.viscosity(0.5 * (p[k] + p[k + 1])));
+        for (k, t) in tip.iter_mut().enumerate() {
+            for l in 0..2 {
+                let (ahead, behind) = (p[k][l], p[k + 1][l]);
+                let mu = if self.constant_viscosity {
+                    self.fluid.mu_0
+                } else {
+                    self.fluid.viscosity(0.5 * (ahead + behind))
+                };
+                t[l] = tip_force(gap[k][l], seal[k][l], ahead - behind, mu);
             }
         }
-        let mut sums = FrictionSums::default();
-        for (k, (&f, &[ck, sk])) in tip.iter().zip(rotations).enumerate() {
-            sums.tip[0] += f * ck;
-            sums.tip[1] += f * sk;
-            sums.tip_sum += f;
-            // Side faces (Eq. 33-37, both plates): sum of dp (cos, sin); times
-            // h (r_a - r_f) below. Radial leakage (Eq. 38-41, 55-59) under the chamber
-            // ahead of the tooth: sum of (p - p_drain) (cos, sin).
-            let dp = p[k] - p[k + 1];
-            sums.side[0] += dp * ck;
-            sums.side[1] += dp * sk;
-            sums.dp_sum += dp;
-            let dr = p[k] - self.p_drain;
-            sums.radial[0] += dr * ck;
-            sums.radial[1] += dr * sk;
+        let (mut tip_c, mut tip_s, mut tip_sum) = ([0.0; 2], [0.0; 2], [0.0; 2]);
+        let (mut side_c, mut side_s, mut radial_c, mut radial_s) =
+            ([0.0; 2], [0.0; 2], [0.0; 2], [0.0; 2]);
+        for (k, (f, &[ck, sk])) in tip.iter().zip(rotations).enumerate() {
+            for l in 0..2 {
+                tip_c[l] += f[l] * ck;
+                tip_s[l] += f[l] * sk;
+                tip_sum[l] += f[l];
+                // Side faces (Eq. 33-37, both plates): sum of dp (cos, sin), times
+                // h (r_a - r_f) below. Radial leakage (Eq. 38-41, 55-59) under the chamber
+                // ahead of the tooth: sum of (p - p_drain) (cos, sin).
+                let dp = p[k][l] - p[k + 1][l];
+                side_c[l] += dp * ck;
+                side_s[l] += dp * sk;
+                let dr = p[k][l] - self.p_drain;
+                radial_c[l] += dr * ck;
+                radial_s[l] += dr * sk;
+            }
         }
         // Eq. 34, 36-37: (h/2) dp (r_a - r_f) per face; Eq. 55, 57.
         let side = 2.0 * 0.5 * self.lateral_gap * self.tooth_radial_extent;
-        sums.side = sums.side.map(|v| side * v);
-        sums.radial = sums.radial.map(|v| self.radial_force_per_pa * v);
-        if self.constant_viscosity {
-            sums.mu_side = z as f64 * self.fluid.mu_0;
-            sums.mu_radial = sums.mu_side;
-        } else {
-            for k in 0..z {
-                sums.mu_side += self.fluid.viscosity(0.5 * (p[k] + p[k + 1]));
-                sums.mu_radial += self.fluid.viscosity(0.5 * (p[k] + self.p_drain));
+        let gear = |l: usize| {
+            let (mu_side, mu_radial) = if self.constant_viscosity {
+                (z as f64 * self.fluid.mu_0, z as f64 * self.fluid.mu_0)
+            } else {
+                (0..z).fold((0.0, 0.0), |(s, r), k| {
+                    (
+                        s + self.fluid.viscosity(0.5 * (p[k][l] + p[k + 1][l])),
+                        r + self.fluid.viscosity(0.5 * (p[k][l] + self.p_drain)),
+                    )
+                })
+            };
+            FrictionSums {
+                tip: [tip_c[l], tip_s[l]],
+                side: [side * side_c[l], side * side_s[l]],
+                radial: [
+                    self.radial_force_per_pa * radial_c[l],
+                    self.radial_force_per_pa * radial_s[l],
+                ],
+                tip_sum: tip_sum[l],
+                mu_side,
+                mu_radial,
             }
-        }
-        sums
+        };
+        [gear(0), gear(1)]
     }
 }
 
@@ -549,13 +569,13 @@ impl LoadModel {
         (i, j, f): (usize, usize, f64),
         p: &[f64],
         op: &Operating,
-        gap: &mut [f64],
-        seal: &mut [f64],
+        gap: &mut [[f64; 2]],
+        seal: &mut [[f64; 2]],
     ) -> [f64; 8] {
         let z = self.pitch_rotations.len();
         let (m, r) = (i / q, i % q);
         let (row_a, row_b) = (&rows[r * z..(r + 1) * z], &rows[(r + 1) * z..(r + 2) * z]);
-        let (p, gap, seal) = (&p[..2 * z], &mut gap[..2 * z], &mut seal[..2 * z]);
+        let (p, gap, seal) = (&p[..2 * z], &mut gap[..z], &mut seal[..z]);
         let (mut sa, mut sb) = ([0.0; 8], [0.0; 8]);
         self.add_ports(&mut sa, i, op);
         self.add_ports(&mut sb, j, op);
@@ -573,11 +593,11 @@ impl LoadModel {
                 sa[c] += pg * a[c] + pn * a[8 + c];
                 sb[c] += pg * b[c] + pn * b[8 + c];
             }
-            let cubic = |o: usize| a[o] + h01 * (b[o] - a[o]) + h10 * a[o + 1] + h11 * b[o + 1];
+            // G and N side by side.
+            let lane = |o: usize| a[o] + h01 * (b[o] - a[o]) + h10 * a[o + 2] + h11 * b[o + 2];
+            let cubic = |o: usize| [lane(o), lane(o + 1)];
             gap[k] = cubic(TIP);
-            seal[k] = cubic(TIP + 2);
-            gap[z + k] = cubic(TIP + 4);
-            seal[z + k] = cubic(TIP + 6);
+            seal[k] = cubic(TIP + 4);
             k = if k == 0 { z - 1 } else { k - 1 };
         }
         let mut s = [0.0; 8];
@@ -598,8 +618,8 @@ impl LoadModel {
         (i, j, f): (usize, usize, f64),
         p: &[f64],
         op: &Operating,
-        gap: &mut [f64],
-        seal: &mut [f64],
+        gap: &mut [[f64; 2]],
+        seal: &mut [[f64; 2]],
     ) -> [f64; 8] {
         let t = &network.tables;
         let z = network.teeth;
@@ -620,8 +640,8 @@ impl LoadModel {
                     pg * (a[c] + f * (b[c] - a[c])) + pn * (a[8 + c] + f * (b[8 + c] - a[8 + c]));
             }
             for (gi, gear) in [Gear::Drive, Gear::Driven].into_iter().enumerate() {
-                gap[gi * z + k] = network.tip_gap(gear, k, phi, loc);
-                seal[gi * z + k] = network.tip_sealing_length(gear, loc);
+                gap[k][gi] = network.tip_gap(gear, k, phi, loc);
+                seal[k][gi] = network.tip_sealing_length(gear, loc);
             }
         }
         s
@@ -640,32 +660,35 @@ impl LoadModel {
         let (sin, cos) = phi.sin_cos();
         let [co, so] = self.driven_offset;
         let tooth0 = [[cos, -sin], [co * cos - so * sin, so * cos + co * sin]];
-        // Per-tooth scratch: gaps, covered lands, tip forces (2 z each), the pressures ahead
-        // of the teeth with chamber 0 repeated (2 (z + 1)).
-        let len = 8 * z + 2;
-        let (mut stack, mut heap) = ([0.0; 8 * MAX_TEETH + 2], Vec::new());
-        let buffer: &mut [f64] = if len <= stack.len() {
+        // Per-tooth scratch, (G, N) side by side: gaps, covered lands, tip forces (z each),
+        // the pressures ahead of the teeth with chamber 0 repeated (z + 1).
+        let len = 4 * z + 1;
+        let (mut stack, mut heap) = ([[0.0; 2]; 4 * STACK_TEETH + 1], Vec::new());
+        let buffer: &mut [[f64; 2]] = if len <= stack.len() {
             &mut stack[..len]
         } else {
-            heap.resize(len, 0.0);
+            heap.resize(len, [0.0; 2]);
             &mut heap
         };
-        let (gap, rest) = buffer.split_at_mut(2 * z);
-        let (seal, rest) = rest.split_at_mut(2 * z);
-        let (tip, ahead) = rest.split_at_mut(2 * z);
+        let (gap, rest) = buffer.split_at_mut(z);
+        let (seal, rest) = rest.split_at_mut(z);
+        let (tip, ahead) = rest.split_at_mut(z);
         let pressure = match &self.layout {
             Layout::Folded { q, rows } => {
                 let sums = self.gather_folded(rows, *q, loc, p, op, gap, seal);
                 // Displaced centres: R - |e + r_a u_k| (as `Network::tip_gaps`, with the
                 // tooth directions of this evaluation).
-                for gi in 0..2 {
-                    let d = Displaced::new(network, gi, tooth0[gi]);
-                    if d.displaced {
-                        for (g, &rotation) in gap[gi * z..(gi + 1) * z]
-                            .iter_mut()
-                            .zip(&self.pitch_rotations)
-                        {
-                            *g = d.gap(rotation);
+                let d = [
+                    Displaced::new(network, 0, tooth0[0]),
+                    Displaced::new(network, 1, tooth0[1]),
+                ];
+                if d[0].displaced || d[1].displaced {
+                    for (g, &rotation) in gap.iter_mut().zip(&self.pitch_rotations) {
+                        for l in 0..2 {
+                            let eccentric = d[l].gap(rotation);
+                            if d[l].displaced {
+                                g[l] = eccentric;
+                            }
                         }
                     }
                 }
@@ -675,11 +698,10 @@ impl LoadModel {
                 self.gather_per_chamber(blocks, network, phi, loc, p, op, gap, seal)
             }
         };
-        for gi in 0..2 {
-            let a = &mut ahead[gi * (z + 1)..(gi + 1) * (z + 1)];
-            a[..z].copy_from_slice(&p[gi * z..(gi + 1) * z]);
-            a[z] = a[0];
+        for (k, a) in ahead[..z].iter_mut().enumerate() {
+            *a = [p[k], p[z + k]];
         }
+        ahead[z] = ahead[0];
         let omega = op.omega.abs();
         let fluid = &network.fluid;
         let h = network.lateral_gap;
@@ -696,15 +718,7 @@ impl LoadModel {
             radial_force_per_pa: 2.0 * (0.5 * h / self.radial_length) * self.sector_area,
             p_drain: network.drain_pressure,
         };
-        let sums = [0, 1].map(|gi| {
-            friction.sums(
-                &self.pitch_rotations,
-                &ahead[gi * (z + 1)..(gi + 1) * (z + 1)],
-                &gap[gi * z..(gi + 1) * z],
-                &seal[gi * z..(gi + 1) * z],
-                &mut tip[gi * z..(gi + 1) * z],
-            )
-        });
+        let sums = friction.sums(&self.pitch_rotations, ahead, gap, seal, tip);
         let on = |o: usize| GearLoads {
             pressure_force: [pressure[o], pressure[o + 1]],
             pressure_moment: pressure[o + 2],
@@ -741,11 +755,12 @@ impl LoadModel {
             loads.tip_friction_moment = resist * sums.tip_sum * s.tip_radius_m; // Eq. 31
             if h > 0.0 {
                 loads.side_friction_force = against(sums.side); // Eq. 53-54
-                                                                // Eq. 35-37, pressure part, and the Couette part: the sum of mu over the
+                                                                // Eq. 35-37: the pressure part of a tooth, (h/2) dp (r_a^2 - r_f^2) / 2 per
+                                                                // face, sums to zero over the gear (the chambers' pressure differences
+                                                                // telescope round the gear); the Couette part is the sum of mu over the
                                                                 // teeth times the polar moment of a tooth (Eq. 33-37).
                 loads.side_friction_moment =
-                    resist * 2.0 * 0.5 * h * sums.dp_sum * self.tooth_r2_extent
-                        + resist * 2.0 * omega / h * sums.mu_side * self.tooth_polar_moment;
+                    resist * 2.0 * omega / h * sums.mu_side * self.tooth_polar_moment;
                 // Inwards, from the middles of the chambers, half a pitch ahead of the teeth
                 // (-pitch/2 for G, which turns clockwise, +pitch/2 for N). Eq. 58-59.
                 let w = fixed(sums.radial);
