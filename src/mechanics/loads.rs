@@ -400,43 +400,61 @@ impl ToothFriction<'_> {
     }
 }
 
-/// A gear's displaced centre as its tip gaps need it: R - |e + r_a u_k| (as
-/// `Network::tip_gaps`, with the tooth directions of the evaluation).
+/// The gears' displaced centres as their tip gaps need them, (G, N) side by side:
+/// R - |e + r_a u_k| (as `Network::tip_gaps`, with the tooth directions of the evaluation).
 #[derive(Debug, Clone, Copy)]
 struct Displaced {
-    displaced: bool,
-    /// e.u_0 and e.perp(u_0) [m], sigma (+1 for G, -1 for N), |e|^2, r_a, R.
-    along: f64,
-    across: f64,
-    sigma: f64,
-    e2: f64,
+    displaced: [bool; 2],
+    /// e.u_0 and sigma e.perp(u_0) [m] (sigma +1 for G, -1 for N), |e|^2 [m2].
+    along: [f64; 2],
+    across: [f64; 2],
+    e2: [f64; 2],
     r_a: f64,
     bore: f64,
 }
 
 impl Displaced {
     #[inline]
-    fn new(network: &Network, gi: usize, [c0, s0]: [f64; 2]) -> Self {
-        let e = network.centre_offsets[gi];
+    fn new(network: &Network, tooth0: [[f64; 2]; 2]) -> Self {
         let s = &network.tables.summary;
-        Self {
-            displaced: e != [0.0, 0.0],
-            along: e[0] * c0 + e[1] * s0,
-            across: e[1] * c0 - e[0] * s0,
-            sigma: if gi == 0 { 1.0 } else { -1.0 },
-            e2: e[0] * e[0] + e[1] * e[1],
+        let mut d = Self {
+            displaced: [false; 2],
+            along: [0.0; 2],
+            across: [0.0; 2],
+            e2: [0.0; 2],
             r_a: s.tip_radius_m,
             bore: s.bore_radius_m,
+        };
+        for (l, sigma) in [(0, 1.0), (1, -1.0)] {
+            let e = network.centre_offsets[l];
+            let [c0, s0] = tooth0[l];
+            d.displaced[l] = e != [0.0, 0.0];
+            d.along[l] = e[0] * c0 + e[1] * s0;
+            d.across[l] = sigma * (e[1] * c0 - e[0] * s0);
+            d.e2[l] = e[0] * e[0] + e[1] * e[1];
         }
+        d
     }
 
-    /// The gap of the tooth at `rotation` from tooth 0.
+    /// Replace the centred gaps of the displaced gears by their local gaps.
     #[inline]
-    fn gap(&self, [ck, sk]: [f64; 2]) -> f64 {
-        // e.u_k = cos(k pitch) e.u_0 + sigma sin(k pitch) e.perp(u_0).
-        let eu = ck * self.along + self.sigma * sk * self.across;
-        let reach = (self.r_a * self.r_a + 2.0 * self.r_a * eu + self.e2).sqrt();
-        (self.bore - reach).max(0.5e-6)
+    fn apply(&self, rotations: &[[f64; 2]], gap: &mut [[f64; 2]]) {
+        if !(self.displaced[0] || self.displaced[1]) {
+            return;
+        }
+        for (g, &[ck, sk]) in gap.iter_mut().zip(rotations) {
+            // e.u_k = cos(k pitch) e.u_0 + sigma sin(k pitch) e.perp(u_0).
+            let reach2 = |l: usize| {
+                self.r_a * self.r_a + 2.0 * self.r_a * (ck * self.along[l] + sk * self.across[l])
+                    + self.e2[l]
+            };
+            let reach = [reach2(0).sqrt(), reach2(1).sqrt()];
+            for l in 0..2 {
+                if self.displaced[l] {
+                    g[l] = (self.bore - reach[l]).max(0.5e-6);
+                }
+            }
+        }
     }
 }
 
@@ -678,20 +696,7 @@ impl LoadModel {
                 let sums = self.gather_folded(rows, *q, loc, p, op, gap, seal);
                 // Displaced centres: R - |e + r_a u_k| (as `Network::tip_gaps`, with the
                 // tooth directions of this evaluation).
-                let d = [
-                    Displaced::new(network, 0, tooth0[0]),
-                    Displaced::new(network, 1, tooth0[1]),
-                ];
-                if d[0].displaced || d[1].displaced {
-                    for (g, &rotation) in gap.iter_mut().zip(&self.pitch_rotations) {
-                        for l in 0..2 {
-                            let eccentric = d[l].gap(rotation);
-                            if d[l].displaced {
-                                g[l] = eccentric;
-                            }
-                        }
-                    }
-                }
+                Displaced::new(network, tooth0).apply(&self.pitch_rotations, gap);
                 sums
             }
             Layout::PerChamber { blocks } => {
