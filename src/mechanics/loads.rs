@@ -205,7 +205,8 @@ pub struct LoadModel {
     half_pitch: [f64; 2],
     /// Port load coefficients per sample of the revolution: inlet on G, inlet on N, outlet
     /// on G, outlet on N, each (fx, fy, M, fz).
-    ports: Vec<[f64; 16]>,
+    /// `None` when they are all zero (the reference pump's: the chambers cover the gears).
+    ports: Option<Vec<[f64; 16]>>,
     layout: Layout,
 }
 
@@ -217,6 +218,20 @@ type Block = [f64; 24];
 /// Offset of the tip nodes in a [`Block`].
 const TIP: usize = 16;
 
+/// A block's own-gear part: chamber of G on G (fx, fy, M, fz), chamber of N on N, then the
+/// tip nodes as in [`Block`].
+type Own = [f64; 16];
+/// Offset of the tip nodes in an [`Own`].
+const OWN_TIP: usize = 8;
+
+/// A block's cross terms: its index in the row, chamber of G on N (fx, fy, M, fz), chamber
+/// of N on G.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Cross {
+    block: usize,
+    coefficients: [f64; 8],
+}
+
 /// How the chambers' tables are laid out for the evaluation.
 #[derive(Debug, Clone, PartialEq)]
 enum Layout {
@@ -226,7 +241,18 @@ enum Layout {
     /// r, q + r, ..., (z - 1) q + r (modulo z q) contiguously: a load evaluation reads rows
     /// r and r + 1 (about 4.6 kB for z = 12), block (m - k) mod z for chamber k when the
     /// shaft is at sample m q + r.
-    Folded { q: usize, rows: Vec<Block> },
+    ///
+    /// A chamber loads the other gear only near the mesh (on the reference pump 306 of
+    /// 1440 samples): a row holds every block's own-gear part densely ([`Own`]) and the
+    /// cross terms of the blocks that have any ([`Cross`], `cross[cross_rows[r]..
+    /// cross_rows[r + 1]]`); a zero coefficient adds exactly nothing, so leaving it out
+    /// changes no sum.
+    Folded {
+        q: usize,
+        rows: Vec<Own>,
+        cross: Vec<Cross>,
+        cross_rows: Vec<usize>,
+    },
     /// Any other sampling: every chamber locates its own position (the blocks indexed by
     /// sample).
     PerChamber { blocks: Vec<Block> },
@@ -445,7 +471,8 @@ impl Displaced {
         for (g, &[ck, sk]) in gap.iter_mut().zip(rotations) {
             // e.u_k = cos(k pitch) e.u_0 + sigma sin(k pitch) e.perp(u_0).
             let reach2 = |l: usize| {
-                self.r_a * self.r_a + 2.0 * self.r_a * (ck * self.along[l] + sk * self.across[l])
+                self.r_a * self.r_a
+                    + 2.0 * self.r_a * (ck * self.along[l] + sk * self.across[l])
                     + self.e2[l]
             };
             let reach = [reach2(0).sqrt(), reach2(1).sqrt()];
@@ -496,15 +523,54 @@ impl LoadModel {
         };
         let blocks = blocks(network);
         let layout = match pitch_samples {
-            Some(q) if fold && q * network.teeth == n => Layout::Folded {
-                q,
-                rows: (0..=q)
-                    .flat_map(|r| (0..network.teeth).map(move |j| (j * q + r) % n))
-                    .map(|i| blocks[i])
-                    .collect(),
-            },
+            Some(q) if fold && q * network.teeth == n => {
+                let (mut rows, mut cross, mut cross_rows) = (Vec::new(), Vec::new(), vec![0]);
+                for r in 0..=q {
+                    for j in 0..network.teeth {
+                        let b = &blocks[(j * q + r) % n];
+                        let mut own = [0.0; 16];
+                        own[..4].copy_from_slice(&b[..4]);
+                        own[4..8].copy_from_slice(&b[12..16]);
+                        own[OWN_TIP..].copy_from_slice(&b[TIP..]);
+                        rows.push(own);
+                        let mut coefficients = [0.0; 8];
+                        coefficients.copy_from_slice(&b[4..12]);
+                        if coefficients.iter().any(|&c| c != 0.0) {
+                            cross.push(Cross {
+                                block: j,
+                                coefficients,
+                            });
+                        }
+                    }
+                    cross_rows.push(cross.len());
+                }
+                Layout::Folded {
+                    q,
+                    rows,
+                    cross,
+                    cross_rows,
+                }
+            }
             _ => Layout::PerChamber { blocks },
         };
+        let ports: Vec<[f64; 16]> = (0..n)
+            .map(|i| {
+                let mut row = [0.0; 16];
+                for (c, l) in [
+                    &t.inlet_load_on_drive,
+                    &t.inlet_load_on_driven,
+                    &t.outlet_load_on_drive,
+                    &t.outlet_load_on_driven,
+                ]
+                .into_iter()
+                .enumerate()
+                {
+                    row[4 * c..4 * c + 4].copy_from_slice(&four(l, i));
+                }
+                row
+            })
+            .collect();
+        let ports = ports.iter().flatten().any(|&c| c != 0.0).then_some(ports);
         Self {
             base_radius,
             line_of_action: [alpha.sin(), -alpha.cos()],
@@ -522,23 +588,7 @@ impl LoadModel {
             driven_offset: cos_sin(s.driven_rotation_offset_rad),
             half_helix: cos_sin(0.5 * s.helix_shift_rad),
             half_pitch: cos_sin(0.5 * t.pitch()),
-            ports: (0..n)
-                .map(|i| {
-                    let mut row = [0.0; 16];
-                    for (c, l) in [
-                        &t.inlet_load_on_drive,
-                        &t.inlet_load_on_driven,
-                        &t.outlet_load_on_drive,
-                        &t.outlet_load_on_driven,
-                    ]
-                    .into_iter()
-                    .enumerate()
-                    {
-                        row[4 * c..4 * c + 4].copy_from_slice(&four(l, i));
-                    }
-                    row
-                })
-                .collect(),
+            ports,
             layout,
         }
     }
@@ -567,7 +617,10 @@ impl LoadModel {
     /// M, fz), added to `acc`.
     #[inline]
     fn add_ports(&self, acc: &mut [f64; 8], i: usize, op: &Operating) {
-        let row = &self.ports[i];
+        let Some(ports) = &self.ports else {
+            return;
+        };
+        let row = &ports[i];
         for c in 0..8 {
             acc[c] += op.p_inlet * row[c] + op.p_outlet * row[8 + c];
         }
@@ -582,7 +635,7 @@ impl LoadModel {
     #[inline]
     fn gather_folded(
         &self,
-        rows: &[Block],
+        (rows, cross, cross_rows): (&[Own], &[Cross], &[usize]),
         q: usize,
         (i, j, f): (usize, usize, f64),
         p: &[f64],
@@ -607,16 +660,33 @@ impl LoadModel {
         let mut k = m;
         for (a, b) in row_a.iter().zip(row_b) {
             let (pg, pn) = (p[k], p[z + k]);
-            for c in 0..8 {
-                sa[c] += pg * a[c] + pn * a[8 + c];
-                sb[c] += pg * b[c] + pn * b[8 + c];
+            for c in 0..4 {
+                sa[c] += pg * a[c];
+                sa[4 + c] += pn * a[4 + c];
+                sb[c] += pg * b[c];
+                sb[4 + c] += pn * b[4 + c];
             }
             // G and N side by side.
             let lane = |o: usize| a[o] + h01 * (b[o] - a[o]) + h10 * a[o + 2] + h11 * b[o + 2];
             let cubic = |o: usize| [lane(o), lane(o + 1)];
-            gap[k] = cubic(TIP);
-            seal[k] = cubic(TIP + 4);
+            gap[k] = cubic(OWN_TIP);
+            seal[k] = cubic(OWN_TIP + 4);
             k = if k == 0 { z - 1 } else { k - 1 };
+        }
+        // The cross terms of rows r and r + 1: N's chamber on G, G's on N.
+        for (row, acc) in [(r, &mut sa), (r + 1, &mut sb)] {
+            for x in &cross[cross_rows[row]..cross_rows[row + 1]] {
+                let k = if m >= x.block {
+                    m - x.block
+                } else {
+                    m + z - x.block
+                };
+                let (pg, pn) = (p[k], p[z + k]);
+                for c in 0..4 {
+                    acc[c] += pn * x.coefficients[4 + c];
+                    acc[4 + c] += pg * x.coefficients[c];
+                }
+            }
         }
         let mut s = [0.0; 8];
         for c in 0..8 {
@@ -692,8 +762,13 @@ impl LoadModel {
         let (seal, rest) = rest.split_at_mut(z);
         let (tip, ahead) = rest.split_at_mut(z);
         let pressure = match &self.layout {
-            Layout::Folded { q, rows } => {
-                let sums = self.gather_folded(rows, *q, loc, p, op, gap, seal);
+            Layout::Folded {
+                q,
+                rows,
+                cross,
+                cross_rows,
+            } => {
+                let sums = self.gather_folded((rows, cross, cross_rows), *q, loc, p, op, gap, seal);
                 // Displaced centres: R - |e + r_a u_k| (as `Network::tip_gaps`, with the
                 // tooth directions of this evaluation).
                 Displaced::new(network, tooth0).apply(&self.pitch_rotations, gap);
