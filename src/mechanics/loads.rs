@@ -900,4 +900,72 @@ mod tests {
         assert!((l.polar_angle() - std::f64::consts::FRAC_PI_4).abs() < 1e-15);
         assert_eq!(l.radial_magnitude(), 100.0);
     }
+
+    fn fields(l: &PumpLoads) -> Vec<f64> {
+        let mut v = vec![
+            l.contact_force,
+            l.shaft_torque,
+            l.pressure_torque,
+            l.friction_torque,
+        ];
+        for g in [&l.drive, &l.driven] {
+            v.extend(g.pressure_force);
+            v.extend([g.pressure_moment, g.pressure_axial]);
+            v.extend(g.tip_friction_force);
+            v.push(g.tip_friction_moment);
+            v.extend(g.side_friction_force);
+            v.push(g.side_friction_moment);
+            v.extend(g.radial_friction_force);
+            v.push(g.radial_friction_moment);
+            v.extend(g.contact_force);
+            v.extend([g.contact_moment, g.contact_axial]);
+        }
+        v
+    }
+
+    /// The folded layout (one located fraction, rows of all chambers, cross terms only near
+    /// the mesh, gaps of displaced centres from the evaluation's tooth directions) gives
+    /// what every chamber locating its own tables and `Network::tip_gap` give, to round-off,
+    /// centred and displaced, at angles between samples and many revolutions on.
+    #[test]
+    fn folded_layout_agrees_with_per_chamber_lookup() {
+        use crate::geometry::build_tables;
+        let pump = crate::PumpDefinition::reference();
+        let tables = std::sync::Arc::new(build_tables(&pump, 0.25f64.to_radians()).unwrap());
+        for offsets in [[[0.0; 2]; 2], [[-22e-6, -7e-6], [19e-6, -13e-6]]] {
+            let mut network = Network::new(&pump, tables.clone());
+            network.centre_offsets = offsets;
+            let folded = LoadModel::new(&network);
+            let direct = LoadModel::with_layout(&network, false);
+            assert!(matches!(folded.layout, Layout::Folded { .. }));
+            assert!(matches!(direct.layout, Layout::PerChamber { .. }));
+            let op = Operating {
+                p_inlet: 1.12e5,
+                p_outlet: 200e5,
+                omega: 157.0,
+            };
+            let (mut worst, mut scale) = (vec![0.0f64; 38], vec![0.0f64; 38]);
+            for i in 0..1500 {
+                let phi = i as f64 * 0.0123 + if i % 2 == 0 { 0.0 } else { 2e3 };
+                let p: Vec<f64> = (0..network.chambers())
+                    .map(|c| 1e5 + 2e7 * ((c * 7 + i * 3) % 11) as f64 / 10.0)
+                    .collect();
+                let a = fields(&folded.evaluate(&network, phi, &p, &op));
+                let b = fields(&direct.evaluate(&network, phi, &p, &op));
+                for c in 0..38 {
+                    worst[c] = worst[c].max((a[c] - b[c]).abs());
+                    scale[c] = scale[c].max(b[c].abs());
+                }
+            }
+            for c in 0..38 {
+                assert!(
+                    worst[c] <= 1e-10 * scale[c],
+                    "field {c}: {} of {}",
+                    worst[c],
+                    scale[c]
+                );
+            }
+            assert!(scale.iter().filter(|&&s| s > 0.0).count() > 30, "{scale:?}");
+        }
+    }
 }
