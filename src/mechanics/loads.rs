@@ -20,7 +20,9 @@
 //!   5 % of the land, like the leakage conductance.
 //! * Side friction (Eq. 33-37, forces Eq. 53-54): both lateral gaps. Pressure part of Eq. 33
 //!   summed over the slices of a tooth: sum_n (h/2) (dp/l_n) l_n b_slice = (h/2) dp (r_a - r_f),
-//!   moment (h/2) dp (r_a^2 - r_f^2) / 2 per face; tangential at the tooth. Couette part:
+//!   moment (h/2) dp (r_a^2 - r_f^2) / 2 per face; tangential at the tooth. Summed over the
+//!   gear's teeth these moments cancel exactly (the chambers' pressure differences telescope
+//!   round the gear), so the gear's side moment is the Couette part alone. Couette part:
 //!   mu omega / h times the polar moment of the tooth faces, I_tooth = A_tooth (r_a^2 + r_f^2)/2
 //!   (exact for an annular sector, an approximation for the tapering tooth; A_tooth from the
 //!   chamber volume outside the mesh). Its net force vanishes by symmetry (z equal teeth).
@@ -45,6 +47,20 @@
 //!   (the same relation the Surface Tool uses for the pressure's axial coefficients).
 //! * Totals (Eq. 42, 67-73): sums of the above; radial magnitude, direction, and the polar
 //!   angle of the 3D resultant.
+//!
+//! # Cost of an evaluation (benches/loads.rs)
+//!
+//! The tables are laid out for this use when the pitch is a whole number q of samples
+//! (what `build_tables` makes): chamber k reads the reference tables k pitches earlier, at
+//! the same fraction as chamber 0, so one `locate` serves every chamber, and the z samples a
+//! fraction needs sit in one contiguous row (`Layout::Folded`). Linear interpolation is
+//! linear in the samples, so the pressure-weighted sums are formed over the two rows and
+//! the fraction applied once; the cross-gear coefficients, zero away from the mesh, are
+//! stored only where they are not. One `sin_cos` of the shaft angle gives every tooth
+//! direction (rotations by whole pitches, the helix's half shift and N's offset are
+//! constants). The tip gaps and sealing lengths are the RHS's own cubic (`SmoothTable`
+//! nodes), evaluated with the basis functions shared by all teeth. Results agree with a
+//! per-chamber lookup to round-off (unit test); other samplings use that lookup.
 //!
 //! # Shaft torque (Eq. 12-13)
 //!
@@ -193,7 +209,6 @@ pub struct LoadModel {
     sector_area: f64,
     radial_length: f64,
     tooth_radial_extent: f64,
-    tooth_r2_extent: f64,
     /// (cos, sin) of k pitches, k in 0..z: tooth k's direction from tooth 0's.
     pitch_rotations: Vec<[f64; 2]>,
     /// (cos, sin) of the driven gear's rotation offset (N's tooth 0 at phi = 0).
@@ -581,7 +596,6 @@ impl LoadModel {
             sector_area: std::f64::consts::PI / z * (r_f * r_f - r_s * r_s),
             radial_length: (r_f - r_s).max(1e-6),
             tooth_radial_extent: r_a - r_f,
-            tooth_r2_extent: 0.5 * (r_a * r_a - r_f * r_f),
             pitch_rotations: (0..network.teeth)
                 .map(|k| cos_sin(k as f64 * t.pitch()))
                 .collect(),
