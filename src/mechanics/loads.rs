@@ -490,12 +490,14 @@ impl Displaced {
                     + 2.0 * self.r_a * (ck * self.along[l] + sk * self.across[l])
                     + self.e2[l]
             };
-            let reach = [reach2(0).sqrt(), reach2(1).sqrt()];
-            for l in 0..2 {
-                if self.displaced[l] {
-                    g[l] = (self.bore - reach[l]).max(0.5e-6);
-                }
-            }
+            let local = [
+                (self.bore - reach2(0).sqrt()).max(0.5e-6),
+                (self.bore - reach2(1).sqrt()).max(0.5e-6),
+            ];
+            *g = [
+                if self.displaced[0] { local[0] } else { g[0] },
+                if self.displaced[1] { local[1] } else { g[1] },
+            ];
         }
     }
 }
