@@ -20,7 +20,9 @@
 //!   5 % of the land, like the leakage conductance.
 //! * Side friction (Eq. 33-37, forces Eq. 53-54): both lateral gaps. Pressure part of Eq. 33
 //!   summed over the slices of a tooth: sum_n (h/2) (dp/l_n) l_n b_slice = (h/2) dp (r_a - r_f),
-//!   moment (h/2) dp (r_a^2 - r_f^2) / 2 per face; tangential at the tooth. Couette part:
+//!   moment (h/2) dp (r_a^2 - r_f^2) / 2 per face; tangential at the tooth. Summed over the
+//!   gear's teeth these moments cancel exactly (the chambers' pressure differences telescope
+//!   round the gear), so the gear's side moment is the Couette part alone. Couette part:
 //!   mu omega / h times the polar moment of the tooth faces, I_tooth = A_tooth (r_a^2 + r_f^2)/2
 //!   (exact for an annular sector, an approximation for the tapering tooth; A_tooth from the
 //!   chamber volume outside the mesh). Its net force vanishes by symmetry (z equal teeth).
@@ -46,6 +48,20 @@
 //! * Totals (Eq. 42, 67-73): sums of the above; radial magnitude, direction, and the polar
 //!   angle of the 3D resultant.
 //!
+//! # Cost of an evaluation (benches/loads.rs)
+//!
+//! The tables are laid out for this use when the pitch is a whole number q of samples
+//! (what `build_tables` makes): chamber k reads the reference tables k pitches earlier, at
+//! the same fraction as chamber 0, so one `locate` serves every chamber, and the z samples a
+//! fraction needs sit in one contiguous row (`Layout::Folded`). Linear interpolation is
+//! linear in the samples, so the pressure-weighted sums are formed over the two rows and
+//! the fraction applied once; the cross-gear coefficients, zero away from the mesh, are
+//! stored only where they are not. One `sin_cos` of the shaft angle gives every tooth
+//! direction (rotations by whole pitches, the helix's half shift and N's offset are
+//! constants). The tip gaps and sealing lengths are the RHS's own cubic (`SmoothTable`
+//! nodes), evaluated with the basis functions shared by all teeth. Results agree with a
+//! per-chamber lookup to round-off (unit test); other samplings use that lookup.
+//!
 //! # Shaft torque (Eq. 12-13)
 //!
 //! Moment balance of G with the contact reaction: T = M_p,G + M_f,G - M_p,N - M_f,N, with
@@ -65,13 +81,16 @@
 //! | `sector_polar_moment` | m^4 | (2 pi / z)(r_f^4 - r_s^4) / 4 | polar moment of one root sector |
 //! | `sector_area` | m2 | (pi / z)(r_f^2 - r_s^2) | area of one root sector |
 
+use crate::fluid::Fluid;
 use crate::geometry::{Gear, LoadCoefficients, PeriodicTable, SurfaceTables};
-use crate::hydraulics::{Network, Operating};
+use crate::hydraulics::{Network, Operating, SmoothTable};
 use serde::{Deserialize, Serialize};
 
-/// Teeth per gear the load evaluation keeps its scratch for on the stack (pump definitions
-/// allow 6 to 40).
-const MAX_TEETH: usize = 40;
+/// Teeth per gear up to which the load evaluation keeps its per-tooth scratch on the stack
+/// (pump definitions allow 6 to 40; above this the scratch is allocated). Small because
+/// the scratch is zeroed at every call: for 40 teeth that memset was ~6 % of an
+/// evaluation of a 12-tooth pump.
+const STACK_TEETH: usize = 16;
 
 /// The loads on one gear at one instant (fixed frame; forces [N], moments [N m] CCW positive
 /// about the gear's own centre, axial forces +z towards the rear plate).
@@ -185,73 +204,117 @@ pub struct LoadModel {
     line_of_action: [f64; 2],
     axial_per_transverse: f64,
     twist: f64,
-    helix_shift: f64,
     tooth_polar_moment: f64,
     sector_polar_moment: f64,
     sector_area: f64,
     radial_length: f64,
     tooth_radial_extent: f64,
-    tooth_r2_extent: f64,
-    /// The load coefficients of the reference chamber of G and of N, interleaved per sample
-    /// as [on G: fx, fy, M, fz, on N: fx, fy, M, fz] (one cache line per sample), a copy of
-    /// the tables' `load_on_drive` / `load_on_driven` for a fast evaluation.
-    packed: [Vec<[f64; 8]>; 2],
-    /// The tooth pitch in samples when it is a whole number of them (then the chambers'
-    /// table positions are one position shifted by whole samples), else `None`.
-    pitch_samples: Option<usize>,
+    /// (cos, sin) of k pitches, k in 0..z: tooth k's direction from tooth 0's.
+    pitch_rotations: Vec<[f64; 2]>,
+    /// (cos, sin) of the driven gear's rotation offset (N's tooth 0 at phi = 0).
+    driven_offset: [f64; 2],
+    /// (cos, sin) of half the helix shift: the friction acts at mid face width, where the
+    /// sections have turned by Delta / 2.
+    half_helix: [f64; 2],
+    /// (cos, sin) of half a pitch: from a tooth to the middle of the chamber ahead of it.
+    half_pitch: [f64; 2],
+    /// Port load coefficients per sample of the revolution: inlet on G, inlet on N, outlet
+    /// on G, outlet on N, each (fx, fy, M, fz).
+    /// `None` when they are all zero (the reference pump's: the chambers cover the gears).
+    ports: Option<Vec<[f64; 16]>>,
+    layout: Layout,
 }
 
-#[inline]
-fn lin(t: &PeriodicTable, (i, j, f): (usize, usize, f64)) -> f64 {
-    let v = &t.values;
-    v[i] + f * (v[j] - v[i])
+/// One sample of the chamber tables as the load evaluation reads them: the chamber of G's
+/// coefficients on G then on N, each (fx, fy, M, fz), the chamber of N's the same way, then
+/// the tip tables' cubic nodes (value, slope x dphi, as `SmoothTable` holds them) of the
+/// gaps, (y_G, y_N, m_G, m_N), and of the sealing lengths the same way.
+type Block = [f64; 24];
+/// Offset of the tip nodes in a [`Block`].
+const TIP: usize = 16;
+
+/// A block's own-gear part: chamber of G on G (fx, fy, M, fz), chamber of N on N, then the
+/// tip nodes as in [`Block`].
+type Own = [f64; 16];
+/// Offset of the tip nodes in an [`Own`].
+const OWN_TIP: usize = 8;
+
+/// A block's cross terms: its index in the row, chamber of G on N (fx, fy, M, fz), chamber
+/// of N on G.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Cross {
+    block: usize,
+    coefficients: [f64; 8],
 }
 
-/// Add p times the load coefficients at `loc` to `g`.
-fn pack(on_g: &LoadCoefficients, on_n: &LoadCoefficients) -> Vec<[f64; 8]> {
-    (0..on_g.force_x.len())
+/// How the chambers' tables are laid out for the evaluation.
+#[derive(Debug, Clone, PartialEq)]
+enum Layout {
+    /// The pitch is `q` samples and the revolution z q samples (what `build_tables` makes),
+    /// so chamber k, which reads the reference tables k pitches earlier, reads them at the
+    /// same fraction as chamber 0, whole pitches back. Row r (0..=q) holds the z samples
+    /// r, q + r, ..., (z - 1) q + r (modulo z q) contiguously: a load evaluation reads rows
+    /// r and r + 1 (about 4.6 kB for z = 12), block (m - k) mod z for chamber k when the
+    /// shaft is at sample m q + r.
+    ///
+    /// A chamber loads the other gear only near the mesh (on the reference pump 306 of
+    /// 1440 samples): a row holds every block's own-gear part densely ([`Own`]) and the
+    /// cross terms of the blocks that have any ([`Cross`], `cross[cross_rows[r]..
+    /// cross_rows[r + 1]]`); a zero coefficient adds exactly nothing, so leaving it out
+    /// changes no sum.
+    Folded {
+        q: usize,
+        rows: Vec<Own>,
+        cross: Vec<Cross>,
+        cross_rows: Vec<usize>,
+    },
+    /// Any other sampling: every chamber locates its own position (the blocks indexed by
+    /// sample).
+    PerChamber { blocks: Vec<Block> },
+}
+
+/// The blocks of every sample of the revolution.
+fn blocks(network: &Network) -> Vec<Block> {
+    let t = &network.tables;
+    let dphi = t.dphi;
+    let tip = |table: &PeriodicTable| SmoothTable::new(table, dphi);
+    let nodes = [
+        tip(&t.drive.tip_gap),
+        tip(&t.driven.tip_gap),
+        tip(&t.drive.tip_sealing_length),
+        tip(&t.driven.tip_sealing_length),
+    ];
+    let coefficients = [
+        &t.drive.load_on_drive,
+        &t.drive.load_on_driven,
+        &t.driven.load_on_drive,
+        &t.driven.load_on_driven,
+    ];
+    (0..t.samples())
         .map(|i| {
-            [
-                on_g.force_x.values[i],
-                on_g.force_y.values[i],
-                on_g.moment.values[i],
-                on_g.force_axial.values[i],
-                on_n.force_x.values[i],
-                on_n.force_y.values[i],
-                on_n.moment.values[i],
-                on_n.force_axial.values[i],
-            ]
+            let mut b = [0.0; 24];
+            for (c, l) in coefficients.iter().enumerate() {
+                b[4 * c..4 * c + 4].copy_from_slice(&four(l, i));
+            }
+            for (c, table) in nodes.iter().enumerate() {
+                // Values and slopes of G and N side by side: (y_G, y_N, m_G, m_N).
+                let [y, m] = table.nodes()[i];
+                let o = TIP + 4 * (c / 2) + c % 2;
+                (b[o], b[o + 2]) = (y, m);
+            }
+            b
         })
         .collect()
 }
 
-/// Add p times the packed coefficients at `loc` to the loads on G and on N.
-#[inline]
-fn add_packed(
-    g: &mut GearLoads,
-    n: &mut GearLoads,
-    rows: &[[f64; 8]],
-    p: f64,
-    (i, j, f): (usize, usize, f64),
-) {
-    let (a, b) = (&rows[i], &rows[j]);
-    let v = |c: usize| p * (a[c] + f * (b[c] - a[c]));
-    g.pressure_force[0] += v(0);
-    g.pressure_force[1] += v(1);
-    g.pressure_moment += v(2);
-    g.pressure_axial += v(3);
-    n.pressure_force[0] += v(4);
-    n.pressure_force[1] += v(5);
-    n.pressure_moment += v(6);
-    n.pressure_axial += v(7);
-}
-
-#[inline]
-fn add_pressure(g: &mut GearLoads, c: &LoadCoefficients, p: f64, loc: (usize, usize, f64)) {
-    g.pressure_force[0] += p * lin(&c.force_x, loc);
-    g.pressure_force[1] += p * lin(&c.force_y, loc);
-    g.pressure_moment += p * lin(&c.moment, loc);
-    g.pressure_axial += p * lin(&c.force_axial, loc);
+/// (fx, fy, M, fz) at sample `i`.
+fn four(c: &LoadCoefficients, i: usize) -> [f64; 4] {
+    [
+        c.force_x.values[i],
+        c.force_y.values[i],
+        c.moment.values[i],
+        c.force_axial.values[i],
+    ]
 }
 
 fn median(values: &[f64]) -> f64 {
@@ -260,9 +323,194 @@ fn median(values: &[f64]) -> f64 {
     v[v.len() / 2]
 }
 
+/// What the friction of the teeth needs at one evaluation (constants of the call).
+struct ToothFriction<'a> {
+    fluid: &'a Fluid,
+    constant_viscosity: bool,
+    face_width: f64,
+    tip_speed: f64,
+    inv_fade_length: f64,
+    lateral_gap: f64,
+    tooth_radial_extent: f64,
+    radial_force_per_pa: f64,
+    p_drain: f64,
+}
+
+/// Sums over one gear's teeth: forces as sum_k f_k (cos k pitch, sin k pitch) (turned into
+/// the fixed frame once, in `evaluate`), moments as sums of magnitudes.
+#[derive(Debug, Clone, Copy, Default)]
+struct FrictionSums {
+    tip: [f64; 2],
+    side: [f64; 2],
+    radial: [f64; 2],
+    tip_sum: f64,
+    mu_side: f64,
+    mu_radial: f64,
+}
+
+impl ToothFriction<'_> {
+    /// The friction sums of both gears' teeth, computed side by side (G, N) in two lanes:
+    /// `rotations` (cos, sin) of k pitches from tooth 0, `p` the pressures of the chambers
+    /// ahead of teeth 0..z and again chamber 0 (tooth k's chamber behind is k + 1), `gap`
+    /// and `seal` the local tip gaps and covered tip lands, `tip` scratch of z pairs.
+    #[inline]
+    fn sums(
+        &self,
+        rotations: &[[f64; 2]],
+        p: &[[f64; 2]],
+        gap: &[[f64; 2]],
+        seal: &[[f64; 2]],
+        tip: &mut [[f64; 2]],
+    ) -> [FrictionSums; 2] {
+        let z = gap.len();
+        let (p, seal, tip, rotations) = (&p[..z + 1], &seal[..z], &mut tip[..z], &rotations[..z]);
+        // Tip (Eq. 29-31): shear on the covered land, against the motion. The map first (its
+        // division vectorises), the sums after.
+        let tip_force = |gap: f64, seal: f64, dp: f64, mu: f64| {
+            // Eq. 29-30: b l_tip (mu u / h + h/2 dp / l_tip). The Poiseuille part, b h/2 dp,
+            // does not depend on the covered length; it fades out below 5 % of the land as
+            // the leakage conductance does (`tip_leakage`), so that a round-off sliver of
+            // cover does not carry the full pressure drop.
+            let fade = (seal * self.inv_fade_length).min(1.0);
+            // Eq. 29 (`leakage::gap_shear_stress` with u = 0 and with dp = 0, inlined)
+            let couette = mu * self.tip_speed / gap;
+            let poiseuille = 0.5 * gap * dp;
+            let f = self.face_width * (couette * seal + poiseuille * fade); // Eq. 30
+            if seal > 0.0 && gap > 0.0 {
+                f
+            } else {
+                0.0
+            }
+        };
+        for (k, t) in tip.iter_mut().enumerate() {
+            for l in 0..2 {
+                let (ahead, behind) = (p[k][l], p[k + 1][l]);
+                let mu = if self.constant_viscosity {
+                    self.fluid.mu_0
+                } else {
+                    self.fluid.viscosity(0.5 * (ahead + behind))
+                };
+                t[l] = tip_force(gap[k][l], seal[k][l], ahead - behind, mu);
+            }
+        }
+        let (mut tip_c, mut tip_s, mut tip_sum) = ([0.0; 2], [0.0; 2], [0.0; 2]);
+        let (mut side_c, mut side_s, mut radial_c, mut radial_s) =
+            ([0.0; 2], [0.0; 2], [0.0; 2], [0.0; 2]);
+        for (k, (f, &[ck, sk])) in tip.iter().zip(rotations).enumerate() {
+            for l in 0..2 {
+                tip_c[l] += f[l] * ck;
+                tip_s[l] += f[l] * sk;
+                tip_sum[l] += f[l];
+                // Side faces (Eq. 33-37, both plates): sum of dp (cos, sin), times
+                // h (r_a - r_f) below. Radial leakage (Eq. 38-41, 55-59) under the chamber
+                // ahead of the tooth: sum of (p - p_drain) (cos, sin).
+                let dp = p[k][l] - p[k + 1][l];
+                side_c[l] += dp * ck;
+                side_s[l] += dp * sk;
+                let dr = p[k][l] - self.p_drain;
+                radial_c[l] += dr * ck;
+                radial_s[l] += dr * sk;
+            }
+        }
+        // Eq. 34, 36-37: (h/2) dp (r_a - r_f) per face; Eq. 55, 57.
+        let side = 2.0 * 0.5 * self.lateral_gap * self.tooth_radial_extent;
+        let gear = |l: usize| {
+            let (mu_side, mu_radial) = if self.constant_viscosity {
+                (z as f64 * self.fluid.mu_0, z as f64 * self.fluid.mu_0)
+            } else {
+                (0..z).fold((0.0, 0.0), |(s, r), k| {
+                    (
+                        s + self.fluid.viscosity(0.5 * (p[k][l] + p[k + 1][l])),
+                        r + self.fluid.viscosity(0.5 * (p[k][l] + self.p_drain)),
+                    )
+                })
+            };
+            FrictionSums {
+                tip: [tip_c[l], tip_s[l]],
+                side: [side * side_c[l], side * side_s[l]],
+                radial: [
+                    self.radial_force_per_pa * radial_c[l],
+                    self.radial_force_per_pa * radial_s[l],
+                ],
+                tip_sum: tip_sum[l],
+                mu_side,
+                mu_radial,
+            }
+        };
+        [gear(0), gear(1)]
+    }
+}
+
+/// The gears' displaced centres as their tip gaps need them, (G, N) side by side:
+/// R - |e + r_a u_k| (as `Network::tip_gaps`, with the tooth directions of the evaluation).
+#[derive(Debug, Clone, Copy)]
+struct Displaced {
+    displaced: [bool; 2],
+    /// e.u_0 and sigma e.perp(u_0) [m] (sigma +1 for G, -1 for N), |e|^2 [m2].
+    along: [f64; 2],
+    across: [f64; 2],
+    e2: [f64; 2],
+    r_a: f64,
+    bore: f64,
+}
+
+impl Displaced {
+    #[inline]
+    fn new(network: &Network, tooth0: [[f64; 2]; 2]) -> Self {
+        let s = &network.tables.summary;
+        let mut d = Self {
+            displaced: [false; 2],
+            along: [0.0; 2],
+            across: [0.0; 2],
+            e2: [0.0; 2],
+            r_a: s.tip_radius_m,
+            bore: s.bore_radius_m,
+        };
+        for (l, sigma) in [(0, 1.0), (1, -1.0)] {
+            let e = network.centre_offsets[l];
+            let [c0, s0] = tooth0[l];
+            d.displaced[l] = e != [0.0, 0.0];
+            d.along[l] = e[0] * c0 + e[1] * s0;
+            d.across[l] = sigma * (e[1] * c0 - e[0] * s0);
+            d.e2[l] = e[0] * e[0] + e[1] * e[1];
+        }
+        d
+    }
+
+    /// Replace the centred gaps of the displaced gears by their local gaps.
+    #[inline]
+    fn apply(&self, rotations: &[[f64; 2]], gap: &mut [[f64; 2]]) {
+        if !(self.displaced[0] || self.displaced[1]) {
+            return;
+        }
+        for (g, &[ck, sk]) in gap.iter_mut().zip(rotations) {
+            // e.u_k = cos(k pitch) e.u_0 + sigma sin(k pitch) e.perp(u_0).
+            let reach2 = |l: usize| {
+                self.r_a * self.r_a
+                    + 2.0 * self.r_a * (ck * self.along[l] + sk * self.across[l])
+                    + self.e2[l]
+            };
+            let local = [
+                (self.bore - reach2(0).sqrt()).max(0.5e-6),
+                (self.bore - reach2(1).sqrt()).max(0.5e-6),
+            ];
+            *g = [
+                if self.displaced[0] { local[0] } else { g[0] },
+                if self.displaced[1] { local[1] } else { g[1] },
+            ];
+        }
+    }
+}
+
 impl LoadModel {
     /// Derive the constants from the network's tables and gaps.
     pub fn new(network: &Network) -> Self {
+        Self::with_layout(network, true)
+    }
+
+    /// `fold`: use the folded layout when the sampling allows it (false: always locate each
+    /// chamber; the tests compare the two).
+    fn with_layout(network: &Network, fold: bool) -> Self {
         let t: &SurfaceTables = &network.tables;
         let s = &t.summary;
         let z = s.teeth as f64;
@@ -280,27 +528,84 @@ impl LoadModel {
         let space_area = median(&t.drive.volume.values) / s.face_width_m;
         let tooth_area =
             (std::f64::consts::PI / z * (big_r * big_r - r_f * r_f) - space_area).max(0.0);
+        let cos_sin = |a: f64| {
+            let (s, c) = a.sin_cos();
+            [c, s]
+        };
+        let n = t.samples();
+        let pitch_samples = {
+            let q = t.pitch() / t.dphi;
+            let r = q.round();
+            (r >= 1.0 && (q - r).abs() < 1e-9 * r).then_some(r as usize)
+        };
+        let blocks = blocks(network);
+        let layout = match pitch_samples {
+            Some(q) if fold && q * network.teeth == n => {
+                let (mut rows, mut cross, mut cross_rows) = (Vec::new(), Vec::new(), vec![0]);
+                for r in 0..=q {
+                    for j in 0..network.teeth {
+                        let b = &blocks[(j * q + r) % n];
+                        let mut own = [0.0; 16];
+                        own[..4].copy_from_slice(&b[..4]);
+                        own[4..8].copy_from_slice(&b[12..16]);
+                        own[OWN_TIP..].copy_from_slice(&b[TIP..]);
+                        rows.push(own);
+                        let mut coefficients = [0.0; 8];
+                        coefficients.copy_from_slice(&b[4..12]);
+                        if coefficients.iter().any(|&c| c != 0.0) {
+                            cross.push(Cross {
+                                block: j,
+                                coefficients,
+                            });
+                        }
+                    }
+                    cross_rows.push(cross.len());
+                }
+                Layout::Folded {
+                    q,
+                    rows,
+                    cross,
+                    cross_rows,
+                }
+            }
+            _ => Layout::PerChamber { blocks },
+        };
+        let ports: Vec<[f64; 16]> = (0..n)
+            .map(|i| {
+                let mut row = [0.0; 16];
+                for (c, l) in [
+                    &t.inlet_load_on_drive,
+                    &t.inlet_load_on_driven,
+                    &t.outlet_load_on_drive,
+                    &t.outlet_load_on_driven,
+                ]
+                .into_iter()
+                .enumerate()
+                {
+                    row[4 * c..4 * c + 4].copy_from_slice(&four(l, i));
+                }
+                row
+            })
+            .collect();
+        let ports = ports.iter().flatten().any(|&c| c != 0.0).then_some(ports);
         Self {
             base_radius,
             line_of_action: [alpha.sin(), -alpha.cos()],
             axial_per_transverse: base_radius * twist,
             twist,
-            helix_shift: s.helix_shift_rad,
             tooth_polar_moment: tooth_area * 0.5 * (r_a * r_a + r_f * r_f),
             sector_polar_moment: std::f64::consts::TAU / z * (r_f.powi(4) - r_s.powi(4)) / 4.0,
             sector_area: std::f64::consts::PI / z * (r_f * r_f - r_s * r_s),
             radial_length: (r_f - r_s).max(1e-6),
             tooth_radial_extent: r_a - r_f,
-            tooth_r2_extent: 0.5 * (r_a * r_a - r_f * r_f),
-            pitch_samples: {
-                let q = t.pitch() / t.dphi;
-                let r = q.round();
-                (r >= 1.0 && (q - r).abs() < 1e-9 * r).then_some(r as usize)
-            },
-            packed: [
-                pack(&t.drive.load_on_drive, &t.drive.load_on_driven),
-                pack(&t.driven.load_on_drive, &t.driven.load_on_driven),
-            ],
+            pitch_rotations: (0..network.teeth)
+                .map(|k| cos_sin(k as f64 * t.pitch()))
+                .collect(),
+            driven_offset: cos_sin(s.driven_rotation_offset_rad),
+            half_helix: cos_sin(0.5 * s.helix_shift_rad),
+            half_pitch: cos_sin(0.5 * t.pitch()),
+            ports,
+            layout,
         }
     }
 
@@ -324,26 +629,126 @@ impl LoadModel {
         self.twist
     }
 
-    /// Where chamber `k` reads its tables at shaft angle `phi` (`loc0` is chamber 0's).
+    /// The port pressures times their coefficients at sample `i`, (on G, on N) x (fx, fy,
+    /// M, fz), added to `acc`.
     #[inline]
-    fn chamber_loc(
-        &self,
-        t: &SurfaceTables,
-        phi: f64,
-        loc0: (usize, usize, f64),
-        k: usize,
-    ) -> (usize, usize, f64) {
-        let n = t.samples();
-        match self.pitch_samples {
-            // Chamber k reads its table k pitches earlier: the same fraction, whole
-            // samples back (exact when the pitch is a multiple of the table step).
-            Some(q) => {
-                let shift = (k * q) % n;
-                let i = (loc0.0 + n - shift) % n;
-                (i, if i + 1 == n { 0 } else { i + 1 }, loc0.2)
-            }
-            None => PeriodicTable::locate(n, t.dphi, t.chamber_phase(phi, k)),
+    fn add_ports(&self, acc: &mut [f64; 8], i: usize, op: &Operating) {
+        let Some(ports) = &self.ports else {
+            return;
+        };
+        let row = &ports[i];
+        for c in 0..8 {
+            acc[c] += op.p_inlet * row[c] + op.p_outlet * row[8 + c];
         }
+    }
+
+    /// Pressure sums (on G, on N) x (fx, fy, M, fz), and the centred tip gaps and covered
+    /// tip lands of every tooth (G's then N's) into `gap` and `seal`, with the folded
+    /// layout. Linear interpolation is linear in the samples: sum_k p_k (a_k + f (b_k -
+    /// a_k)) = A + f (B - A) with A, B the pressure-weighted sums over the two rows, so the
+    /// fraction is applied once.
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    fn gather_folded(
+        &self,
+        (rows, cross, cross_rows): (&[Own], &[Cross], &[usize]),
+        q: usize,
+        (i, j, f): (usize, usize, f64),
+        p: &[f64],
+        op: &Operating,
+        gap: &mut [[f64; 2]],
+        seal: &mut [[f64; 2]],
+    ) -> [f64; 8] {
+        let z = self.pitch_rotations.len();
+        let (m, r) = (i / q, i % q);
+        let (row_a, row_b) = (&rows[r * z..(r + 1) * z], &rows[(r + 1) * z..(r + 2) * z]);
+        let (p, gap, seal) = (&p[..2 * z], &mut gap[..z], &mut seal[..z]);
+        let (mut sa, mut sb) = ([0.0; 8], [0.0; 8]);
+        self.add_ports(&mut sa, i, op);
+        self.add_ports(&mut sb, j, op);
+        // `SmoothTable::at`'s cubic, its basis functions once for all chambers.
+        let t2 = f * f;
+        let t3 = t2 * f;
+        let h01 = 3.0 * t2 - 2.0 * t3;
+        let (h10, h11) = (t3 - 2.0 * t2 + f, t3 - t2);
+        // Block 0 of a row is read by chamber m, block b by chamber (m - b) mod z. Tooth k
+        // reads its tip tables at chamber k's location (`Network::tip_gaps`).
+        let mut k = m;
+        for (a, b) in row_a.iter().zip(row_b) {
+            let (pg, pn) = (p[k], p[z + k]);
+            for c in 0..4 {
+                sa[c] += pg * a[c];
+                sa[4 + c] += pn * a[4 + c];
+                sb[c] += pg * b[c];
+                sb[4 + c] += pn * b[4 + c];
+            }
+            // G and N side by side.
+            let lane = |o: usize| a[o] + h01 * (b[o] - a[o]) + h10 * a[o + 2] + h11 * b[o + 2];
+            let cubic = |o: usize| [lane(o), lane(o + 1)];
+            gap[k] = cubic(OWN_TIP);
+            seal[k] = cubic(OWN_TIP + 4);
+            k = if k == 0 { z - 1 } else { k - 1 };
+        }
+        // The cross terms of rows r and r + 1: N's chamber on G, G's on N.
+        for (row, acc) in [(r, &mut sa), (r + 1, &mut sb)] {
+            for x in &cross[cross_rows[row]..cross_rows[row + 1]] {
+                let k = if m >= x.block {
+                    m - x.block
+                } else {
+                    m + z - x.block
+                };
+                let (pg, pn) = (p[k], p[z + k]);
+                for c in 0..4 {
+                    acc[c] += pn * x.coefficients[4 + c];
+                    acc[4 + c] += pg * x.coefficients[c];
+                }
+            }
+        }
+        let mut s = [0.0; 8];
+        for c in 0..8 {
+            s[c] = sa[c] + f * (sb[c] - sa[c]);
+        }
+        s
+    }
+
+    /// As [`Self::gather_folded`] for any sampling: every chamber locates itself; the gaps
+    /// with displaced centres too.
+    #[allow(clippy::too_many_arguments)]
+    fn gather_per_chamber(
+        &self,
+        blocks: &[Block],
+        network: &Network,
+        phi: f64,
+        (i, j, f): (usize, usize, f64),
+        p: &[f64],
+        op: &Operating,
+        gap: &mut [[f64; 2]],
+        seal: &mut [[f64; 2]],
+    ) -> [f64; 8] {
+        let t = &network.tables;
+        let z = network.teeth;
+        let (mut sa, mut sb) = ([0.0; 8], [0.0; 8]);
+        self.add_ports(&mut sa, i, op);
+        self.add_ports(&mut sb, j, op);
+        let mut s = [0.0; 8];
+        for c in 0..8 {
+            s[c] = sa[c] + f * (sb[c] - sa[c]);
+        }
+        for k in 0..z {
+            let loc @ (i, j, f) =
+                PeriodicTable::locate(t.samples(), t.dphi, t.chamber_phase(phi, k));
+            let (a, b) = (&blocks[i], &blocks[j]);
+            let (pg, pn) = (p[k], p[z + k]);
+            for c in 0..8 {
+                s[c] +=
+                    pg * (a[c] + f * (b[c] - a[c])) + pn * (a[8 + c] + f * (b[8 + c] - a[8 + c]));
+            }
+            for (gi, gear) in [Gear::Drive, Gear::Driven].into_iter().enumerate() {
+                gap[k][gi] = network.tip_gap(gear, k, phi, loc);
+                seal[k][gi] = network.tip_sealing_length(gear, loc);
+            }
+        }
+        s
     }
 
     /// All loads at shaft angle `phi` with chamber pressures `p` (G0..G(z-1), N0..N(z-1))
@@ -352,141 +757,114 @@ impl LoadModel {
     pub fn evaluate(&self, network: &Network, phi: f64, p: &[f64], op: &Operating) -> PumpLoads {
         let t = &network.tables;
         let s = &t.summary;
-        let n = t.samples();
         let z = network.teeth;
-        let pitch = t.pitch();
+        let loc = PeriodicTable::locate(t.samples(), t.dphi, phi);
+        // Tooth 0's direction at phi (fixed-frame angle -phi for G, offset + phi for N);
+        // tooth k's is k pitches further (counter-clockwise for G, clockwise for N).
+        let (sin, cos) = phi.sin_cos();
+        let [co, so] = self.driven_offset;
+        let tooth0 = [[cos, -sin], [co * cos - so * sin, so * cos + co * sin]];
+        // Per-tooth scratch, (G, N) side by side: gaps, covered lands, tip forces (z each),
+        // the pressures ahead of the teeth with chamber 0 repeated (z + 1).
+        let len = 4 * z + 1;
+        let (mut stack, mut heap) = ([[0.0; 2]; 4 * STACK_TEETH + 1], Vec::new());
+        let buffer: &mut [[f64; 2]] = if len <= stack.len() {
+            &mut stack[..len]
+        } else {
+            heap.resize(len, [0.0; 2]);
+            &mut heap
+        };
+        let (gap, rest) = buffer.split_at_mut(z);
+        let (seal, rest) = rest.split_at_mut(z);
+        let (tip, ahead) = rest.split_at_mut(z);
+        let pressure = match &self.layout {
+            Layout::Folded {
+                q,
+                rows,
+                cross,
+                cross_rows,
+            } => {
+                let sums = self.gather_folded((rows, cross, cross_rows), *q, loc, p, op, gap, seal);
+                // Displaced centres: R - |e + r_a u_k| (as `Network::tip_gaps`, with the
+                // tooth directions of this evaluation).
+                Displaced::new(network, tooth0).apply(&self.pitch_rotations, gap);
+                sums
+            }
+            Layout::PerChamber { blocks } => {
+                self.gather_per_chamber(blocks, network, phi, loc, p, op, gap, seal)
+            }
+        };
+        for (k, a) in ahead[..z].iter_mut().enumerate() {
+            *a = [p[k], p[z + k]];
+        }
+        ahead[z] = ahead[0];
         let omega = op.omega.abs();
         let fluid = &network.fluid;
         let h = network.lateral_gap;
         let land = t.leakage.tip_land_width.max(f64::MIN_POSITIVE);
-        let (mut g, mut nn) = (GearLoads::default(), GearLoads::default());
+        let friction = ToothFriction {
+            fluid,
+            constant_viscosity: fluid.viscosity_pressure_coefficient == 0.0,
+            face_width: s.face_width_m,
+            tip_speed: omega * s.tip_radius_m,
+            inv_fade_length: 1.0 / (0.05 * land),
+            lateral_gap: h,
+            tooth_radial_extent: self.tooth_radial_extent,
+            // Eq. 55 and 57: 2 faces x the wall shear (h/2) dp / L over the sector.
+            radial_force_per_pa: 2.0 * (0.5 * h / self.radial_length) * self.sector_area,
+            p_drain: network.drain_pressure,
+        };
+        let sums = friction.sums(&self.pitch_rotations, ahead, gap, seal, tip);
+        let on = |o: usize| GearLoads {
+            pressure_force: [pressure[o], pressure[o + 1]],
+            pressure_moment: pressure[o + 2],
+            pressure_axial: pressure[o + 3],
+            ..Default::default()
+        };
+        // Pressure loads (Eq. 14-28, 43-50, 60-62).
+        let (mut g, mut nn) = (on(0), on(4));
 
-        let loc = PeriodicTable::locate(n, t.dphi, phi);
-        let loc0 = loc;
-        for (pb, on_g, on_n) in [
-            (op.p_inlet, &t.inlet_load_on_drive, &t.inlet_load_on_driven),
-            (
-                op.p_outlet,
-                &t.outlet_load_on_drive,
-                &t.outlet_load_on_driven,
-            ),
-        ] {
-            add_pressure(&mut g, on_g, pb, loc);
-            add_pressure(&mut nn, on_n, pb, loc);
-        }
-        // Friction directions at mid face width (the sections turn by Delta over b). The
-        // tooth angles step by one pitch: rotate (cos, sin) instead of calling sin_cos.
-        let phi_mid = phi + 0.5 * self.helix_shift;
-        let (sp, cp) = pitch.sin_cos();
-        let mut rot_g = {
-            let (s0, c0) = t.tooth_angle(Gear::Drive, 0, phi_mid).sin_cos();
-            [c0, s0]
-        };
-        let mut rot_n = {
-            let (s0, c0) = t.tooth_angle(Gear::Driven, 0, phi_mid).sin_cos();
-            [c0, s0]
-        };
-        // Half-pitch rotation from a tooth to the chamber ahead of it: -pitch/2 for G
-        // (which turns clockwise), +pitch/2 for N.
-        let (sh, ch_) = (0.5 * pitch).sin_cos();
-        let constant_viscosity = fluid.viscosity_pressure_coefficient == 0.0;
-        let tip_speed = omega * s.tip_radius_m;
-        let inv_fade_length = 1.0 / (0.05 * land);
-        let radial_shear_per_pa = 0.5 * h / self.radial_length;
-        // Local tip gaps of all teeth at once (one sin_cos per gear, `Network::tip_gaps`).
-        // On the stack for the teeth counts a pump definition allows.
-        let (mut locs_stack, mut gaps_stack) = ([(0, 0, 0.0); MAX_TEETH], [0.0; 2 * MAX_TEETH]);
-        let (mut locs_heap, mut gaps_heap) = (Vec::new(), Vec::new());
-        let (locs, gaps): (&mut [(usize, usize, f64)], &mut [f64]) = if z <= MAX_TEETH {
-            (&mut locs_stack[..z], &mut gaps_stack[..2 * z])
-        } else {
-            locs_heap.resize(z, (0, 0, 0.0));
-            gaps_heap.resize(2 * z, 0.0);
-            (&mut locs_heap, &mut gaps_heap)
-        };
-        for (k, l) in locs.iter_mut().enumerate() {
-            *l = self.chamber_loc(t, phi, loc0, k);
-        }
-        network.tip_gaps(phi, locs, gaps);
-        let mut side_couette = [0.0; 2];
-        let mut radial_couette = [0.0; 2];
-        for k in 0..z {
-            let loc = locs[k];
-            // Pressure loads (Eq. 14-28, 43-50, 60-62).
-            add_packed(&mut g, &mut nn, &self.packed[0], p[k], loc);
-            add_packed(&mut g, &mut nn, &self.packed[1], p[z + k], loc);
-            for (gi, gear, offset) in [(0, Gear::Drive, 0), (1, Gear::Driven, z)] {
-                let (loads, [ca, sa], motion_sign, resist) = if gi == 0 {
-                    (&mut g, rot_g, -1.0, 1.0)
-                } else {
-                    (&mut nn, rot_n, 1.0, -1.0)
-                };
-                // Unit vector of the motion of the tooth at fixed-frame angle a; a resisting
-                // moment is CCW for G (which turns clockwise), CW for N.
-                let motion = [-motion_sign * sa, motion_sign * ca];
-                let (ahead, behind) = (p[offset + k], p[offset + (k + 1) % z]);
-                // Tip (Eq. 29-31): shear on the covered land, against the motion.
-                let seal = network.tip_sealing_length(gear, loc);
-                let gap = gaps[gi * z + k];
-                if seal > 0.0 && gap > 0.0 {
-                    let mu = if constant_viscosity {
-                        fluid.mu_0
-                    } else {
-                        fluid.viscosity(0.5 * (ahead + behind))
-                    };
-                    // Eq. 29-30: b l_tip (mu u / h + h/2 dp / l_tip). The Poiseuille part,
-                    // b h/2 dp, does not depend on the covered length; it fades out below 5 %
-                    // of the land as the leakage conductance does (`tip_leakage`), so that a
-                    // round-off sliver of cover does not carry the full pressure drop.
-                    let fade = (seal * inv_fade_length).min(1.0);
-                    // Eq. 29 (`leakage::gap_shear_stress` with u = 0 and with dp = 0, inlined)
-                    let couette = mu * tip_speed / gap;
-                    let poiseuille = 0.5 * gap * (ahead - behind);
-                    let f = s.face_width_m * (couette * seal + poiseuille * fade); // Eq. 30
-                    loads.tip_friction_force[0] -= f * motion[0]; // Eq. 51-52
-                    loads.tip_friction_force[1] -= f * motion[1];
-                    loads.tip_friction_moment += resist * f * s.tip_radius_m; // Eq. 31
-                }
-                if h > 0.0 {
-                    // Side faces (Eq. 33-37), both plates: pressure part per tooth.
-                    let dp = ahead - behind;
-                    let f = 2.0 * 0.5 * h * dp * self.tooth_radial_extent; // Eq. 34, 36-37
-                    loads.side_friction_force[0] -= f * motion[0]; // Eq. 53-54
-                    loads.side_friction_force[1] -= f * motion[1];
-                    loads.side_friction_moment +=
-                        resist * 2.0 * 0.5 * h * dp * self.tooth_r2_extent; // Eq. 35-37
-                    side_couette[gi] += if constant_viscosity {
-                        fluid.mu_0
-                    } else {
-                        fluid.viscosity(0.5 * (ahead + behind))
-                    };
-                    // Radial leakage (Eq. 38-41, 55-59) under chamber k, centred half a
-                    // pitch ahead of tooth k.
-                    let pc = p[offset + k];
-                    radial_couette[gi] += if constant_viscosity {
-                        fluid.mu_0
-                    } else {
-                        fluid.viscosity(0.5 * (pc + network.drain_pressure))
-                    };
-                    let cc = ca * ch_ - motion_sign * sa * sh;
-                    let sc = sa * ch_ + motion_sign * ca * sh;
-                    let tau = radial_shear_per_pa * (pc - network.drain_pressure); // Eq. 55
-                    let f = 2.0 * tau * self.sector_area; // Eq. 57, both faces
-                    loads.radial_friction_force[0] -= f * cc; // Eq. 58-59, inwards
-                    loads.radial_friction_force[1] -= f * sc;
-                }
-            }
-            // Next tooth: G's tooth k+1 is one pitch counter-clockwise, N's one clockwise.
-            rot_g = [rot_g[0] * cp - rot_g[1] * sp, rot_g[1] * cp + rot_g[0] * sp];
-            rot_n = [rot_n[0] * cp + rot_n[1] * sp, rot_n[1] * cp - rot_n[0] * sp];
-        }
-        if h > 0.0 {
-            // Couette parts: sum of mu over the teeth / sectors times the polar moments.
-            for (gi, loads, resist) in [(0, &mut g, 1.0), (1, &mut nn, -1.0)] {
-                loads.side_friction_moment +=
-                    resist * 2.0 * omega / h * side_couette[gi] * self.tooth_polar_moment; // Eq. 33-37
-                loads.radial_friction_moment +=
-                    resist * 2.0 * omega / h * radial_couette[gi] * self.sector_polar_moment;
+        let [chx, shx] = self.half_helix;
+        let [chp, shp] = self.half_pitch;
+        for (gi, loads) in [(0, &mut g), (1, &mut nn)] {
+            let sums = &sums[gi];
+            // G turns clockwise: its tooth k + 1 is one pitch counter-clockwise of tooth k
+            // (sigma = 1), its teeth move clockwise, a resisting moment is CCW. N the
+            // opposite.
+            let (sigma, resist) = if gi == 0 { (1.0, 1.0) } else { (-1.0, -1.0) };
+            let motion_sign = -sigma;
+            // Friction directions at mid face width (the sections turn by Delta over b).
+            let [c, sn] = tooth0[gi];
+            let (c0, s0) = (
+                c * chx - motion_sign * sn * shx,
+                sn * chx + motion_sign * c * shx,
+            );
+            // sum_k f_k u_k from the sums of f_k (cos k pitch, sin k pitch), with
+            // u_k = cos(k pitch) u_0 + sigma sin(k pitch) perp(u_0).
+            let fixed = |[cs, ss]: [f64; 2]| [c0 * cs - sigma * s0 * ss, s0 * cs + sigma * c0 * ss];
+            // Against the motion, whose direction is motion_sign perp(u_k).
+            let against = |v: [f64; 2]| {
+                let w = fixed(v);
+                [motion_sign * w[1], -motion_sign * w[0]]
+            };
+            loads.tip_friction_force = against(sums.tip); // Eq. 51-52
+            loads.tip_friction_moment = resist * sums.tip_sum * s.tip_radius_m; // Eq. 31
+            if h > 0.0 {
+                loads.side_friction_force = against(sums.side); // Eq. 53-54
+                                                                // Eq. 35-37: the pressure part of a tooth, (h/2) dp (r_a^2 - r_f^2) / 2 per
+                                                                // face, sums to zero over the gear (the chambers' pressure differences
+                                                                // telescope round the gear); the Couette part is the sum of mu over the
+                                                                // teeth times the polar moment of a tooth (Eq. 33-37).
+                loads.side_friction_moment =
+                    resist * 2.0 * omega / h * sums.mu_side * self.tooth_polar_moment;
+                // Inwards, from the middles of the chambers, half a pitch ahead of the teeth
+                // (-pitch/2 for G, which turns clockwise, +pitch/2 for N). Eq. 58-59.
+                let w = fixed(sums.radial);
+                let sp = motion_sign * shp;
+                loads.radial_friction_force =
+                    [-(w[0] * chp - w[1] * sp), -(w[1] * chp + w[0] * sp)];
+                loads.radial_friction_moment =
+                    resist * 2.0 * omega / h * sums.mu_radial * self.sector_polar_moment;
                 // Eq. 38-41
             }
         }
@@ -537,5 +915,73 @@ mod tests {
         assert!((l.direction() + std::f64::consts::FRAC_PI_2).abs() < 1e-15);
         assert!((l.polar_angle() - std::f64::consts::FRAC_PI_4).abs() < 1e-15);
         assert_eq!(l.radial_magnitude(), 100.0);
+    }
+
+    fn fields(l: &PumpLoads) -> Vec<f64> {
+        let mut v = vec![
+            l.contact_force,
+            l.shaft_torque,
+            l.pressure_torque,
+            l.friction_torque,
+        ];
+        for g in [&l.drive, &l.driven] {
+            v.extend(g.pressure_force);
+            v.extend([g.pressure_moment, g.pressure_axial]);
+            v.extend(g.tip_friction_force);
+            v.push(g.tip_friction_moment);
+            v.extend(g.side_friction_force);
+            v.push(g.side_friction_moment);
+            v.extend(g.radial_friction_force);
+            v.push(g.radial_friction_moment);
+            v.extend(g.contact_force);
+            v.extend([g.contact_moment, g.contact_axial]);
+        }
+        v
+    }
+
+    /// The folded layout (one located fraction, rows of all chambers, cross terms only near
+    /// the mesh, gaps of displaced centres from the evaluation's tooth directions) gives
+    /// what every chamber locating its own tables and `Network::tip_gap` give, to round-off,
+    /// centred and displaced, at angles between samples and many revolutions on.
+    #[test]
+    fn folded_layout_agrees_with_per_chamber_lookup() {
+        use crate::geometry::build_tables;
+        let pump = crate::PumpDefinition::reference();
+        let tables = std::sync::Arc::new(build_tables(&pump, 0.25f64.to_radians()).unwrap());
+        for offsets in [[[0.0; 2]; 2], [[-22e-6, -7e-6], [19e-6, -13e-6]]] {
+            let mut network = Network::new(&pump, tables.clone());
+            network.centre_offsets = offsets;
+            let folded = LoadModel::new(&network);
+            let direct = LoadModel::with_layout(&network, false);
+            assert!(matches!(folded.layout, Layout::Folded { .. }));
+            assert!(matches!(direct.layout, Layout::PerChamber { .. }));
+            let op = Operating {
+                p_inlet: 1.12e5,
+                p_outlet: 200e5,
+                omega: 157.0,
+            };
+            let (mut worst, mut scale) = (vec![0.0f64; 38], vec![0.0f64; 38]);
+            for i in 0..1500 {
+                let phi = i as f64 * 0.0123 + if i % 2 == 0 { 0.0 } else { 2e3 };
+                let p: Vec<f64> = (0..network.chambers())
+                    .map(|c| 1e5 + 2e7 * ((c * 7 + i * 3) % 11) as f64 / 10.0)
+                    .collect();
+                let a = fields(&folded.evaluate(&network, phi, &p, &op));
+                let b = fields(&direct.evaluate(&network, phi, &p, &op));
+                for c in 0..38 {
+                    worst[c] = worst[c].max((a[c] - b[c]).abs());
+                    scale[c] = scale[c].max(b[c].abs());
+                }
+            }
+            for c in 0..38 {
+                assert!(
+                    worst[c] <= 1e-10 * scale[c],
+                    "field {c}: {} of {}",
+                    worst[c],
+                    scale[c]
+                );
+            }
+            assert!(scale.iter().filter(|&&s| s > 0.0).count() > 30, "{scale:?}");
+        }
     }
 }
