@@ -255,6 +255,13 @@ struct Shared {
     /// Scratch of the output evaluations (`PumpModel::point_outputs`), kept apart from the
     /// solver's linearisation in `scratch`.
     output_scratch: Scratch,
+    /// The shaft angle (bits) at which `scratch` / `output_scratch` hold the chamber
+    /// volumes, tip gaps and table locations of `Network::prepare_volumes`: these depend
+    /// on phi only, and phi is the same in most Newton iterates of a step (dphi/dt = omega
+    /// is linear, so the Newton correction of phi is exactly zero after the predictor),
+    /// so the lookups are skipped when it repeats. None after the network changed.
+    volumes_phi: Option<u64>,
+    output_volumes_phi: Option<u64>,
 }
 
 /// The outlet port as a control volume coupled to a transmission line (TLM, as in Hopsan
@@ -286,12 +293,27 @@ struct BoundaryRates {
 }
 
 impl Shared {
+    /// `Network::prepare_volumes` into `scratch` unless it already holds that angle.
+    fn prepare_volumes(&mut self, phi: f64) {
+        if self.volumes_phi != Some(phi.to_bits()) {
+            self.network.prepare_volumes(phi, &mut self.scratch);
+            self.volumes_phi = Some(phi.to_bits());
+        }
+    }
+
+    /// Swap the solver's and the output evaluations' scratch (with their volume keys).
+    fn swap_scratch(&mut self) {
+        std::mem::swap(&mut self.scratch, &mut self.output_scratch);
+        std::mem::swap(&mut self.volumes_phi, &mut self.output_volumes_phi);
+    }
+
     /// Index of the first quadrature in the state vector.
     fn quadrature_start(&self) -> usize {
         1 + self.network.chambers() + usize::from(self.tlm.is_some())
     }
 
     fn evaluate(&mut self, y: &[f64], t: f64, dy: &mut [f64]) {
+        self.prepare_volumes(y[0]);
         let n = self.network.chambers();
         let q0 = self.quadrature_start();
         let inputs = self.ramp.at(t);
@@ -306,7 +328,6 @@ impl Shared {
         if let Some((_, p, _)) = port {
             op.p_outlet = p;
         }
-        network.prepare_volumes(y[0], &mut self.scratch);
         network.pressures_from_masses(&y[1..1 + n], &mut self.scratch, &mut self.pressure);
         let flows = network.mass_rates(&self.pressure, &op, &mut self.scratch, &mut dy[1..1 + n]);
         dy[0] = inputs.omega;
@@ -686,6 +707,8 @@ impl PumpModel {
             boundary: BoundaryRates::default(),
             dy_buffer: Vec::new(),
             output_scratch: network.scratch(),
+            volumes_phi: None,
+            output_volumes_phi: None,
         }));
         let (s1, s2) = (shared.clone(), shared.clone());
         let rhs: RhsFn = Box::new(move |y, t, dy| lock(&s1).evaluate(y, t, dy));
@@ -916,12 +939,12 @@ impl PumpModel {
             // Evaluate in the output scratch, leaving the solver's linearisation in place:
             // the next Jacobian-vector product at the solver's state then needs no new
             // evaluation (an output sample every table step used to cost one).
-            std::mem::swap(&mut s.scratch, &mut s.output_scratch);
+            s.swap_scratch();
             let solver_point = s.linearised_at.take();
             let solver_rates = (s.flows, s.boundary);
             s.evaluate(y, t, dy);
             let result = (s.flows, s.boundary, s.ramp.at(t), s.pressure.clone());
-            std::mem::swap(&mut s.scratch, &mut s.output_scratch);
+            s.swap_scratch();
             s.linearised_at = solver_point;
             (s.flows, s.boundary) = solver_rates;
             result
@@ -1308,6 +1331,8 @@ impl PumpModel {
         let mut s = lock(&self.shared);
         s.network = self.network.clone();
         s.linearised_at = None;
+        s.volumes_phi = None;
+        s.output_volumes_phi = None;
     }
 
     /// Displace the gear centres from their bore centres by `offsets` [m] (G, N), which
