@@ -312,6 +312,20 @@ impl Shared {
         1 + self.network.chambers() + usize::from(self.tlm.is_some())
     }
 
+    /// The chamber pressures (into `pressure`) and the outlet-interface pressure of the
+    /// state (t, y), without the connection flows: the part of [`Shared::evaluate`] that
+    /// the loads need, with the same operations so that the values are identical.
+    fn pressures(&mut self, y: &[f64], t: f64) -> f64 {
+        self.prepare_volumes(y[0]);
+        let n = self.network.chambers();
+        let network = &self.network;
+        network.pressures_from_masses(&y[1..1 + n], &mut self.scratch, &mut self.pressure);
+        match self.tlm {
+            Some(tlm) => network.pressure_at_density(y[1 + n] / tlm.volume).0,
+            None => self.ramp.at(t).p_outlet,
+        }
+    }
+
     fn evaluate(&mut self, y: &[f64], t: f64, dy: &mut [f64]) {
         self.prepare_volumes(y[0]);
         let n = self.network.chambers();
@@ -960,6 +974,26 @@ impl PumpModel {
         }
     }
 
+    /// Loads, chamber pressures and outlet-interface pressure of the state `y` at time `t`
+    /// for a uniform-angle sample: the pressures alone decide them, so the connection
+    /// flows of a full evaluation (two thirds of its cost) are not computed.
+    fn sample_loads(&self, y: &[f64], t: f64) -> (PumpLoads, Vec<f64>, f64) {
+        let (inputs, p_outlet, p) = {
+            let mut guard = lock(&self.shared);
+            let s = &mut *guard;
+            // In the output scratch, as in point_outputs.
+            s.swap_scratch();
+            let p_outlet = s.pressures(y, t);
+            let result = (s.ramp.at(t), p_outlet, s.pressure.clone());
+            s.swap_scratch();
+            result
+        };
+        let mut op = inputs.operating();
+        op.p_outlet = p_outlet;
+        let loads = self.loads.evaluate(&self.network, y[0], &p, &op);
+        (loads, p, p_outlet)
+    }
+
     fn instantaneous_outputs(&mut self) -> StepOutputs {
         let t = self.time();
         let y = self.y.clone();
@@ -1128,18 +1162,25 @@ impl PumpModel {
                 self.complete_revolution(ts, &buf);
                 completed = true;
             }
-            let point = self.point_outputs(&buf, ts, &mut dbuf);
             let q0 = self.q0;
             let sample = FlowSample {
                 t: ts,
                 phi: buf[0],
                 volumes: [buf[q0], buf[q0 + 1]],
             };
-            let [delivery, suction] = match self.tracker.recent[1] {
+            let (loads, pressures, p_outlet, [delivery, suction]) = match self.tracker.recent[1] {
                 Some(prev) if ts > prev.t => {
-                    [0, 1].map(|i| (sample.volumes[i] - prev.volumes[i]) / (ts - prev.t))
+                    let (loads, pressures, p_outlet) = self.sample_loads(&buf, ts);
+                    let flows =
+                        [0, 1].map(|i| (sample.volumes[i] - prev.volumes[i]) / (ts - prev.t));
+                    (loads, pressures, p_outlet, flows)
                 }
-                _ => [point.boundary.delivery, point.boundary.suction],
+                _ => {
+                    // No window behind this sample: the flows at the instant.
+                    let point = self.point_outputs(&buf, ts, &mut dbuf);
+                    let b = point.boundary;
+                    (point.loads, point.pressures, b.p_outlet, [b.delivery, b.suction])
+                }
             };
             self.tracker.recent = [self.tracker.recent[1], Some(sample)];
             let tr = &mut self.tracker.trace;
@@ -1147,8 +1188,8 @@ impl PumpModel {
             tr.time.push(ts);
             tr.delivery_flow.push(delivery);
             tr.suction_flow.push(suction);
-            tr.outlet_pressure.push(point.boundary.p_outlet);
-            let l = &point.loads;
+            tr.outlet_pressure.push(p_outlet);
+            let l = &loads;
             tr.torque.push(l.shaft_torque);
             tr.pressure_torque.push(l.pressure_torque);
             tr.drive_force.push(l.drive.total_force());
@@ -1156,8 +1197,8 @@ impl PumpModel {
             tr.axial_force
                 .push([l.drive.total_axial(), l.driven.total_axial()]);
             tr.contact_force.push(l.contact_force);
-            tr.chamber_pressure.push(point.pressures[0]);
-            for p in point.pressures {
+            tr.chamber_pressure.push(pressures[0]);
+            for p in pressures {
                 self.tracker.max_p = self.tracker.max_p.max(p);
                 self.tracker.min_p = self.tracker.min_p.min(p);
             }
