@@ -1179,7 +1179,12 @@ impl PumpModel {
                     // No window behind this sample: the flows at the instant.
                     let point = self.point_outputs(&buf, ts, &mut dbuf);
                     let b = point.boundary;
-                    (point.loads, point.pressures, b.p_outlet, [b.delivery, b.suction])
+                    (
+                        point.loads,
+                        point.pressures,
+                        b.p_outlet,
+                        [b.delivery, b.suction],
+                    )
                 }
             };
             self.tracker.recent = [self.tracker.recent[1], Some(sample)];
