@@ -257,9 +257,10 @@ struct Shared {
     output_scratch: Scratch,
     /// The shaft angle (bits) at which `scratch` / `output_scratch` hold the chamber
     /// volumes, tip gaps and table locations of `Network::prepare_volumes`: these depend
-    /// on phi only, and phi is the same in most Newton iterates of a step (dphi/dt = omega
-    /// is linear, so the Newton correction of phi is exactly zero after the predictor),
-    /// so the lookups are skipped when it repeats. None after the network changed.
+    /// on phi only, and dphi/dt = omega is linear, so phi often repeats bit for bit between
+    /// Newton iterates (measured: 40 % of the lookups skipped at the reference point; the
+    /// pivoted LU leaves round-off in the others). Keyed on the exact bits, so the skip
+    /// never changes a value. None after the network changed.
     volumes_phi: Option<u64>,
     output_volumes_phi: Option<u64>,
 }
