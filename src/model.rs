@@ -255,6 +255,14 @@ struct Shared {
     /// Scratch of the output evaluations (`PumpModel::point_outputs`), kept apart from the
     /// solver's linearisation in `scratch`.
     output_scratch: Scratch,
+    /// The shaft angle (bits) at which `scratch` / `output_scratch` hold the chamber
+    /// volumes, tip gaps and table locations of `Network::prepare_volumes`: these depend
+    /// on phi only, and dphi/dt = omega is linear, so phi often repeats bit for bit between
+    /// Newton iterates (measured: 40 % of the lookups skipped at the reference point; the
+    /// pivoted LU leaves round-off in the others). Keyed on the exact bits, so the skip
+    /// never changes a value. None after the network changed.
+    volumes_phi: Option<u64>,
+    output_volumes_phi: Option<u64>,
 }
 
 /// The outlet port as a control volume coupled to a transmission line (TLM, as in Hopsan
@@ -286,12 +294,41 @@ struct BoundaryRates {
 }
 
 impl Shared {
+    /// `Network::prepare_volumes` into `scratch` unless it already holds that angle.
+    fn prepare_volumes(&mut self, phi: f64) {
+        if self.volumes_phi != Some(phi.to_bits()) {
+            self.network.prepare_volumes(phi, &mut self.scratch);
+            self.volumes_phi = Some(phi.to_bits());
+        }
+    }
+
+    /// Swap the solver's and the output evaluations' scratch (with their volume keys).
+    fn swap_scratch(&mut self) {
+        std::mem::swap(&mut self.scratch, &mut self.output_scratch);
+        std::mem::swap(&mut self.volumes_phi, &mut self.output_volumes_phi);
+    }
+
     /// Index of the first quadrature in the state vector.
     fn quadrature_start(&self) -> usize {
         1 + self.network.chambers() + usize::from(self.tlm.is_some())
     }
 
+    /// The chamber pressures (into `pressure`) and the outlet-interface pressure of the
+    /// state (t, y), without the connection flows: the part of [`Shared::evaluate`] that
+    /// the loads need, with the same operations so that the values are identical.
+    fn pressures(&mut self, y: &[f64], t: f64) -> f64 {
+        self.prepare_volumes(y[0]);
+        let n = self.network.chambers();
+        let network = &self.network;
+        network.pressures_from_masses(&y[1..1 + n], &mut self.scratch, &mut self.pressure);
+        match self.tlm {
+            Some(tlm) => network.pressure_at_density(y[1 + n] / tlm.volume).0,
+            None => self.ramp.at(t).p_outlet,
+        }
+    }
+
     fn evaluate(&mut self, y: &[f64], t: f64, dy: &mut [f64]) {
+        self.prepare_volumes(y[0]);
         let n = self.network.chambers();
         let q0 = self.quadrature_start();
         let inputs = self.ramp.at(t);
@@ -306,7 +343,6 @@ impl Shared {
         if let Some((_, p, _)) = port {
             op.p_outlet = p;
         }
-        network.prepare_volumes(y[0], &mut self.scratch);
         network.pressures_from_masses(&y[1..1 + n], &mut self.scratch, &mut self.pressure);
         let flows = network.mass_rates(&self.pressure, &op, &mut self.scratch, &mut dy[1..1 + n]);
         dy[0] = inputs.omega;
@@ -686,6 +722,8 @@ impl PumpModel {
             boundary: BoundaryRates::default(),
             dy_buffer: Vec::new(),
             output_scratch: network.scratch(),
+            volumes_phi: None,
+            output_volumes_phi: None,
         }));
         let (s1, s2) = (shared.clone(), shared.clone());
         let rhs: RhsFn = Box::new(move |y, t, dy| lock(&s1).evaluate(y, t, dy));
@@ -916,12 +954,12 @@ impl PumpModel {
             // Evaluate in the output scratch, leaving the solver's linearisation in place:
             // the next Jacobian-vector product at the solver's state then needs no new
             // evaluation (an output sample every table step used to cost one).
-            std::mem::swap(&mut s.scratch, &mut s.output_scratch);
+            s.swap_scratch();
             let solver_point = s.linearised_at.take();
             let solver_rates = (s.flows, s.boundary);
             s.evaluate(y, t, dy);
             let result = (s.flows, s.boundary, s.ramp.at(t), s.pressure.clone());
-            std::mem::swap(&mut s.scratch, &mut s.output_scratch);
+            s.swap_scratch();
             s.linearised_at = solver_point;
             (s.flows, s.boundary) = solver_rates;
             result
@@ -935,6 +973,26 @@ impl PumpModel {
             loads,
             pressures: p,
         }
+    }
+
+    /// Loads, chamber pressures and outlet-interface pressure of the state `y` at time `t`
+    /// for a uniform-angle sample: the pressures alone decide them, so the connection
+    /// flows of a full evaluation (two thirds of its cost) are not computed.
+    fn sample_loads(&self, y: &[f64], t: f64) -> (PumpLoads, Vec<f64>, f64) {
+        let (inputs, p_outlet, p) = {
+            let mut guard = lock(&self.shared);
+            let s = &mut *guard;
+            // In the output scratch, as in point_outputs.
+            s.swap_scratch();
+            let p_outlet = s.pressures(y, t);
+            let result = (s.ramp.at(t), p_outlet, s.pressure.clone());
+            s.swap_scratch();
+            result
+        };
+        let mut op = inputs.operating();
+        op.p_outlet = p_outlet;
+        let loads = self.loads.evaluate(&self.network, y[0], &p, &op);
+        (loads, p, p_outlet)
     }
 
     fn instantaneous_outputs(&mut self) -> StepOutputs {
@@ -1105,18 +1163,30 @@ impl PumpModel {
                 self.complete_revolution(ts, &buf);
                 completed = true;
             }
-            let point = self.point_outputs(&buf, ts, &mut dbuf);
             let q0 = self.q0;
             let sample = FlowSample {
                 t: ts,
                 phi: buf[0],
                 volumes: [buf[q0], buf[q0 + 1]],
             };
-            let [delivery, suction] = match self.tracker.recent[1] {
+            let (loads, pressures, p_outlet, [delivery, suction]) = match self.tracker.recent[1] {
                 Some(prev) if ts > prev.t => {
-                    [0, 1].map(|i| (sample.volumes[i] - prev.volumes[i]) / (ts - prev.t))
+                    let (loads, pressures, p_outlet) = self.sample_loads(&buf, ts);
+                    let flows =
+                        [0, 1].map(|i| (sample.volumes[i] - prev.volumes[i]) / (ts - prev.t));
+                    (loads, pressures, p_outlet, flows)
                 }
-                _ => [point.boundary.delivery, point.boundary.suction],
+                _ => {
+                    // No window behind this sample: the flows at the instant.
+                    let point = self.point_outputs(&buf, ts, &mut dbuf);
+                    let b = point.boundary;
+                    (
+                        point.loads,
+                        point.pressures,
+                        b.p_outlet,
+                        [b.delivery, b.suction],
+                    )
+                }
             };
             self.tracker.recent = [self.tracker.recent[1], Some(sample)];
             let tr = &mut self.tracker.trace;
@@ -1124,8 +1194,8 @@ impl PumpModel {
             tr.time.push(ts);
             tr.delivery_flow.push(delivery);
             tr.suction_flow.push(suction);
-            tr.outlet_pressure.push(point.boundary.p_outlet);
-            let l = &point.loads;
+            tr.outlet_pressure.push(p_outlet);
+            let l = &loads;
             tr.torque.push(l.shaft_torque);
             tr.pressure_torque.push(l.pressure_torque);
             tr.drive_force.push(l.drive.total_force());
@@ -1133,8 +1203,8 @@ impl PumpModel {
             tr.axial_force
                 .push([l.drive.total_axial(), l.driven.total_axial()]);
             tr.contact_force.push(l.contact_force);
-            tr.chamber_pressure.push(point.pressures[0]);
-            for p in point.pressures {
+            tr.chamber_pressure.push(pressures[0]);
+            for p in pressures {
                 self.tracker.max_p = self.tracker.max_p.max(p);
                 self.tracker.min_p = self.tracker.min_p.min(p);
             }
@@ -1308,6 +1378,8 @@ impl PumpModel {
         let mut s = lock(&self.shared);
         s.network = self.network.clone();
         s.linearised_at = None;
+        s.volumes_phi = None;
+        s.output_volumes_phi = None;
     }
 
     /// Displace the gear centres from their bore centres by `offsets` [m] (G, N), which
