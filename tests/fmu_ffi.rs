@@ -455,6 +455,12 @@ fn null_pointers_wrong_guid_and_model_exchange_are_refused_without_a_crash() {
         let n = CString::new("raw-nores").unwrap();
         assert!(inst(&n, cs, &guid, std::ptr::null(), &callbacks).is_null());
         assert_logged("raw-nores", &["fmuResourceLocation is NULL"]);
+        // The same library serves DeliveryLine, which needs no resources.
+        let n = CString::new("raw-line-nores").unwrap();
+        let line_guid = CString::new(gearpump::variables::line_model_info().guid).unwrap();
+        let line = inst(&n, cs, &line_guid, std::ptr::null(), &callbacks);
+        assert!(!line.is_null());
+        lib.fmi2FreeInstance(line);
         let empty = CString::new("").unwrap();
         assert!(inst(&empty, cs, &guid, resources.as_ptr(), &callbacks).is_null());
 

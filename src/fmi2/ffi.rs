@@ -243,20 +243,19 @@ pub unsafe extern "C" fn fmi2Instantiate(
         if fmuGUID.is_null() {
             return Err("fmuGUID is NULL".into());
         }
-        if fmuResourceLocation.is_null() {
-            return Err(
-                "fmuResourceLocation is NULL: the FMU needs its resources (the pump definition)"
-                    .into(),
-            );
-        }
         let guid = unsafe { CStr::from_ptr(fmuGUID) }
             .to_string_lossy()
             .into_owned();
-        let location = unsafe { CStr::from_ptr(fmuResourceLocation) }
-            .to_string_lossy()
-            .into_owned();
-        let dir = registry::resource_dir(&location)?;
-        let model = registry::instantiate(&guid, &dir)?;
+        // DeliveryLine needs no resources; GearPump does (registry::instantiate says so).
+        let dir = if fmuResourceLocation.is_null() {
+            None
+        } else {
+            let location = unsafe { CStr::from_ptr(fmuResourceLocation) }
+                .to_string_lossy()
+                .into_owned();
+            Some(registry::resource_dir(&location)?)
+        };
+        let model = registry::instantiate(&guid, dir.as_deref())?;
         Ok(Box::new(Component {
             magic: COMPONENT_MAGIC,
             instance: Instance::new(name.clone(), model, Box::new(|_, _, _| {}), loggingOn != 0),

@@ -60,12 +60,19 @@ fn percent_decode(s: &str) -> Result<String, String> {
     String::from_utf8(out).map_err(|_| format!("`{s}` is not UTF-8 once decoded"))
 }
 
-/// Build the model whose GUID is `guid` from the resources in `resources`.
-pub fn instantiate(guid: &str, resources: &Path) -> Result<Box<dyn FmuModel>, String> {
+/// Build the model whose GUID is `guid` from the resources in `resources` (None: the
+/// importer passed no fmuResourceLocation, which only DeliveryLine can do without).
+pub fn instantiate(guid: &str, resources: Option<&Path>) -> Result<Box<dyn FmuModel>, String> {
     let line = crate::variables::line_model_info();
     if line.guid == guid {
         return Ok(Box::new(LineFmu::new(line)));
     }
+    let Some(resources) = resources else {
+        return Err(format!(
+            "fmuResourceLocation is NULL: fmuGUID {guid} is not DeliveryLine's ({}), and GearPump needs its resources (the pump definition)",
+            line.guid
+        ));
+    };
     let pump_file = resources.join(PUMP_RESOURCE);
     if pump_file.is_file() {
         let pump = PumpDefinition::from_file(&pump_file).map_err(|e| e.to_string())?;
