@@ -73,30 +73,7 @@ enum Command {
     /// Prints a summary, writes DIR/summary.json, one CSV per table family (phi_deg first,
     /// SI units in the header) including kinematic_flow.csv; --plot adds PNG plots and
     /// --animate an animated GIF of the meshing with the chambers coloured by identity.
-    Tables {
-        /// Pump definition (TOML); the embedded reference pump when absent.
-        #[arg(long)]
-        pump: Option<PathBuf>,
-        /// Sample step in driving-shaft angle [deg] (rounded so that a revolution holds a
-        /// multiple of 2 z samples).
-        #[arg(long = "dphi", value_name = "DEG", default_value_t = 0.25)]
-        dphi_deg: f64,
-        /// Output directory.
-        #[arg(long, value_name = "DIR", default_value = "out/tables")]
-        out: PathBuf,
-        /// Write PNG plots of the main tables.
-        #[arg(long)]
-        plot: bool,
-        /// Write an animated GIF of the meshing gears (meshing.gif).
-        #[arg(long)]
-        animate: bool,
-        /// With --animate, also write four frames as PNG files.
-        #[arg(long)]
-        png_frames: bool,
-        /// Print summary.json to standard output instead of the human summary.
-        #[arg(long)]
-        json: bool,
-    },
+    Tables(tables::Options),
 }
 
 /// Load the pump definition named by `--pump`, or the embedded reference pump.
@@ -119,23 +96,7 @@ fn main() -> ExitCode {
         Command::Simulate(args) => simulate::simulate(args),
         Command::Map(args) => simulate::map(args),
         Command::Rig(args) => rig::run(args),
-        Command::Tables {
-            pump,
-            dphi_deg,
-            out,
-            plot,
-            animate,
-            png_frames,
-            json,
-        } => tables::run(tables::Options {
-            pump,
-            dphi_deg,
-            out,
-            plot,
-            animate,
-            png_frames,
-            json,
-        }),
+        Command::Tables(options) => tables::run(options),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

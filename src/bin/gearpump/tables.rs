@@ -11,14 +11,30 @@ use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-/// Options of the subcommand (filled by clap in main.rs).
+/// Options of the subcommand.
+#[derive(clap::Args)]
 pub struct Options {
+    /// Pump definition (TOML); the embedded reference pump when absent.
+    #[arg(long)]
     pub pump: Option<PathBuf>,
+    /// Sample step in driving-shaft angle [deg] (rounded so that a revolution holds a
+    /// multiple of 2 z samples).
+    #[arg(long = "dphi", value_name = "DEG", default_value_t = 0.25)]
     pub dphi_deg: f64,
+    /// Output directory.
+    #[arg(long, value_name = "DIR", default_value = "out/tables")]
     pub out: PathBuf,
+    /// Write PNG plots of the main tables.
+    #[arg(long)]
     pub plot: bool,
+    /// Write an animated GIF of the meshing gears (meshing.gif).
+    #[arg(long)]
     pub animate: bool,
+    /// With --animate, also write four frames as PNG files.
+    #[arg(long)]
     pub png_frames: bool,
+    /// Print summary.json to standard output instead of the human summary.
+    #[arg(long)]
     pub json: bool,
 }
 
@@ -217,14 +233,7 @@ fn write_csvs(
         for i in 0..n {
             let _ = write!(s, "{:.4}", phi(i));
             for l in [&ch.load_on_drive, &ch.load_on_driven] {
-                let _ = write!(
-                    s,
-                    ",{:e},{:e},{:e},{:e}",
-                    l.force_x.values[i],
-                    l.force_y.values[i],
-                    l.moment.values[i],
-                    l.force_axial.values[i]
-                );
+                write_load_coefficients(&mut s, l, i);
             }
             s.push('\n');
         }
@@ -269,14 +278,7 @@ fn write_csvs(
             &t.outlet_load_on_drive,
             &t.outlet_load_on_driven,
         ] {
-            let _ = write!(
-                s,
-                ",{:e},{:e},{:e},{:e}",
-                l.force_x.values[i],
-                l.force_y.values[i],
-                l.moment.values[i],
-                l.force_axial.values[i]
-            );
+            write_load_coefficients(&mut s, l, i);
         }
         s.push('\n');
     }
@@ -559,4 +561,13 @@ fn animate(
         }
     }
     Ok(())
+}
+
+/// One CSV row segment of a load-coefficient table at sample i: force x, y, moment, axial.
+fn write_load_coefficients(s: &mut String, l: &LoadCoefficients, i: usize) {
+    let _ = write!(
+        s,
+        ",{:e},{:e},{:e},{:e}",
+        l.force_x.values[i], l.force_y.values[i], l.moment.values[i], l.force_axial.values[i]
+    );
 }
