@@ -5,6 +5,7 @@ pub mod eos;
 pub mod leakage;
 pub mod network;
 pub mod orifice;
+pub mod outlet_tlm;
 pub mod release;
 
 pub use network::*;

@@ -1,0 +1,244 @@
+//! Parameters of a simulation, the inputs at an instant and their ramps over a step, and
+//! the calls that set them.
+
+use super::{lock, ModelError, PumpModel};
+use crate::hydraulics::Operating;
+use crate::mechanics::micromotion::MicromotionMode;
+use serde::{Deserialize, Serialize};
+
+/// Parameters of a simulation (the FMU's parameters), SI units.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ModelParameters {
+    /// Relative tolerance of the chamber masses (a pressure error of rtol x bulk modulus).
+    /// Default 1e-6 (see the module documentation for the measurements behind it).
+    pub rtol: f64,
+    /// Sample spacing of the surface tables [rad]. Default 0.25 deg.
+    pub table_step: f64,
+    /// Gear centres fixed at the bore centres (default) or placed by the journal bearings
+    /// under the revolution-averaged loads (`mechanics::micromotion`).
+    #[serde(default)]
+    pub micromotion: MicromotionMode,
+    /// How the outlet is coupled to the system: a prescribed pressure (default) or a
+    /// transmission line (TLM: the outlet port becomes a control volume, the line supplies
+    /// c and Zc through [`PumpModel::set_outlet_wave`]).
+    #[serde(default)]
+    pub outlet_coupling: OutletCoupling,
+}
+
+/// See [`ModelParameters::outlet_coupling`].
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum OutletCoupling {
+    #[default]
+    Pressure,
+    TransmissionLine,
+}
+
+impl Default for ModelParameters {
+    fn default() -> Self {
+        Self {
+            rtol: 1e-6,
+            table_step: 0.25f64.to_radians(),
+            outlet_coupling: OutletCoupling::Pressure,
+            micromotion: MicromotionMode::FixedCentres,
+        }
+    }
+}
+
+impl ModelParameters {
+    pub fn validate(&self) -> Result<(), ModelError> {
+        let bad = |name, value, allowed| {
+            Err(ModelError::InvalidParameter {
+                name,
+                value,
+                allowed,
+            })
+        };
+        if !(self.rtol > 1e-12 && self.rtol <= 1e-2) {
+            return bad("rtol", self.rtol, "must be in (1e-12, 1e-2]");
+        }
+        let deg = self.table_step.to_degrees();
+        if !(0.01..=2.0).contains(&deg) {
+            return bad(
+                "table_step",
+                self.table_step,
+                "must be between 0.01 and 2 deg",
+            );
+        }
+        Ok(())
+    }
+}
+
+/// Largest shaft speed the model accepts [rad/s] (19098 rev/min): `shaft.w` and the CLI's
+/// `--speed` are checked against it.
+pub const MAX_SHAFT_SPEED: f64 = 2000.0;
+
+/// The inputs at one instant, SI units.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Inputs {
+    /// Inlet port pressure, absolute [Pa].
+    pub p_inlet: f64,
+    /// Outlet port pressure, absolute [Pa].
+    pub p_outlet: f64,
+    /// Driving-shaft speed [rad/s], >= 0 (reverse rotation is not modelled).
+    pub omega: f64,
+}
+
+impl Inputs {
+    /// Check the inputs: finite, pressures above 1 kPa absolute, speed >= 0.
+    pub fn validate(&self) -> Result<(), ModelError> {
+        let check = |name, value: f64, ok: bool, allowed| {
+            if value.is_finite() && ok {
+                Ok(())
+            } else {
+                Err(ModelError::InvalidInput {
+                    name,
+                    value,
+                    allowed,
+                })
+            }
+        };
+        check(
+            "inlet.p",
+            self.p_inlet,
+            self.p_inlet >= 1e3 && self.p_inlet <= 1e8,
+            "absolute pressure in [1e3, 1e8] Pa",
+        )?;
+        check(
+            "outlet.p",
+            self.p_outlet,
+            self.p_outlet >= 1e3 && self.p_outlet <= 1e8,
+            "absolute pressure in [1e3, 1e8] Pa",
+        )?;
+        check(
+            "shaft.w",
+            self.omega,
+            (0.0..=MAX_SHAFT_SPEED).contains(&self.omega),
+            "shaft speed in [0, 2000] rad/s (reverse rotation is not modelled)",
+        )
+    }
+
+    pub(super) fn operating(&self) -> Operating {
+        Operating {
+            p_inlet: self.p_inlet,
+            p_outlet: self.p_outlet,
+            omega: self.omega,
+        }
+    }
+}
+
+/// Inputs over a step: held, or varying linearly from `start` at `t0` to `end` at `t1`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub(super) struct InputRamp {
+    pub(super) t0: f64,
+    pub(super) t1: f64,
+    pub(super) start: Inputs,
+    pub(super) end: Inputs,
+}
+
+impl InputRamp {
+    pub(super) fn held(t: f64, inputs: Inputs) -> Self {
+        Self {
+            t0: t,
+            t1: t,
+            start: inputs,
+            end: inputs,
+        }
+    }
+
+    #[inline]
+    pub(super) fn at(&self, t: f64) -> Inputs {
+        if self.t1 <= self.t0 || t >= self.t1 {
+            return self.end;
+        }
+        let s = ((t - self.t0) / (self.t1 - self.t0)).clamp(0.0, 1.0);
+        let mix = |a: f64, b: f64| a + s * (b - a);
+        Inputs {
+            p_inlet: mix(self.start.p_inlet, self.end.p_inlet),
+            p_outlet: mix(self.start.p_outlet, self.end.p_outlet),
+            omega: mix(self.start.omega, self.end.omega),
+        }
+    }
+}
+
+impl PumpModel {
+    /// The inputs at the current time.
+    pub fn inputs(&self) -> Inputs {
+        lock(&self.shared).ramp.at(self.time())
+    }
+
+    /// Hold `inputs` from now on. A change is a discontinuity of the right-hand side: BDF is
+    /// restarted at order one from the current state with the derivative of the new inputs.
+    pub fn set_inputs(&mut self, inputs: Inputs) -> Result<(), ModelError> {
+        inputs.validate()?;
+        let t = self.time();
+        let changed = {
+            let mut s = lock(&self.shared);
+            let changed = s.ramp.at(t) != inputs || s.ramp.t1 > t;
+            s.ramp = InputRamp::held(t, inputs);
+            changed
+        };
+        if changed {
+            self.integrator.solution_into(&mut self.y);
+            lock(&self.shared).evaluate(&self.y, t, &mut self.dy);
+            self.integrator.restart(&self.y, &self.dy)?;
+        }
+        Ok(())
+    }
+
+    /// Let the inputs vary linearly from their present values to `end` at `t_end` (and hold
+    /// them after); no discontinuity, no restart.
+    pub fn ramp_inputs(&mut self, end: Inputs, t_end: f64) -> Result<(), ModelError> {
+        end.validate()?;
+        let t = self.time();
+        let mut s = lock(&self.shared);
+        let start = s.ramp.at(t);
+        s.ramp = InputRamp {
+            t0: t,
+            t1: t_end.max(t),
+            start,
+            end,
+        };
+        Ok(())
+    }
+
+    /// Set the transmission-line variables of the outlet (held until the next call): the
+    /// wave variable c [Pa] and the characteristic impedance Zc [Pa s/m3] of the line at
+    /// its pump end. Only for a model built with `OutletCoupling::TransmissionLine`.
+    pub fn set_outlet_wave(&mut self, c: f64, zc: f64) -> Result<(), ModelError> {
+        if !(c.is_finite() && c.abs() < 1e9) {
+            return Err(ModelError::InvalidInput {
+                name: "outlet.c",
+                value: c,
+                allowed: "a finite wave variable, |c| < 1e9 Pa",
+            });
+        }
+        if !(zc.is_finite() && zc > 0.0) {
+            return Err(ModelError::InvalidInput {
+                name: "outlet.Zc",
+                value: zc,
+                allowed: "a positive characteristic impedance [Pa s/m3]",
+            });
+        }
+        let mut s = lock(&self.shared);
+        {
+            let Some(tlm) = s.tlm.as_mut() else {
+                return Err(ModelError::InvalidInput {
+                    name: "outlet.c",
+                    value: c,
+                    allowed: "the model was built with a prescribed outlet pressure \
+                              (outlet_coupling = Pressure)",
+                });
+            };
+            // No BDF restart: the line's c moves by small amounts every coupling step (a
+            // restart at order one each time would cost more than the error control does).
+            tlm.c = c;
+            tlm.zc = zc;
+        }
+        s.linearised_at = None;
+        Ok(())
+    }
+
+    pub(super) fn inputs_at(&self, t: f64) -> Inputs {
+        lock(&self.shared).ramp.at(t)
+    }
+}

@@ -1,0 +1,194 @@
+//! Saved states: in memory (exact) and serialized (JSON, checked before it is installed).
+
+use super::inputs::InputRamp;
+use super::revolution::{RevolutionStats, RevolutionTrace, RevolutionTracker};
+use super::{lock, ModelError, OutletTlm, PumpModel, StepOutputs};
+use crate::solver::{Checkpoint, PortableState};
+use serde::{Deserialize, Serialize};
+use std::f64::consts::TAU;
+
+/// A saved model state (in memory, exact).
+#[derive(Clone)]
+pub struct PumpState {
+    checkpoint: Checkpoint,
+    rest: Bookkeeping,
+}
+
+/// Everything of a saved state besides the solver's: the same for the in-memory and the
+/// serialized forms.
+#[derive(Clone, Serialize, Deserialize)]
+struct Bookkeeping {
+    ramp: InputRamp,
+    tlm: Option<OutletTlm>,
+    tracker: RevolutionTracker,
+    last: Option<RevolutionStats>,
+    last_trace: RevolutionTrace,
+    outputs: StepOutputs,
+    step_start: [f64; 2],
+    #[serde(default)]
+    centre_offsets: [[f64; 2]; 2],
+}
+
+#[derive(Serialize, Deserialize)]
+struct PortablePumpState {
+    version: u32,
+    nstates: usize,
+    solver: PortableState,
+    rest: Bookkeeping,
+}
+
+impl PumpModel {
+    /// The model's part of a saved state (the solver's is taken apart).
+    fn bookkeeping(&self) -> Bookkeeping {
+        // One lock for both: a guard lives to the end of its statement, and the mutex is not
+        // re-entrant.
+        let (ramp, tlm) = {
+            let s = lock(&self.shared);
+            (s.ramp, s.tlm)
+        };
+        Bookkeeping {
+            ramp,
+            tlm,
+            tracker: self.tracker.clone(),
+            last: self.last.clone(),
+            last_trace: self.last_trace.clone(),
+            outputs: self.outputs,
+            step_start: self.step_start,
+            centre_offsets: self.network.centre_offsets,
+        }
+    }
+
+    /// Install the model's part of a saved state, after the solver's has been restored.
+    fn install(&mut self, rest: Bookkeeping) {
+        self.install_offsets(rest.centre_offsets);
+        {
+            let mut s = lock(&self.shared);
+            s.ramp = rest.ramp;
+            s.tlm = rest.tlm;
+            s.linearised_at = None;
+        }
+        self.tracker = rest.tracker;
+        self.last = rest.last;
+        self.last_trace = rest.last_trace;
+        self.outputs = rest.outputs;
+        self.step_start = rest.step_start;
+        self.integrator.solution_into(&mut self.y);
+    }
+
+    /// Save the whole state in memory; restoring it reproduces the continuation bit for bit.
+    pub fn save_state(&mut self) -> PumpState {
+        let rest = self.bookkeeping();
+        PumpState {
+            checkpoint: self.integrator.checkpoint(),
+            rest,
+        }
+    }
+
+    /// Restore a state saved from this model.
+    pub fn restore_state(&mut self, state: &PumpState) -> Result<(), ModelError> {
+        self.integrator.restore(&state.checkpoint)?;
+        self.install(state.rest.clone());
+        Ok(())
+    }
+
+    /// Serialize the state to bytes (JSON). The live solver is restarted from the same point
+    /// so that this run and one restored from the bytes continue identically.
+    pub fn serialize_state(&mut self) -> Vec<u8> {
+        let solver = self.integrator.make_portable();
+        lock(&self.shared).linearised_at = None;
+        let portable = PortablePumpState {
+            version: 1,
+            nstates: self.integrator.nstates(),
+            solver,
+            rest: self.bookkeeping(),
+        };
+        serde_json::to_vec(&portable).expect("the model state always serialises")
+    }
+
+    /// Restore a state serialized by [`PumpModel::serialize_state`] of a model of the same pump.
+    pub fn deserialize_state(&mut self, bytes: &[u8]) -> Result<(), ModelError> {
+        let portable: PortablePumpState =
+            serde_json::from_slice(bytes).map_err(|e| ModelError::State(e.to_string()))?;
+        if portable.version != 1 || portable.nstates != self.integrator.nstates() {
+            return Err(ModelError::State(format!(
+                "state of version {} with {} states does not fit this model ({} states)",
+                portable.version,
+                portable.nstates,
+                self.integrator.nstates()
+            )));
+        }
+        self.check_portable(&portable).map_err(ModelError::State)?;
+        self.integrator.restore_portable(&portable.solver)?;
+        self.install(portable.rest);
+        Ok(())
+    }
+
+    /// Plausibility of a deserialized state (issue 15): a corrupted or forged state is
+    /// refused instead of integrated. An absurd shaft angle or sample count made the
+    /// uniform-angle sample loop of `after_step` spin; negative masses stepped to negative
+    /// flows; offsets beyond the bearing clearance put the gears through the housing.
+    fn check_portable(&self, p: &PortablePumpState) -> Result<(), String> {
+        let s = &p.solver;
+        let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+        let sound = finite(&s.y) && finite(&s.dy) && s.t.is_finite() && s.t >= 0.0;
+        if !(sound && s.h.is_finite() && s.h > 0.0) {
+            return Err("non-finite solution, negative time or a step size that is not > 0".into());
+        }
+        if s.y.len() != self.y.len() {
+            return Err(format!(
+                "{} states, the model has {}",
+                s.y.len(),
+                self.y.len()
+            ));
+        }
+        if let Some(m) = s.y[1..self.q0].iter().find(|&&m| m <= 0.0) {
+            return Err(format!("a chamber or port mass is {m} kg (must be > 0)"));
+        }
+        let tr = &p.rest.tracker;
+        let revolutions = s.y[0] / TAU;
+        if !(0.0..1e9).contains(&revolutions) || (tr.index as f64 - revolutions).abs() > 1.0 {
+            return Err(format!(
+                "shaft angle of {revolutions} revolutions with revolution counter {} (need 0 <= angle < 1e9 revolutions, matching)",
+                tr.index
+            ));
+        }
+        if tr.samples_per_rev != self.tracker.samples_per_rev
+            || tr.next_sample > tr.samples_per_rev
+            || tr.completed > tr.index
+            || tr.trace.time.len() as u64 > tr.samples_per_rev + 1
+            || !(tr.start_time.is_finite() && tr.start_time <= s.t)
+        {
+            return Err(format!(
+                "revolution tracker of {} samples per revolution at sample {}, {} revolutions completed of {} (this pump: {} samples per revolution)",
+                tr.samples_per_rev,
+                tr.next_sample,
+                tr.completed,
+                tr.index,
+                self.tracker.samples_per_rev
+            ));
+        }
+        let c = self.bearings.bearing.radial_clearance;
+        for e in p.rest.centre_offsets {
+            let r = e[0].hypot(e[1]);
+            if r.is_nan() || r > c {
+                return Err(format!(
+                    "gear-centre offset ({}, {}) m beyond the bearings' radial clearance {c} m",
+                    e[0], e[1]
+                ));
+            }
+        }
+        let r = &p.rest.ramp;
+        if !(r.t0.is_finite() && r.t1.is_finite()) {
+            return Err("non-finite input ramp times".into());
+        }
+        r.start.validate().map_err(|e| e.to_string())?;
+        r.end.validate().map_err(|e| e.to_string())?;
+        if let Some(t) = &p.rest.tlm {
+            let sound = t.volume.is_finite() && t.c.is_finite() && t.zc.is_finite();
+            if !(sound && t.volume > 0.0 && t.zc > 0.0) {
+                return Err("outlet port of the transmission-line coupling out of range".into());
+            }
+        }
+        Ok(())
+    }
+}
