@@ -35,12 +35,10 @@
 #![forbid(unsafe_code)]
 
 use super::{FmuModel, StepOutcome};
-use crate::config::PumpDefinition;
-use crate::error::GeometryError;
-use crate::geometry::SurfaceTables;
-use crate::mechanics::micromotion::{MicromotionMode, MicromotionReport};
-use crate::model::{Inputs, ModelParameters, OutletCoupling, PumpModel};
-use crate::solver::SolverStatistics;
+use crate::model::{
+    GeometryError, Inputs, MicromotionMode, MicromotionReport, ModelParameters, OutletCoupling,
+    PumpDefinition, PumpModel, SolverStatistics, SurfaceTables, BEARINGS_PER_GEAR,
+};
 use crate::variables::{vr, ModelInfo, Start, VarType, PUMP_PARAMETERS};
 use serde::{Deserialize, Serialize};
 use std::any::Any;
@@ -54,7 +52,7 @@ pub type TableBuilder = fn(&PumpDefinition, f64) -> Result<SurfaceTables, Geomet
 /// The Surface Tool (`geometry::build_tables`), through the on-disk cache of
 /// `geometry::table_cache`.
 pub fn surface_tables(pump: &PumpDefinition, dphi: f64) -> Result<SurfaceTables, GeometryError> {
-    crate::geometry::surface_tables(pump, dphi)
+    crate::model::surface_tables(pump, dphi)
 }
 
 /// What evolves in the layer besides the model itself (part of every FMU state).
@@ -368,7 +366,7 @@ impl PumpFmu {
             format!(
                 "parameter `{}` = {} [{}] is refused: {e}",
                 p.name,
-                crate::config::number(value),
+                crate::model::number(value),
                 p.unit
             )
         })?;
@@ -405,7 +403,6 @@ impl PumpFmu {
         let loads = &out.loads;
         let centres = model.centre_offsets();
         let bearing = |base: u32, k: u32| -> Option<f64> {
-            use crate::mechanics::micromotion::BEARINGS_PER_GEAR;
             let gear = match base {
                 vr::G_BEARING => &rev?.loads.drive,
                 _ => &rev?.loads.driven,
@@ -668,7 +665,7 @@ impl FmuModel for PumpFmu {
             if !ok {
                 warning = Some(format!(
                     "tolerance {} is outside the solver's range (1e-12, 1e-2]: the default rtol is kept",
-                    crate::config::number(t)
+                    crate::model::number(t)
                 ));
             }
         }

@@ -68,15 +68,20 @@ pub use revolution::{GearMeanLoads, RevolutionLoads, RevolutionStats, Revolution
 pub use state::PumpState;
 pub use step::{SteadyState, STALL_MEAN_STEP, STALL_WINDOW_STEPS};
 
-use crate::config::PumpDefinition;
-use crate::error::GeometryError;
-use crate::geometry::SurfaceTables;
+// What the layers above (the FMI layer) use from below the model: they import `model`
+// and `variables` only.
+pub use crate::config::{number, PumpDefinition};
+pub use crate::error::GeometryError;
+pub use crate::geometry::{surface_tables, SurfaceTables};
+pub use crate::mechanics::micromotion::{MicromotionMode, MicromotionReport, BEARINGS_PER_GEAR};
+pub use crate::solver::SolverStatistics;
+
 use crate::hydraulics::{FlowSummary, Network};
 use crate::mechanics::bearing::BearingError;
 use crate::mechanics::loads::{LoadModel, PumpLoads, ShaftLosses};
 use crate::mechanics::mesh_friction::MeshFriction;
-use crate::mechanics::micromotion::{Bearings, MicromotionMode};
-use crate::solver::{JvpFn, RhsFn, SolverError, SolverSettings, SolverStatistics, StiffIntegrator};
+use crate::mechanics::micromotion::Bearings;
+use crate::solver::{JvpFn, RhsFn, SolverError, SolverSettings, StiffIntegrator};
 use inputs::InputRamp;
 use revolution::RevolutionTracker;
 use rhs::{lock, BoundaryRates, Shared};
