@@ -1,4 +1,4 @@
-//! Single-flank contact (DESIGN 3.5, displacement oracle): the pockets between two
+//! Single-flank contact (docs/design.md, geometry oracles: displacement): the pockets between two
 //! driving contacts (a G chamber and the N chamber across its backlash gap) reproduce the
 //! single-flank formula and the Manring & Kasaragadda non-uniformity; the gap is cut at its
 //! throat, whose length is the normal backlash. See the `Backlash` paragraph of
@@ -55,7 +55,7 @@ fn single_flank_pockets_reproduce_the_formula_at_every_backlash() {
                 "{name} {j}: single-flank displacement {dsf:e} vs formula {formula:e}"
             );
             // The chambers' own swings include what crosses the throat: above the pockets',
-            // inside the bounds of DESIGN 3.5.
+            // inside the bounds of docs/design.md (geometry oracles).
             assert!(d > dsf && d > formula && d < upper, "{name} {j}: D {d:e}");
             // The pocket delivery integrates to the pocket displacement (one minimum each).
             let total = integral(&q, t.dphi);

@@ -44,7 +44,7 @@ fn tables_writes_summary_and_csvs() {
         .as_f64()
         .unwrap();
     assert!(d > f && d < 1.08 * f, "{d} vs {f}");
-    // The pockets between driving contacts reproduce the single-flank formula (DESIGN 3.5).
+    // The pockets between driving contacts reproduce the single-flank formula (docs/design.md, geometry oracles).
     let dsf = json["displacement_single_flank_cm3"].as_f64().unwrap();
     assert!((dsf / f - 1.0).abs() < 0.015, "{dsf} vs {f}");
     let q = std::fs::read_to_string(dir.join("kinematic_flow.csv")).unwrap();

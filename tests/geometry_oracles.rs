@@ -1,4 +1,4 @@
-//! DESIGN 3.5 oracles on the reference pump and four other geometries: continuity,
+//! The geometry oracles of docs/design.md on the reference pump and four other geometries: continuity,
 //! virtual work, zero net load at uniform pressure, rotational and mirror symmetry,
 //! displacement bounds, kinematic integral; and the measured ripple figures.
 mod geometry_common;
@@ -38,7 +38,7 @@ fn mesh_area(t: &SurfaceTables, gear: Gear, i: usize) -> f64 {
 
 #[test]
 fn every_chamber_table_is_continuous() {
-    // No step of V between samples above 3 max|dV/dphi| dphi (DESIGN 3.5).
+    // No step of V between samples above 3 max|dV/dphi| dphi (docs/design.md, geometry oracles).
     for case in geometry_common::cases() {
         for t in [
             build_tables(&case.pump, DPHI).unwrap(),
@@ -96,7 +96,7 @@ fn every_chamber_table_is_continuous() {
 fn virtual_work_holds_for_sealed_chambers() {
     // dV/dphi = sum over gears of M dtheta/dphi with theta counter-clockwise: G turns
     // clockwise (dtheta_G/dphi = -1), N counter-clockwise (+1): dV/dphi = -M_G + M_N.
-    // (DESIGN writes -(M_G + (dtheta_N/dphi) M_N) with theta_N counted in G's sense.)
+    // (docs/design.md writes -(M_G + (dtheta_N/dphi) M_N) with theta_N counted in G's sense.)
     // Sealed: no port opening, no mesh connection longer than 2 um (contact points of the
     // polygons are a fraction of a micrometre apart), two samples away from the ends of a
     // sealed interval (the spline derivative is local to a few samples).
@@ -331,7 +331,7 @@ fn displacement_bounds_and_kinematic_integral() {
                 upper * 1e6
             );
             if label == "section" {
-                // The bounds of DESIGN 3.5 hold for the transverse section (a spur pump);
+                // The bounds of docs/design.md (geometry oracles) hold for the transverse section (a spur pump);
                 // a helical chamber's 3D swing is the section's averaged (checked below).
                 assert!(
                     d > formula && d < upper,
@@ -367,7 +367,7 @@ fn displacement_bounds_and_kinematic_integral() {
             assert!((d3 / d2 - 1.0).abs() < 1e-12);
         }
     }
-    // Reference spur section: about +4.5 % (DESIGN 3.5).
+    // Reference spur section: about +4.5 % (docs/design.md, geometry oracles).
     let r = geometry_common::reference();
     let t = spur_section(&r.pump);
     let f = layout(&r.pump)
@@ -447,7 +447,7 @@ fn measured_ripple_figures() {
 #[test]
 fn virtual_work_holds_for_chamber_pairs_joined_by_a_backlash_gap() {
     // With backlash the pocket under a tooth is open to the other gear's chamber through
-    // the coast-side gap: the identity holds for the two together (DESIGN 3.5).
+    // the coast-side gap: the identity holds for the two together (docs/design.md, geometry oracles).
     let mut checked = 0;
     for case in geometry_common::cases()
         .into_iter()

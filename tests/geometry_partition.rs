@@ -1,4 +1,4 @@
-//! Partition oracle (DESIGN 3.5): the chambers tile the fluid exactly, with no overlap.
+//! Partition oracle (docs/design.md, geometry oracles): the chambers tile the fluid exactly, with no overlap.
 mod geometry_common;
 
 use gearpump::geometry::poly;

@@ -26,7 +26,7 @@ fn reference_pump_displaces_the_thesis_14_5_cm3() {
     );
     // Thesis Table 1: nominal displacement 14.5 cm3/rev.
     assert!((formula / 14.5e-6 - 1.0).abs() < 1e-3, "{formula:e}");
-    // The chamber swings (3D and the transverse section) stay within the DESIGN 3.5 bounds.
+    // The chamber swings (3D and the transverse section) stay within the bounds of docs/design.md (geometry oracles).
     for helical in [true, false] {
         let t = build_tables_with(&pump, DPHI, BuildOptions { helical }).unwrap();
         let d = t.displacement_m3;

@@ -1,4 +1,4 @@
-//! The hydraulic model on the reference pump (DESIGN.md section 4 oracles).
+//! The hydraulic model on the reference pump (the hydraulic oracles of docs/design.md).
 
 use gearpump::geometry::build_tables;
 use gearpump::model::{Inputs, ModelParameters, PumpModel, RevolutionStats};

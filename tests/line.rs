@@ -1,4 +1,4 @@
-//! Oracles of the delivery line (DESIGN.md section 6): natural frequencies of closed-closed
+//! Oracles of the delivery line (docs/design.md, delivery-line oracles): natural frequencies of closed-closed
 //! and closed-open lines, Joukowsky's surge, damping versus viscosity, exact mass
 //! conservation, steady pressure drops, TLM wave variables and state save/restore.
 

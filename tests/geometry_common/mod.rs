@@ -32,7 +32,7 @@ pub fn gears(
 }
 
 /// The reference pump with a spur (beta = 0) gear of the same transverse section: the
-/// "reference spur section" of DESIGN 3.5 is obtained with `BuildOptions { helical: false }`
+/// "reference spur section" of docs/design.md (geometry oracles) is obtained with `BuildOptions { helical: false }`
 /// on the reference pump itself; this is for geometries that must be spur by definition.
 pub fn reference() -> Case {
     Case {
