@@ -37,8 +37,3 @@ pub enum GeometryError {
     #[error("drawing {0}")]
     Drawing(String),
 }
-
-/// Exit code of the CLI for each class of error (sysexits-like: 65 = bad input data).
-pub fn exit_code_for_config(_: &ConfigError) -> i32 {
-    65
-}

@@ -147,16 +147,17 @@ struct Volumes {
 impl Fluid {
     /// The fluid of a pump definition's `[fluid]` section.
     pub fn from_config(f: &config::Fluid) -> Self {
+        let si = f.si();
         let mut fluid = Self {
             rho_0: f.density_kg_m3,
             mu_0: f.viscosity_pa_s,
-            beta_0: f.bulk_modulus_bar * 1e5,
+            beta_0: si.bulk_modulus,
             k_l: f.bulk_modulus_pressure_coefficient,
             alpha_0: f.air_volume_fraction,
-            viscosity_pressure_coefficient: f.viscosity_pressure_coefficient_per_bar * 1e-5,
-            vapour_pressure: f.vapour_pressure_bar * 1e5,
+            viscosity_pressure_coefficient: si.viscosity_pressure_coefficient,
+            vapour_pressure: si.vapour_pressure,
             gas_mass_fraction: f.dissolved_gas_mass_fraction,
-            gas_saturation_pressure: f.dissolved_gas_reference_pressure_bar * 1e5,
+            gas_saturation_pressure: si.dissolved_gas_reference_pressure,
             temperature: f.temperature_k,
             inverse_table: InverseTable::default(),
         };

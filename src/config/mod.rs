@@ -10,8 +10,10 @@
 //! consumer's constructor), never in the file.
 
 mod sections;
+mod si;
 
 pub use sections::*;
+pub use si::*;
 
 use crate::error::ConfigError;
 use serde::{Deserialize, Serialize};

@@ -101,14 +101,14 @@ pub fn involute(alpha: f64) -> f64 {
 impl Gears {
     /// Transverse module m_t = m_n / cos beta [m].
     pub fn transverse_module_m(&self) -> f64 {
-        self.normal_module_mm * 1e-3 / self.helix_angle_deg.to_radians().cos()
+        let si = self.si();
+        si.normal_module / si.helix_angle.cos()
     }
 
     /// Transverse pressure angle, tan alpha_t = tan alpha_n / cos beta [rad].
     pub fn transverse_pressure_angle_rad(&self) -> f64 {
-        (self.normal_pressure_angle_deg.to_radians().tan()
-            / self.helix_angle_deg.to_radians().cos())
-        .atan()
+        let si = self.si();
+        (si.normal_pressure_angle.tan() / si.helix_angle.cos()).atan()
     }
 
     /// Reference pitch radius r = z m_t / 2 [m].
@@ -120,7 +120,7 @@ impl Gears {
     /// to keep the working tip clearance: `geometry::gear`).
     pub fn unshortened_tip_radius_m(&self) -> f64 {
         self.pitch_radius_m()
-            + (self.addendum_coefficient + self.profile_shift) * self.normal_module_mm * 1e-3
+            + (self.addendum_coefficient + self.profile_shift) * self.si().normal_module
     }
 
     pub(crate) fn validate(&self) -> Result<(), ConfigError> {

@@ -416,7 +416,7 @@ fn assemble(
         .sum();
     // Eq. 8: root arc of one space over (root radius - shaft radius).
     let root_arc = r_f * prof.pitch() - prof.tooth_thickness_at(r_f * (1.0 + 1e-9));
-    let shaft_r = 0.5 * pump.housing.shaft_diameter_mm * 1e-3;
+    let shaft_r = pump.housing.si().shaft_radius;
     SurfaceTables {
         dphi: h,
         summary: GearPairSummary {

@@ -229,6 +229,27 @@ fn periodic_overlap(lo: f64, hi: f64, a: f64, b: f64) -> f64 {
     total
 }
 
+/// The chain of teeth along the mesh at one shaft angle (see [`Layout::snapshot`]).
+struct MeshChain {
+    links: Vec<poly::Link>,
+    /// The dividing curve from the outlet cusp to the inlet cusp.
+    curve: Vec<P2>,
+    /// The curve closed far on G's side: G's side of the lens is inside.
+    q_ring: Vec<P2>,
+    q_poly: MultiPolygon<f64>,
+}
+
+/// The chambers of both gears at one shaft angle, with whether each overlaps the lens and
+/// its region.
+struct Chambers {
+    drive: Vec<ChamberState>,
+    driven: Vec<ChamberState>,
+    drive_mesh: Vec<bool>,
+    driven_mesh: Vec<bool>,
+    drive_regions: Vec<MultiPolygon<f64>>,
+    driven_regions: Vec<MultiPolygon<f64>>,
+}
+
 impl Layout {
     pub fn new(pump: &PumpDefinition, pair: GearPair) -> Result<Self, GeometryError> {
         let a = pair.center_distance;
@@ -244,8 +265,9 @@ impl Layout {
         let outlet_cusp = [0.5 * a, yc];
         let inlet_cusp = [0.5 * a, -yc];
         let cusp_angle = yc.atan2(0.5 * a);
-        let inlet_opening = pump.ports.inlet_opening_deg.to_radians();
-        let outlet_opening = pump.ports.outlet_opening_deg.to_radians();
+        let si = pump.si();
+        let inlet_opening = si.ports.inlet_opening;
+        let outlet_opening = si.ports.outlet_opening;
         let min_open = cusp_angle + pair.profile.tip_half_angle;
         for (field, value) in [
             ("ports.inlet_opening_deg", inlet_opening),
@@ -260,7 +282,7 @@ impl Layout {
                 )));
             }
         }
-        let shaft_r = 0.5 * pump.housing.shaft_diameter_mm * 1e-3;
+        let shaft_r = si.housing.shaft_radius;
         if shaft_r >= pair.root_radius {
             return Err(GeometryError::Impossible(format!(
                 "`housing.shaft_diameter_mm` = {} must be below the root diameter {:.4} mm",
@@ -301,7 +323,7 @@ impl Layout {
             grooves.push(GrooveRect {
                 rect,
                 drawn,
-                depth: g.depth_mm * 1e-3,
+                depth: si.grooves[index].depth,
                 port: g.port,
             });
         }
@@ -443,18 +465,65 @@ impl Layout {
     /// The decomposition at shaft angle phi. `keep_regions` keeps the polygons.
     pub fn snapshot(&self, phi: f64, keep_regions: bool) -> Snapshot {
         let pair = &self.pair;
+        let g_out = pair.placed_outline(super::Gear::Drive, phi, 0.0);
+        let n_out = pair.placed_outline(super::Gear::Driven, phi, 0.0);
+        let MeshChain {
+            links,
+            curve,
+            q_ring,
+            q_poly,
+        } = self.mesh_chain(phi);
+        let (cut_drive, cut_driven, overlap_area) = self.mesh_cuts(phi, &q_poly);
+        let Chambers {
+            mut drive,
+            mut driven,
+            drive_mesh,
+            driven_mesh,
+            drive_regions,
+            driven_regions,
+        } = self.chambers(phi, [&g_out, &n_out], [&cut_drive, &cut_driven]);
+        self.edge_loads(
+            phi,
+            [&g_out, &n_out],
+            &links,
+            &q_ring,
+            [&drive_mesh, &driven_mesh],
+            [&mut drive, &mut driven],
+        );
+        let (drive_tip_sealing, driven_tip_sealing) = self.tip_sealing(phi);
+        let mesh_links = self.mesh_links(phi, &links, &q_ring);
+        let regions = keep_regions.then(|| Regions {
+            drive: drive_regions,
+            driven: driven_regions,
+            drive_outline: g_out.clone(),
+            driven_outline: n_out.clone(),
+            curve,
+        });
+        Snapshot {
+            phi,
+            drive,
+            driven,
+            drive_tip_sealing,
+            driven_tip_sealing,
+            links: mesh_links,
+            inlet_load: [[0.0; 3]; 2],
+            outlet_load: [[0.0; 3]; 2],
+            overlap_area,
+            regions,
+        }
+    }
+
+    /// The chain of teeth along the mesh, its links and the dividing curve from the outlet
+    /// cusp to the inlet cusp, closed into `q_ring` (G's side of the lens is inside it).
+    fn mesh_chain(&self, phi: f64) -> MeshChain {
+        let pair = &self.pair;
         let z = pair.teeth;
         let pitch = pair.profile.pitch();
-        let per = pair.profile.vertices.len() / z;
         let gc = self.drive_centre();
         let nc = self.driven_centre();
         let r_bore = pair.bore_radius;
         let theta_c = self.cusp_angle;
         let psi_a = pair.profile.tip_half_angle;
-        let g_out = pair.placed_outline(super::Gear::Drive, phi, 0.0);
-        let n_out = pair.placed_outline(super::Gear::Driven, phi, 0.0);
-        let nv = g_out.len();
-
         // --- the chain of teeth along the mesh ---
         // Every tooth whose centre is within `window` of the line of centres, cut below the
         // radius a - R (nothing below it ever enters the other bore, and the cut keeps the
@@ -486,7 +555,7 @@ impl Layout {
             }
         }
         // Top (outlet side) first.
-        bodies.sort_by(|a, b| b.0.partial_cmp(&a.0).unwrap());
+        bodies.sort_by(|a, b| b.0.total_cmp(&a.0));
         let chain: Vec<Body> = bodies.into_iter().map(|b| Body::Ring(b.1)).collect();
         let links: Vec<poly::Link> = chain
             .windows(2)
@@ -515,7 +584,26 @@ impl Layout {
         q_ring.push([-far, -far]);
         q_ring.push([-far, far]);
         let q_poly = MultiPolygon::new(vec![poly::polygon(&q_ring)]);
+        MeshChain {
+            links,
+            curve,
+            q_ring,
+            q_poly,
+        }
+    }
 
+    /// What is cut from each gear's sectors near the mesh (the other gear's side of the lens
+    /// and its teeth inside the bore), and the area where the two gears' materials overlap.
+    fn mesh_cuts(
+        &self,
+        phi: f64,
+        q_poly: &MultiPolygon<f64>,
+    ) -> (MultiPolygon<f64>, MultiPolygon<f64>, f64) {
+        let pair = &self.pair;
+        let pitch = pair.profile.pitch();
+        let gc = self.drive_centre();
+        let nc = self.driven_centre();
+        let theta_c = self.cusp_angle;
         // --- the other gear's material and far side inside each bore, near the mesh ---
         let fan_half = theta_c + 0.3;
         let n_fan = MultiPolygon::new(vec![poly::polygon(&self.bore_fan(nc, PI, fan_half))]);
@@ -529,9 +617,28 @@ impl Layout {
         let driven_mat = local(super::Gear::Driven, nc).intersection(&g_fan);
         let overlap_area = poly::mp_area(&drive_mat.intersection(&driven_mat));
         // Removed from G's sectors: N's side of the lens and N's teeth in G's bore.
-        let cut_drive = n_fan.difference(&q_poly).union(&driven_mat);
-        let cut_driven = g_fan.intersection(&q_poly).union(&drive_mat);
+        let cut_drive = n_fan.difference(q_poly).union(&driven_mat);
+        let cut_driven = g_fan.intersection(q_poly).union(&drive_mat);
+        (cut_drive, cut_driven, overlap_area)
+    }
 
+    /// The chambers of both gears: areas, port-opening lengths and groove overlaps.
+    fn chambers(
+        &self,
+        phi: f64,
+        [g_out, n_out]: [&[P2]; 2],
+        [cut_drive, cut_driven]: [&MultiPolygon<f64>; 2],
+    ) -> Chambers {
+        let pair = &self.pair;
+        let z = pair.teeth;
+        let pitch = pair.profile.pitch();
+        let per = pair.profile.vertices.len() / z;
+        let gc = self.drive_centre();
+        let nc = self.driven_centre();
+        let r_bore = pair.bore_radius;
+        let theta_c = self.cusp_angle;
+        let psi_a = pair.profile.tip_half_angle;
+        let nv = g_out.len();
         // --- chambers ---
         // Zero-width slivers left where the curve runs along a tooth surface are dropped.
         let tiny = 1e-12 * pair.normal_module.powi(2);
@@ -561,7 +668,7 @@ impl Layout {
             drive_mesh[k] = mesh;
             let sector = MultiPolygon::new(vec![poly::polygon(&ring)]);
             let region = if mesh {
-                clean(sector.difference(&cut_drive), tiny)
+                clean(sector.difference(cut_drive), tiny)
             } else {
                 sector
             };
@@ -593,7 +700,7 @@ impl Layout {
             driven_mesh[k] = mesh;
             let sector = MultiPolygon::new(vec![poly::polygon(&ring)]);
             let region = if mesh {
-                clean(sector.difference(&cut_driven), tiny)
+                clean(sector.difference(cut_driven), tiny)
             } else {
                 sector
             };
@@ -609,7 +716,30 @@ impl Layout {
             st.grooves = self.groove_overlaps(&region, &groove_polys);
             driven_regions.push(region);
         }
+        Chambers {
+            drive,
+            driven,
+            drive_mesh,
+            driven_mesh,
+            drive_regions,
+            driven_regions,
+        }
+    }
 
+    /// Loads and groove wetted lengths of the chambers from the outline edges.
+    fn edge_loads(
+        &self,
+        phi: f64,
+        [g_out, n_out]: [&[P2]; 2],
+        links: &[poly::Link],
+        q_ring: &[P2],
+        [drive_mesh, driven_mesh]: [&[bool]; 2],
+        [drive, driven]: [&mut [ChamberState]; 2],
+    ) {
+        let pair = &self.pair;
+        let gc = self.drive_centre();
+        let nc = self.driven_centre();
+        let nv = g_out.len();
         // --- loads and groove wetted lengths from the outline edges ---
         // An edge on which the curve leaves a tooth is split there, so that each part is
         // given to the chamber that wets it (no sample-to-sample steps in the moments).
@@ -617,8 +747,8 @@ impl Layout {
         let eps = 1e-6 * pair.normal_module;
         let mut pieces: Vec<(P2, P2)> = Vec::with_capacity(8);
         for (gear, outline, centre) in [
-            (super::Gear::Drive, &g_out, gc),
-            (super::Gear::Driven, &n_out, nc),
+            (super::Gear::Drive, g_out, gc),
+            (super::Gear::Driven, n_out, nc),
         ] {
             for i in 0..nv {
                 let p0 = outline[i];
@@ -642,7 +772,7 @@ impl Layout {
                             (d < 1e-10 && t > 0.0 && t < 1.0).then_some(t)
                         })
                         .collect();
-                    ts.sort_by(|a, b| a.partial_cmp(b).unwrap());
+                    ts.sort_by(f64::total_cmp);
                     let mut prev = p0;
                     for t in ts {
                         let x = [p0[0] + t * (q0[0] - p0[0]), p0[1] + t * (q0[1] - p0[1])];
@@ -664,7 +794,7 @@ impl Layout {
                     } else {
                         let mid = [0.5 * (p[0] + q[0]), 0.5 * (p[1] + q[1])];
                         let probe = [mid[0] + eps * dy / len, mid[1] - eps * dx / len];
-                        match self.side(probe, &q_ring) {
+                        match self.side(probe, q_ring) {
                             super::Gear::Drive => (
                                 super::Gear::Drive,
                                 self.drive_sector(probe[1].atan2(probe[0]), phi),
@@ -701,7 +831,13 @@ impl Layout {
                 }
             }
         }
+    }
 
+    /// Tip sealing lengths of G's and N's teeth (the tip land not open to a port).
+    fn tip_sealing(&self, phi: f64) -> (Vec<f64>, Vec<f64>) {
+        let pair = &self.pair;
+        let z = pair.teeth;
+        let psi_a = pair.profile.tip_half_angle;
         // --- tip sealing lengths ---
         let r_a = pair.tip_radius;
         let seal = |centre_angle: f64| {
@@ -715,11 +851,19 @@ impl Layout {
         let driven_tip_sealing = (0..z)
             .map(|k| seal(PI - pair.driven_tooth_angle(k, phi)))
             .collect();
+        (drive_tip_sealing, driven_tip_sealing)
+    }
 
+    /// Mesh connections: the part of each link inside the lens separates a G chamber from
+    /// an N chamber.
+    fn mesh_links(&self, phi: f64, links: &[poly::Link], q_ring: &[P2]) -> Vec<MeshLink> {
+        let gc = self.drive_centre();
+        let nc = self.driven_centre();
+        let eps = 1e-6 * self.pair.normal_module;
         // --- mesh connections: the part of each link inside the lens separates a G
         // chamber from an N chamber ---
         let mut mesh_links = Vec::with_capacity(links.len());
-        for l in &links {
+        for l in links {
             let (a, b) = (l.a.p, l.b.p);
             let (length, mid) = if l.length == 0.0 {
                 if !(self.in_bore(gc, a) && self.in_bore(nc, a)) {
@@ -741,7 +885,7 @@ impl Layout {
             };
             let p1 = [mid[0] + eps * nx, mid[1] + eps * ny];
             let p2 = [mid[0] - eps * nx, mid[1] - eps * ny];
-            let (pg, pn) = if poly::point_in_ring(p1, &q_ring) {
+            let (pg, pn) = if poly::point_in_ring(p1, q_ring) {
                 (p1, p2)
             } else {
                 (p2, p1)
@@ -754,26 +898,7 @@ impl Layout {
                 to: b,
             });
         }
-
-        let regions = keep_regions.then(|| Regions {
-            drive: drive_regions,
-            driven: driven_regions,
-            drive_outline: g_out.clone(),
-            driven_outline: n_out.clone(),
-            curve,
-        });
-        Snapshot {
-            phi,
-            drive,
-            driven,
-            drive_tip_sealing,
-            driven_tip_sealing,
-            links: mesh_links,
-            inlet_load: [[0.0; 3]; 2],
-            outlet_load: [[0.0; 3]; 2],
-            overlap_area,
-            regions,
-        }
+        mesh_links
     }
 
     fn groove_overlaps(

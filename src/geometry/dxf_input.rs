@@ -449,7 +449,7 @@ fn chain(curves: Vec<Curve>) -> Vec<Curve> {
                         ]
                     })
                     .filter(|x| x.0 <= GAP)
-                    .min_by(|a, b| a.0.partial_cmp(&b.0).unwrap())
+                    .min_by(|a, b| a.0.total_cmp(&b.0))
             };
             if let Some((_, i, rev)) = near(end) {
                 let mut o = open.swap_remove(i);
@@ -605,7 +605,7 @@ pub(super) fn adopt_drawn_profile(
     let a = pair.center_distance;
     pair.tip_radius = profile.tip_radius;
     pair.root_radius = profile.root_radius;
-    pair.bore_radius = profile.tip_radius + pump.housing.tip_gap_um * 1e-6;
+    pair.bore_radius = profile.tip_radius + pump.housing.si().tip_gap;
     pair.profile = profile;
     if 2.0 * pair.bore_radius <= a {
         return Err(sheet.err(format!(
@@ -990,7 +990,7 @@ pub(super) fn drawn_groove(
             )));
         }
     }
-    let shaft = 0.5 * pump.housing.shaft_diameter_mm * 1e-3;
+    let shaft = pump.housing.si().shaft_radius;
     let n = ring.len();
     for &c in &centres {
         let around = poly::point_in_ring(c, &ring);

@@ -231,10 +231,11 @@ impl GearPair {
     pub fn from_definition(pump: &PumpDefinition) -> Result<Self, GeometryError> {
         let g: &Gears = &pump.gears;
         let z = g.teeth as usize;
-        let m_n = g.normal_module_mm * 1e-3;
-        let beta = g.helix_angle_deg.to_radians();
+        let si = g.si();
+        let m_n = si.normal_module;
+        let beta = si.helix_angle;
         let m_t = m_n / beta.cos();
-        let alpha_n = g.normal_pressure_angle_deg.to_radians();
+        let alpha_n = si.normal_pressure_angle;
         let alpha_t = g.transverse_pressure_angle_rad();
         let r_p = g.pitch_radius_m();
         let r_b = r_p * alpha_t.cos();
@@ -254,10 +255,9 @@ impl GearPair {
             involute(alpha_t) + 2.0 * alpha_n.tan() * (2.0 * g.profile_shift) / (2.0 * z as f64);
         let alpha_wt0 = inverse_involute(inv_wt);
         let a_tight = 2.0 * r_p * alpha_t.cos() / alpha_wt0.cos();
-        let backlash_target = g.backlash_mm * 1e-3;
-        let a_w = match g.center_distance_mm {
-            Some(a_mm) => {
-                let a = a_mm * 1e-3;
+        let backlash_target = si.backlash;
+        let a_w = match g.center_distance_mm.zip(si.center_distance) {
+            Some((a_mm, a)) => {
                 if a < a_tight * (1.0 - 1e-9) {
                     return Err(GeometryError::Impossible(format!(
                         "gears.center_distance_mm = {a_mm} is below the tight-mesh centre distance \
@@ -332,7 +332,7 @@ impl GearPair {
                 tip.remedy("lower the profile shift or the addendum coefficient")
             )));
         }
-        let bore = r_a + pump.housing.tip_gap_um * 1e-6;
+        let bore = r_a + pump.housing.si().tip_gap;
         if 2.0 * bore <= a_w {
             return Err(GeometryError::Impossible(format!(
                 "the bores (radius {:.4} mm) do not overlap at centre distance {:.4} mm",
@@ -376,7 +376,7 @@ impl GearPair {
             transverse_pressure_angle: alpha_t,
             helix_angle: beta,
             profile_shift: g.profile_shift,
-            face_width: g.face_width_mm * 1e-3,
+            face_width: si.face_width,
             pitch_radius: r_p,
             base_radius: r_b,
             tip_radius: r_a,
@@ -531,14 +531,15 @@ impl Tip {
     /// so tips cut at r + (h_a* + x) m_n leave less: ISO 21771 tip shortening k m_n), and
     /// never longer than r + (h_a* + x) m_n.
     fn of(g: &Gears, a_w: f64, r_f: f64) -> Self {
-        match g.tip_diameter_mm {
-            Some(d) => Tip {
-                radius: 0.5e-3 * d,
-                drawing: Some(d),
+        let si = g.si();
+        match g.tip_diameter_mm.zip(si.tip_diameter) {
+            Some((d_mm, d)) => Tip {
+                radius: 0.5 * d,
+                drawing: Some(d_mm),
             },
             None => {
                 let full = g.unshortened_tip_radius_m();
-                let kept = a_w - r_f - g.tip_clearance_coefficient * g.normal_module_mm * 1e-3;
+                let kept = a_w - r_f - g.tip_clearance_coefficient * si.normal_module;
                 Tip {
                     radius: full.min(kept),
                     drawing: None,

@@ -264,14 +264,14 @@ pub fn link(a: &Body, b: &Body, bias: P2, lambda: f64) -> Link {
                 let (k0, &(s0, x0)) = crossings
                     .iter()
                     .enumerate()
-                    .min_by(|a, b| dist(a.1 .1, bias).partial_cmp(&dist(b.1 .1, bias)).unwrap())
+                    .min_by(|a, b| dist(a.1 .1, bias).total_cmp(&dist(b.1 .1, bias)))
                     .expect("not empty");
                 // its partner: the nearest other crossing
                 let partner = crossings
                     .iter()
                     .enumerate()
                     .filter(|(k, _)| *k != k0)
-                    .min_by(|a, b| dist(a.1 .1, x0).partial_cmp(&dist(b.1 .1, x0)).unwrap())
+                    .min_by(|a, b| dist(a.1 .1, x0).total_cmp(&dist(b.1 .1, x0)))
                     .map(|(_, c)| *c);
                 let s_mid = match partner {
                     Some((s1, _)) => {
@@ -534,7 +534,7 @@ pub fn segment_length_in_ring(a: P2, b: P2, r: &[P2]) -> f64 {
             ts.push(t);
         }
     }
-    ts.sort_by(|x, y| x.partial_cmp(y).unwrap());
+    ts.sort_by(f64::total_cmp);
     let len = dist(a, b);
     ts.windows(2)
         .filter(|w| w[1] > w[0])

@@ -297,7 +297,8 @@ impl Network {
             discharge_coefficient_max: pump.orifice.discharge_coefficient_max,
             critical_flow_number: pump.orifice.critical_flow_number,
         };
-        let lateral_gap = pump.housing.lateral_gap_um * 1e-6;
+        let si = pump.si();
+        let lateral_gap = si.housing.lateral_gap;
         let mu = fluid.mu_0;
         let side = side_leakage_conductance(
             tables.leakage.side_slices_width_over_length,
@@ -446,9 +447,9 @@ impl Network {
             law,
             connections,
             teeth: z,
-            drain_pressure: pump.leakage.drain_pressure_bar * 1e5,
+            drain_pressure: si.leakage.drain_pressure,
             lateral_gap,
-            shaft_radius: pump.housing.shaft_diameter_mm * 0.5e-3,
+            shaft_radius: si.housing.shaft_radius,
             centre_offsets: [[0.0; 2]; 2],
             groove_labels: pump
                 .grooves

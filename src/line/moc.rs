@@ -340,12 +340,6 @@ impl DeliveryLine {
         self.p[0]
     }
 
-    /// Flow entering the pipe from the pump-end node [m3/s] (equals the pump flow when the
-    /// pump-end volume is zero).
-    pub fn pump_end_pipe_flow(&self) -> f64 {
-        self.q[0]
-    }
-
     /// Pressure at the tap, linear between the two nodes around it [Pa].
     pub fn tap_pressure(&self) -> f64 {
         self.pressure_at(self.params.tap_position_m)

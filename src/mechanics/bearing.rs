@@ -915,12 +915,13 @@ pub struct JournalBearing {
 }
 
 impl JournalBearing {
-    /// From the `[bearings]` section of the pump definition file (mm, um -> m).
+    /// From the `[bearings]` section of the pump definition file, through its SI view.
     pub fn from_config(b: &crate::config::Bearings) -> Self {
+        let si = b.si();
         Self {
-            diameter: b.diameter_mm * 1e-3,
-            length: b.length_mm * 1e-3,
-            radial_clearance: b.radial_clearance_um * 1e-6,
+            diameter: si.diameter,
+            length: si.length,
+            radial_clearance: si.radial_clearance,
         }
     }
 

@@ -165,16 +165,6 @@ impl GearLoads {
         self.pressure_axial + self.contact_axial
     }
 
-    /// Net moment about the gear's own axis [N m] (zero for the driven gear by
-    /// construction; minus the shaft torque for the driving gear).
-    pub fn total_moment(&self) -> f64 {
-        self.pressure_moment
-            + self.friction_moment()
-            + self.contact_moment
-            + self.bearing_friction_moment
-            + self.mesh_friction_moment
-    }
-
     /// Magnitude of the radial force, Eq. 70-71 [N].
     pub fn radial_magnitude(&self) -> f64 {
         let f = self.total_force();

@@ -165,7 +165,7 @@ impl PumpModel {
         let tlm = match parameters.outlet_coupling {
             OutletCoupling::Pressure => None,
             OutletCoupling::TransmissionLine => Some(OutletTlm {
-                volume: pump.ports.outlet_volume_cm3 * 1e-6,
+                volume: pump.ports.si().outlet_volume,
                 c: inputs.p_outlet,
                 // Until the line supplies it: the impedance of a 10 mm bore of oil.
                 zc: 1.4e10,
@@ -343,10 +343,5 @@ impl PumpModel {
     /// Gear loads at the end of the last step (instantaneous).
     pub fn loads(&self) -> &PumpLoads {
         &self.outputs.loads
-    }
-
-    /// Constants of the load evaluation (base radius, line of action, helix).
-    pub fn load_model(&self) -> &LoadModel {
-        &self.loads
     }
 }
