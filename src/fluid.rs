@@ -62,7 +62,7 @@
 
 use crate::config;
 
-/// Reference (atmospheric) pressure [Pa].
+/// Reference (atmospheric) pressure \[Pa\].
 pub const P_REF: f64 = 101_325.0;
 /// Polytropic exponent of the entrained air.
 pub const AIR_POLYTROPIC_EXPONENT: f64 = 1.4;
@@ -79,7 +79,7 @@ pub struct Fluid {
     pub rho_0: f64,
     /// Dynamic viscosity at p_ref [Pa s].
     pub mu_0: f64,
-    /// Liquid bulk modulus at p_ref [Pa].
+    /// Liquid bulk modulus at p_ref \[Pa\].
     pub beta_0: f64,
     /// d(beta_l)/dp [-].
     pub k_l: f64,
@@ -87,13 +87,13 @@ pub struct Fluid {
     pub alpha_0: f64,
     /// Barus coefficient [1/Pa].
     pub viscosity_pressure_coefficient: f64,
-    /// Vapour pressure, absolute [Pa]: the partial pressure of the vapour in the bubbles.
+    /// Vapour pressure, absolute \[Pa\]: the partial pressure of the vapour in the bubbles.
     pub vapour_pressure: f64,
     /// Dissolved gas per oil mass at saturation, f_0 [-].
     pub gas_mass_fraction: f64,
-    /// Gas saturation pressure p_sat (of the gas's partial pressure) [Pa].
+    /// Gas saturation pressure p_sat (of the gas's partial pressure) \[Pa\].
     pub gas_saturation_pressure: f64,
-    /// Fluid temperature [K].
+    /// Fluid temperature \[K\].
     pub temperature: f64,
     /// ln v at s = ln (p - p_v) on a uniform grid of s (see [`Fluid::pressure_at_density`]):
     /// the starting guess of the inversion. Only a guess: Newton converges from any start,
@@ -290,7 +290,7 @@ impl Fluid {
         v.released / v.total
     }
 
-    /// The pressure at which the mixture has density `rho` [Pa], and the density state
+    /// The pressure at which the mixture has density `rho` \[Pa\], and the density state
     /// there: the inverse of [`Fluid::density`].
     ///
     /// Newton's method on ln v(s) = ln v*, with s = ln (p - p_v) and v the mixture's
@@ -349,7 +349,7 @@ impl Fluid {
         (p, self.density(p))
     }
 
-    /// Effective bulk modulus rho / (d rho / dp) [Pa].
+    /// Effective bulk modulus rho / (d rho / dp) \[Pa\].
     pub fn bulk_modulus(&self, p: f64) -> f64 {
         let d = self.density(p);
         d.rho / d.drho_dp

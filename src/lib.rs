@@ -14,9 +14,13 @@
 //! * [`fluid`], [`hydraulics`], [`solver`]: the control-volume network and its stiff
 //!   integration.
 //! * [`mechanics`]: pressure forces, torque, journal bearings.
-//! * [`line`]: a 1D delivery line (method of characteristics).
+//! * [`line`](mod@line): a 1D delivery line (method of characteristics).
 //! * [`model`]: `PumpModel`, the FMI-agnostic seam driven by both the CLI and the FFI.
 //! * `fmi2` and `fmu`: the FMI 2.0 Co-Simulation layer and the `.fmu` packaging.
+//!
+//! The oracles the tests assert, the reference pump and the unit convention are stated in
+//! `docs/design.md` of the repository; the README's "Layout" section says where each
+//! concept lives.
 
 pub mod cache;
 pub mod config;

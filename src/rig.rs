@@ -36,9 +36,9 @@ pub enum RigError {
 pub struct RigSettings {
     /// Shaft speed [rad/s].
     pub omega: f64,
-    /// Inlet pressure, absolute [Pa].
+    /// Inlet pressure, absolute \[Pa\].
     pub p_inlet: f64,
-    /// Pressure downstream of the orifice, absolute [Pa].
+    /// Pressure downstream of the orifice, absolute \[Pa\].
     pub p_tank: f64,
     /// The delivery line (its far end is the orifice).
     pub line: LineParams,
@@ -52,28 +52,28 @@ pub struct RigSettings {
 /// What the rig reports.
 #[derive(Debug, Clone, Serialize)]
 pub struct RigResult {
-    /// Mean pressure at the pump's outlet over the recorded revolutions [Pa].
+    /// Mean pressure at the pump's outlet over the recorded revolutions \[Pa\].
     pub mean_delivery_pressure: f64,
     /// Mean delivery flow [m3/s].
     pub mean_flow: f64,
-    /// Mean pressure at the tap [Pa].
+    /// Mean pressure at the tap \[Pa\].
     pub mean_tap_pressure: f64,
-    /// Peak-to-peak tap pressure over the recorded revolutions [Pa].
+    /// Peak-to-peak tap pressure over the recorded revolutions \[Pa\].
     pub tap_ripple_peak_to_peak: f64,
     /// Fundamental of the tap-pressure ripple: its lowest spectral peak with at least 10 %
-    /// of the strongest peak's amplitude [Hz].
+    /// of the strongest peak's amplitude \[Hz\].
     pub ripple_fundamental: f64,
-    /// Tooth-passing frequency z n [Hz].
+    /// Tooth-passing frequency z n \[Hz\].
     pub tooth_passing_frequency: f64,
-    /// Amplitudes of the tap pressure at 1..5 times the tooth-passing frequency [Pa].
+    /// Amplitudes of the tap pressure at 1..5 times the tooth-passing frequency \[Pa\].
     pub harmonics: [f64; 5],
-    /// Recorded tap pressure: time [s] and pressure [Pa].
+    /// Recorded tap pressure: time \[s\] and pressure \[Pa\].
     pub time: Vec<f64>,
     pub tap_pressure: Vec<f64>,
-    /// Line time step [s] (the coupling step).
+    /// Line time step \[s\] (the coupling step).
     pub coupling_step: f64,
     pub wall_time_s: f64,
-    /// Simulated time [s].
+    /// Simulated time \[s\].
     pub simulated_time: f64,
     /// The line as simulated (fluid properties at the operating point, see [`rig_line`])
     /// and its initial steady flow [m3/s]: the DeliveryLine.fmu parameters of this rig.
@@ -94,7 +94,7 @@ pub fn orifice_upstream_pressure(
     p_downstream + 0.5 * rho * v * v
 }
 
-/// Amplitude of `x` at frequency `f` [Hz] by a direct Fourier sum over the samples
+/// Amplitude of `x` at frequency `f` \[Hz\] by a direct Fourier sum over the samples
 /// (`time`, `x`), about the mean `mean`. Exact for a sinusoid that is periodic in a window
 /// of uniformly spaced samples (the rig records whole revolutions).
 pub fn harmonic_amplitude(time: &[f64], x: &[f64], mean: f64, f: f64) -> f64 {

@@ -6,8 +6,9 @@
 //! value against its allowed range. The reference pump (the thesis's Table 1 pump, `resources/reference_pump.toml`) is embedded
 //! in the binary ([`PumpDefinition::reference`]).
 //!
-//! Conversion to SI happens in the accessors of each section (`*_si()` methods or the
-//! consumer's constructor), never in the file.
+//! Conversion to SI happens once, here: [`PumpDefinition::si`] (and `si()` of each section)
+//! gives the unit-carrying keys in SI units (module `si`), and every other module reads
+//! those; the file itself stays in engineering units.
 
 mod sections;
 mod si;

@@ -12,15 +12,15 @@ use serde::{Deserialize, Serialize};
 pub struct Gears {
     /// Number of teeth of each gear, 6..=40.
     pub teeth: u32,
-    /// Normal module m_n [mm].
+    /// Normal module m_n \[mm\].
     pub normal_module_mm: f64,
-    /// Normal pressure angle alpha_n [deg], 14.5..=30.
+    /// Normal pressure angle alpha_n \[deg\], 14.5..=30.
     pub normal_pressure_angle_deg: f64,
-    /// Helix angle beta [deg], 0 (spur) ..= 30.
+    /// Helix angle beta \[deg\], 0 (spur) ..= 30.
     pub helix_angle_deg: f64,
     /// Profile shift coefficient x, the same on both gears.
     pub profile_shift: f64,
-    /// Face width b [mm].
+    /// Face width b \[mm\].
     pub face_width_mm: f64,
     /// Addendum coefficient h_a* (addendum = h_a* m_n before shift).
     #[serde(default = "one")]
@@ -34,13 +34,13 @@ pub struct Gears {
     /// r + (h_a* + x) m_n. Not used when `tip_diameter_mm` is given.
     #[serde(default = "tip_clearance_default")]
     pub tip_clearance_coefficient: f64,
-    /// Circumferential backlash [mm] on the working pitch circle; 0 = dual-flank contact.
+    /// Circumferential backlash \[mm\] on the working pitch circle; 0 = dual-flank contact.
     #[serde(default)]
     pub backlash_mm: f64,
-    /// Centre distance [mm]; computed from the profile shift (and backlash) when absent.
+    /// Centre distance \[mm\]; computed from the profile shift (and backlash) when absent.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub center_distance_mm: Option<f64>,
-    /// Tip diameter d_a [mm] from the gear drawing; overrides the tip-shortening rule of
+    /// Tip diameter d_a \[mm\] from the gear drawing; overrides the tip-shortening rule of
     /// `tip_clearance_coefficient` when present.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub tip_diameter_mm: Option<f64>,
@@ -99,24 +99,24 @@ pub fn involute(alpha: f64) -> f64 {
 }
 
 impl Gears {
-    /// Transverse module m_t = m_n / cos beta [m].
+    /// Transverse module m_t = m_n / cos beta \[m\].
     pub fn transverse_module_m(&self) -> f64 {
         let si = self.si();
         si.normal_module / si.helix_angle.cos()
     }
 
-    /// Transverse pressure angle, tan alpha_t = tan alpha_n / cos beta [rad].
+    /// Transverse pressure angle, tan alpha_t = tan alpha_n / cos beta \[rad\].
     pub fn transverse_pressure_angle_rad(&self) -> f64 {
         let si = self.si();
         (si.normal_pressure_angle.tan() / si.helix_angle.cos()).atan()
     }
 
-    /// Reference pitch radius r = z m_t / 2 [m].
+    /// Reference pitch radius r = z m_t / 2 \[m\].
     pub fn pitch_radius_m(&self) -> f64 {
         self.teeth as f64 * self.transverse_module_m() / 2.0
     }
 
-    /// Tip radius before tip shortening, r + (h_a* + x) m_n [m] (the geometry shortens it
+    /// Tip radius before tip shortening, r + (h_a* + x) m_n \[m\] (the geometry shortens it
     /// to keep the working tip clearance: `geometry::gear`).
     pub fn unshortened_tip_radius_m(&self) -> f64 {
         self.pitch_radius_m()
@@ -190,11 +190,11 @@ impl Gears {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Housing {
-    /// Radial gap between the tooth tips and the bore, gears centred [um]. Default 20.
+    /// Radial gap between the tooth tips and the bore, gears centred \[um\]. Default 20.
     pub tip_gap_um: f64,
-    /// Axial gap between the gear side faces and each wear plate [um]. Default 10.
+    /// Axial gap between the gear side faces and each wear plate \[um\]. Default 10.
     pub lateral_gap_um: f64,
-    /// Shaft diameter under the gear [mm], inner end of the radial leakage path (Eq. 8).
+    /// Shaft diameter under the gear \[mm\], inner end of the radial leakage path (Eq. 8).
     /// Default 22 (the journal diameter).
     pub shaft_diameter_mm: f64,
 }
@@ -236,13 +236,13 @@ impl Housing {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Ports {
-    /// Angular extent of the inlet opening on each gear, from the line of centres [deg].
+    /// Angular extent of the inlet opening on each gear, from the line of centres \[deg\].
     pub inlet_opening_deg: f64,
-    /// Angular extent of the outlet opening on each gear, from the line of centres [deg].
+    /// Angular extent of the outlet opening on each gear, from the line of centres \[deg\].
     pub outlet_opening_deg: f64,
-    /// Volume of the inlet port control volume [cm3].
+    /// Volume of the inlet port control volume \[cm3\].
     pub inlet_volume_cm3: f64,
-    /// Volume of the outlet port control volume [cm3].
+    /// Volume of the outlet port control volume \[cm3\].
     pub outlet_volume_cm3: f64,
 }
 
@@ -315,7 +315,7 @@ pub struct Groove {
     /// Distance of the inner edge from the line of centres, in normal modules (Table 7 d: 0..3).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub distance_module: Option<f64>,
-    /// Groove depth into the plate [mm].
+    /// Groove depth into the plate \[mm\].
     pub depth_mm: f64,
     /// The groove's outline from a CAD drawing (DXF), a closed contour in the plate frame,
     /// instead of the rectangle keys. A relative path is relative to the pump file's folder.
@@ -408,11 +408,11 @@ impl Groove {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Bearings {
-    /// Journal diameter D [mm]. Default 22.
+    /// Journal diameter D \[mm\]. Default 22.
     pub diameter_mm: f64,
-    /// Bearing length L [mm]. Default 22.
+    /// Bearing length L \[mm\]. Default 22.
     pub length_mm: f64,
-    /// Radial clearance c [um]. Default 25.
+    /// Radial clearance c \[um\]. Default 25.
     pub radial_clearance_um: f64,
 }
 
@@ -448,22 +448,22 @@ pub struct Fluid {
     pub density_kg_m3: f64,
     /// Dynamic viscosity [Pa s]. Default 0.03763.
     pub viscosity_pa_s: f64,
-    /// Liquid bulk modulus at zero gauge pressure, beta_0 [bar]. Default 11000.
+    /// Liquid bulk modulus at zero gauge pressure, beta_0 \[bar\]. Default 11000.
     pub bulk_modulus_bar: f64,
     /// Linear bulk-modulus pressure coefficient K_l (beta = beta_0 + K_l p) [-]. Default 9.
     pub bulk_modulus_pressure_coefficient: f64,
     /// Volume fraction of undissolved air at atmospheric pressure [-]. Default 1e-3.
     pub air_volume_fraction: f64,
-    /// Vapour (saturation) pressure, absolute [bar]. Default 1e-6 (Table 4). The gas
+    /// Vapour (saturation) pressure, absolute \[bar\]. Default 1e-6 (Table 4). The gas
     /// bubbles hold saturated vapour: the mixture pressure stays above it (`fluid.rs`).
     pub vapour_pressure_bar: f64,
     /// Mass of gas dissolved in the oil per mass of oil when saturated [-]. Default 2.94e-5
     /// (Table 4); released in equilibrium below the saturation pressure (Henry's law).
     pub dissolved_gas_mass_fraction: f64,
     /// Gas saturation pressure: the absolute pressure at which that gas content is the
-    /// equilibrium one (Table 4's dissolved-gas reference pressure) [bar]. Default 0.25.
+    /// equilibrium one (Table 4's dissolved-gas reference pressure) \[bar\]. Default 0.25.
     pub dissolved_gas_reference_pressure_bar: f64,
-    /// Fluid temperature [K], of the released gas (ideal gas, isothermal). Default 313.15
+    /// Fluid temperature \[K\], of the released gas (ideal gas, isothermal). Default 313.15
     /// (Table 4).
     pub temperature_k: f64,
     /// Viscosity-pressure coefficient alpha of the Barus law mu = mu_0 exp(alpha p) [1/bar].
@@ -581,7 +581,7 @@ impl Orifice {
 pub struct Leakage {
     /// Number of slices of the tooth profile for side leakage, Eq. 7 (thesis: 5-10). Default 8.
     pub side_slices: u32,
-    /// Pressure of the bearing drain that radial leakage (Eq. 8) flows to, absolute [bar].
+    /// Pressure of the bearing drain that radial leakage (Eq. 8) flows to, absolute \[bar\].
     /// Default 1.12 (drained to the inlet).
     pub drain_pressure_bar: f64,
 }

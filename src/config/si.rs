@@ -23,42 +23,42 @@ const PER_BAR: f64 = 1e-5;
 /// `[gears]` in SI units.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GearsSi {
-    /// Normal module m_n [m].
+    /// Normal module m_n \[m\].
     pub normal_module: f64,
-    /// Normal pressure angle alpha_n [rad].
+    /// Normal pressure angle alpha_n \[rad\].
     pub normal_pressure_angle: f64,
-    /// Helix angle beta [rad] (0 = spur).
+    /// Helix angle beta \[rad\] (0 = spur).
     pub helix_angle: f64,
-    /// Face width b [m].
+    /// Face width b \[m\].
     pub face_width: f64,
-    /// Circumferential backlash on the working pitch circle [m].
+    /// Circumferential backlash on the working pitch circle \[m\].
     pub backlash: f64,
-    /// Prescribed centre distance [m], if any.
+    /// Prescribed centre distance \[m\], if any.
     pub center_distance: Option<f64>,
-    /// Prescribed tip diameter [m], if any.
+    /// Prescribed tip diameter \[m\], if any.
     pub tip_diameter: Option<f64>,
 }
 
 /// `[housing]` in SI units.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HousingSi {
-    /// Radial gap between tooth tip and bore [m].
+    /// Radial gap between tooth tip and bore \[m\].
     pub tip_gap: f64,
-    /// Axial gap between gear face and plate [m].
+    /// Axial gap between gear face and plate \[m\].
     pub lateral_gap: f64,
-    /// Shaft diameter [m].
+    /// Shaft diameter \[m\].
     pub shaft_diameter: f64,
-    /// Shaft radius [m] (half the diameter).
+    /// Shaft radius \[m\] (half the diameter).
     pub shaft_radius: f64,
 }
 
 /// `[ports]` in SI units.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PortsSi {
-    /// Angular extent of the inlet and outlet openings from the line of centres [rad].
+    /// Angular extent of the inlet and outlet openings from the line of centres \[rad\].
     pub inlet_opening: f64,
     pub outlet_opening: f64,
-    /// Port volumes [m3].
+    /// Port volumes \[m3\].
     pub inlet_volume: f64,
     pub outlet_volume: f64,
 }
@@ -66,29 +66,29 @@ pub struct PortsSi {
 /// One `[[grooves]]` entry's dimension in SI units.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GrooveSi {
-    /// Groove depth [m].
+    /// Groove depth \[m\].
     pub depth: f64,
 }
 
 /// `[bearings]` in SI units.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BearingsSi {
-    /// Journal diameter D [m].
+    /// Journal diameter D \[m\].
     pub diameter: f64,
-    /// Bearing length L [m].
+    /// Bearing length L \[m\].
     pub length: f64,
-    /// Radial clearance c [m].
+    /// Radial clearance c \[m\].
     pub radial_clearance: f64,
 }
 
 /// The pressure-valued keys of `[fluid]` in SI units (the others are SI in the file).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FluidSi {
-    /// Bulk modulus at zero gauge pressure beta_0 [Pa].
+    /// Bulk modulus at zero gauge pressure beta_0 \[Pa\].
     pub bulk_modulus: f64,
-    /// Vapour pressure [Pa].
+    /// Vapour pressure \[Pa\].
     pub vapour_pressure: f64,
-    /// Reference (saturation) pressure of the dissolved gas [Pa].
+    /// Reference (saturation) pressure of the dissolved gas \[Pa\].
     pub dissolved_gas_reference_pressure: f64,
     /// Pressure coefficient of the viscosity [1/Pa].
     pub viscosity_pressure_coefficient: f64,
@@ -97,7 +97,7 @@ pub struct FluidSi {
 /// `[leakage]` in SI units.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LeakageSi {
-    /// Pressure of the bearing drain [Pa].
+    /// Pressure of the bearing drain \[Pa\].
     pub drain_pressure: f64,
 }
 

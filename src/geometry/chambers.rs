@@ -72,7 +72,7 @@ const BORE_STEP: f64 = TAU / 1440.0;
 /// Weight of the tie-break in the link objective (see [`poly::link`]).
 const LINK_TIE_BREAK: f64 = 1e-3;
 
-/// A relief groove in the plate plane, fixed frame [m]: a rectangle of the pump file or a
+/// A relief groove in the plate plane, fixed frame \[m\]: a rectangle of the pump file or a
 /// contour drawn in CAD.
 #[derive(Debug, Clone)]
 pub struct GrooveRect {
@@ -105,7 +105,7 @@ impl GrooveRect {
     }
 }
 
-/// The plate-frame rectangle [x0, x1, y0, y1] [m] of a `[[grooves]]` rectangle given in
+/// The plate-frame rectangle [x0, x1, y0, y1] \[m\] of a `[[grooves]]` rectangle given in
 /// modules `[width, height, distance]` (thesis Table 7 W, h, d): centred on the midpoint
 /// a/2 of the line of centres, from `distance` off it out to `distance + height`, on the
 /// side of its port (outlet y > 0).
@@ -132,7 +132,7 @@ pub struct Layout {
     pub pair: GearPair,
     pub outlet_cusp: P2,
     pub inlet_cusp: P2,
-    /// Polar angle of the outlet cusp seen from G's centre [rad].
+    /// Polar angle of the outlet cusp seen from G's centre \[rad\].
     pub cusp_angle: f64,
     pub inlet_opening: f64,
     pub outlet_opening: f64,
@@ -147,13 +147,13 @@ pub struct Layout {
 /// What one chamber sees at one shaft angle (2D, per unit face width).
 #[derive(Debug, Clone, Default)]
 pub struct ChamberState {
-    /// Fluid area [m2].
+    /// Fluid area \[m2\].
     pub area: f64,
-    /// Bore arc length open to the inlet / outlet port, tip lands excluded [m].
+    /// Bore arc length open to the inlet / outlet port, tip lands excluded \[m\].
     pub inlet_length: f64,
     pub outlet_length: f64,
-    /// Per groove: (overlap area [m2], overlap perimeter [m], wetted gear-edge length inside
-    /// the groove [m]).
+    /// Per groove: (overlap area \[m2\], overlap perimeter \[m\], wetted gear-edge length inside
+    /// the groove \[m\]).
     pub grooves: Vec<[f64; 3]>,
     /// Load per unit pressure per unit width on G: [Fx, Fy, M] [N/(Pa m), N m/(Pa m)].
     pub load_drive: [f64; 3],
@@ -162,7 +162,7 @@ pub struct ChamberState {
 }
 
 /// A mesh connection at one angle: the link between G chamber `drive` and N chamber
-/// `driven`, of the given length [m].
+/// `driven`, of the given length \[m\].
 #[derive(Debug, Clone, Copy)]
 pub struct MeshLink {
     pub drive: usize,
@@ -178,7 +178,7 @@ pub struct Snapshot {
     pub phi: f64,
     pub drive: Vec<ChamberState>,
     pub driven: Vec<ChamberState>,
-    /// Covered (sealing) length of each tooth's tip land, per gear [m].
+    /// Covered (sealing) length of each tooth's tip land, per gear \[m\].
     pub drive_tip_sealing: Vec<f64>,
     pub driven_tip_sealing: Vec<f64>,
     pub links: Vec<MeshLink>,
@@ -186,7 +186,7 @@ pub struct Snapshot {
     /// zero with this housing (the chambers reach the bore everywhere), kept for the tables.
     pub inlet_load: [[f64; 3]; 2],
     pub outlet_load: [[f64; 3]; 2],
-    /// Area where the two gear outlines overlap (interference check) [m2].
+    /// Area where the two gear outlines overlap (interference check) \[m2\].
     pub overlap_area: f64,
     /// Regions of the chambers, when requested (for drawing and tests).
     pub regions: Option<Regions>,

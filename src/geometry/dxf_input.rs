@@ -15,12 +15,12 @@
 //! drawing without the key is refused. A layer key selects the entities when the drawing
 //! holds more than one layer.
 //!
-//! * A profile ([`adopt_drawn_profile`]) is one tooth (an open contour whose ends are one
+//! * A profile (`adopt_drawn_profile`) is one tooth (an open contour whose ends are one
 //!   pitch apart about the gear centre; replicated z times) or the whole outline (closed,
 //!   z identical teeth). The gear centre is a POINT or the centre of the CIRCLEs of the
 //!   layer, else the origin. The outline is turned so that tooth 0 points along +x and cut
 //!   on the space-centre rays, as the generated profile is ([`GearProfile`]).
-//! * A groove ([`drawn_groove`]) is a closed contour (or one CIRCLE) in the plate frame.
+//! * A groove (`drawn_groove`) is a closed contour (or one CIRCLE) in the plate frame.
 
 use super::gear::{GearPair, GearProfile};
 use super::poly::{self, P2};
@@ -30,10 +30,10 @@ use dxf::entities::EntityType;
 use dxf::enums::Units;
 use std::f64::consts::TAU;
 
-/// Largest chord sag of the polylines that replace arcs and splines [m] (the generated
+/// Largest chord sag of the polylines that replace arcs and splines \[m\] (the generated
 /// involute's is below 0.5 um).
 pub const SAG: f64 = 0.1e-6;
-/// Ends of two entities closer than this are joined; a wider gap is an open contour [m].
+/// Ends of two entities closer than this are joined; a wider gap is an open contour \[m\].
 pub const GAP: f64 = 1e-6;
 /// The teeth of a whole outline may differ from tooth 0 by this fraction of the module: the
 /// tables take one pitch as the period of the pump, so the teeth must be identical.

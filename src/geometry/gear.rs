@@ -52,17 +52,17 @@ pub fn inverse_involute(value: f64) -> f64 {
 #[derive(Debug, Clone)]
 pub struct GearProfile {
     pub teeth: usize,
-    /// Outline vertices [m], counter-clockwise, not closed (last != first).
+    /// Outline vertices \[m\], counter-clockwise, not closed (last != first).
     pub vertices: Vec<[f64; 2]>,
     /// Index in `vertices` of the tip-land midpoint of each tooth (on the tooth's centre ray).
     pub tip_mid: Vec<usize>,
-    /// Tip radius [m] (outermost vertex radius).
+    /// Tip radius \[m\] (outermost vertex radius).
     pub tip_radius: f64,
-    /// Root radius [m] (innermost vertex radius).
+    /// Root radius \[m\] (innermost vertex radius).
     pub root_radius: f64,
-    /// Half of the angle the tip land subtends at the centre [rad].
+    /// Half of the angle the tip land subtends at the centre \[rad\].
     pub tip_half_angle: f64,
-    /// Polygon area [m2].
+    /// Polygon area \[m2\].
     pub area: f64,
 }
 
@@ -78,7 +78,7 @@ impl GearProfile {
         (j * per, (j + 1) * per)
     }
 
-    /// Tooth thickness (arc length) at radius r, from the outline of tooth 0 [m]: the two
+    /// Tooth thickness (arc length) at radius r, from the outline of tooth 0 \[m\]: the two
     /// flanks are found by scanning the vertices whose radius brackets r.
     pub fn tooth_thickness_at(&self, r: f64) -> f64 {
         let (start, end) = self.tooth_range(0);
@@ -109,39 +109,39 @@ impl GearProfile {
 #[derive(Debug, Clone)]
 pub struct GearPair {
     pub teeth: usize,
-    /// Normal module m_n [m].
+    /// Normal module m_n \[m\].
     pub normal_module: f64,
-    /// Transverse module m_t = m_n / cos beta [m].
+    /// Transverse module m_t = m_n / cos beta \[m\].
     pub transverse_module: f64,
-    /// Transverse pressure angle alpha_t [rad].
+    /// Transverse pressure angle alpha_t \[rad\].
     pub transverse_pressure_angle: f64,
-    /// Helix angle beta [rad].
+    /// Helix angle beta \[rad\].
     pub helix_angle: f64,
     pub profile_shift: f64,
-    /// Face width b [m].
+    /// Face width b \[m\].
     pub face_width: f64,
-    /// Reference pitch radius r = z m_t / 2 [m].
+    /// Reference pitch radius r = z m_t / 2 \[m\].
     pub pitch_radius: f64,
-    /// Base radius r_b = r cos alpha_t [m].
+    /// Base radius r_b = r cos alpha_t \[m\].
     pub base_radius: f64,
-    /// Tip radius r_a [m].
+    /// Tip radius r_a \[m\].
     pub tip_radius: f64,
-    /// Tip shortening r + (h_a* + x) m_n - r_a [m] (ISO 21771's k m_n; negative for a
+    /// Tip shortening r + (h_a* + x) m_n - r_a \[m\] (ISO 21771's k m_n; negative for a
     /// `tip_diameter_mm` beyond the addendum circle).
     pub tip_shortening: f64,
-    /// Root radius r_f [m].
+    /// Root radius r_f \[m\].
     pub root_radius: f64,
-    /// Working centre distance a_w [m].
+    /// Working centre distance a_w \[m\].
     pub center_distance: f64,
-    /// Working transverse pressure angle alpha_wt [rad].
+    /// Working transverse pressure angle alpha_wt \[rad\].
     pub working_pressure_angle: f64,
-    /// Circumferential backlash on the working pitch circle [m] (from the centre distance).
+    /// Circumferential backlash on the working pitch circle \[m\] (from the centre distance).
     pub backlash: f64,
-    /// Housing bore radius R = r_a + tip gap [m].
+    /// Housing bore radius R = r_a + tip gap \[m\].
     pub bore_radius: f64,
-    /// Half tooth angle psi(r) data: transverse reference tooth thickness s_t [m].
+    /// Half tooth angle psi(r) data: transverse reference tooth thickness s_t \[m\].
     pub reference_thickness: f64,
-    /// Rotation of N at phi = 0 (body angle of N's tooth 0 measured in the fixed frame) [rad].
+    /// Rotation of N at phi = 0 (body angle of N's tooth 0 measured in the fixed frame) \[rad\].
     pub driven_offset: f64,
     /// Outline shared by both gears (identical gears).
     pub profile: GearProfile,
@@ -160,12 +160,12 @@ impl GearPair {
         )
     }
 
-    /// Working pitch radius r_w = a_w / 2 (identical gears) [m].
+    /// Working pitch radius r_w = a_w / 2 (identical gears) \[m\].
     pub fn working_pitch_radius(&self) -> f64 {
         0.5 * self.center_distance
     }
 
-    /// Transverse base pitch p_bt = 2 pi r_b / z [m].
+    /// Transverse base pitch p_bt = 2 pi r_b / z \[m\].
     pub fn base_pitch(&self) -> f64 {
         TAU * self.base_radius / self.teeth as f64
     }
@@ -184,7 +184,7 @@ impl GearPair {
 
     /// Shaft-angle shift of the transverse section across the face width, Delta =
     /// b tan(beta) / r_p (Eq. 9-10: the section at depth z is the front section at
-    /// phi + z Delta / b) [rad].
+    /// phi + z Delta / b) \[rad\].
     pub fn helix_shift(&self) -> f64 {
         self.face_width * self.helix_angle.tan() / self.pitch_radius
     }

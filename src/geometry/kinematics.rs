@@ -66,7 +66,7 @@ pub fn coast_partner(t: &SurfaceTables) -> usize {
     (gamma0 / p).round().rem_euclid(z as f64) as i64 as usize
 }
 
-/// Volume of the single-flank pocket of G chamber 0 [m3]: V_G0(phi) + V_N,o(phi), the two
+/// Volume of the single-flank pocket of G chamber 0 \[m3\]: V_G0(phi) + V_N,o(phi), the two
 /// chambers that the backlash gap joins (see [`coast_partner`]).
 pub fn single_flank_pocket_volume(t: &SurfaceTables) -> Vec<f64> {
     let n = t.samples();

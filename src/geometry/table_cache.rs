@@ -37,7 +37,7 @@ const PREFIX: &str = "surface-tables-";
 /// otherwise fill the disk at about 2 MB a pump).
 const KEEP: usize = 16;
 
-/// File name of the tables of `pump` at table step `dphi` [rad]; None when a drawing the
+/// File name of the tables of `pump` at table step `dphi` \[rad\]; None when a drawing the
 /// definition reads cannot be read (the build then reports it).
 pub fn file_name(pump: &PumpDefinition, dphi: f64) -> Option<String> {
     let definition = serde_json::to_vec(pump).ok()?;
@@ -54,7 +54,7 @@ pub fn file_name(pump: &PumpDefinition, dphi: f64) -> Option<String> {
     Some(format!("{PREFIX}{:016x}.json", cache::key(&parts)))
 }
 
-/// The surface tables of `pump` at `dphi` [rad]: from the cache, or built by
+/// The surface tables of `pump` at `dphi` \[rad\]: from the cache, or built by
 /// [`build_tables`] and stored.
 pub fn surface_tables(pump: &PumpDefinition, dphi: f64) -> Result<SurfaceTables, GeometryError> {
     let name = file_name(pump, dphi);

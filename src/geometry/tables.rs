@@ -13,9 +13,9 @@
 //!   attached to a chamber (areas, force coefficients, mesh connections, the tooth that
 //!   leads it).
 //! * Tooth k of a gear is the tooth between chamber k and chamber k+1 (mod z) of that gear.
-//! * Forces and moments are in the fixed frame: a force coefficient is the force [N] (or
+//! * Forces and moments are in the fixed frame: a force coefficient is the force \[N\] (or
 //!   moment [N m], counter-clockwise positive, about the gear's own centre) per unit pressure
-//!   [Pa] in that control volume.
+//!   \[Pa\] in that control volume.
 //! * Areas are in m2, volumes in m3, lengths in m, angles in rad.
 //! * Rotation directions (chosen by the Surface Tool): phi turns G clockwise and N
 //!   counter-clockwise, so that the tooth spaces carry the fluid round the outside of both
@@ -138,7 +138,7 @@ impl PeriodicTable {
 }
 
 /// Force and moment coefficients of one control volume on one gear: the load [N, N m] per
-/// unit pressure [Pa] in that volume.
+/// unit pressure \[Pa\] in that volume.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct LoadCoefficients {
     /// Force component along x [N/Pa].
@@ -154,9 +154,9 @@ pub struct LoadCoefficients {
 /// An orifice-type connection described by its area and hydraulic diameter (Eq. 2-5).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct OrificeTable {
-    /// Flow area [m2].
+    /// Flow area \[m2\].
     pub area: PeriodicTable,
-    /// Hydraulic diameter D_h = 4 A / wetted perimeter [m] (Eq. 5).
+    /// Hydraulic diameter D_h = 4 A / wetted perimeter \[m\] (Eq. 5).
     pub hydraulic_diameter: PeriodicTable,
 }
 
@@ -172,7 +172,7 @@ pub enum Gear {
 /// The tables of the reference chamber (chamber 0) of one gear, and of its leading tooth.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ChamberTables {
-    /// Chamber volume V(phi) [m3] (3D: integrated over the face width, helix included).
+    /// Chamber volume V(phi) \[m3\] (3D: integrated over the face width, helix included).
     pub volume: PeriodicTable,
     /// dV/dphi [m3/rad], smooth (analytic or from a smooth derivative).
     pub dvolume_dphi: PeriodicTable,
@@ -182,9 +182,9 @@ pub struct ChamberTables {
     pub outlet: OrificeTable,
     /// One entry per groove of the pump definition, in its order.
     pub grooves: Vec<OrificeTable>,
-    /// Local radial clearance at the tip of tooth 0 (between chamber 0 and 1) [m].
+    /// Local radial clearance at the tip of tooth 0 (between chamber 0 and 1) \[m\].
     pub tip_gap: PeriodicTable,
-    /// Length of tooth 0's tip land that the bore covers (sealing length l_tip of Eq. 6) [m];
+    /// Length of tooth 0's tip land that the bore covers (sealing length l_tip of Eq. 6) \[m\];
     /// zero where the tip faces a port opening.
     pub tip_sealing_length: PeriodicTable,
     /// Load of the pressure in this chamber on gear G.
@@ -207,7 +207,7 @@ pub struct MeshConnection {
 /// The constant leakage geometry of one tooth (Eq. 7, 8).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct LeakageGeometry {
-    /// Tip land width (full length of l_tip of Eq. 6) [m].
+    /// Tip land width (full length of l_tip of Eq. 6) \[m\].
     pub tip_land_width: f64,
     /// Sum over the n slices of the tooth profile of b_slice / l_slice (Eq. 7, without the
     /// factor 2 for the two plates) [-].
@@ -231,19 +231,19 @@ pub struct GearPairSummary {
     pub transverse_contact_ratio: f64,
     pub overlap_ratio: f64,
     pub bore_radius_m: f64,
-    /// Shaft-angle advance over the face width from the helix, b tan(beta) / r_p [rad].
+    /// Shaft-angle advance over the face width from the helix, b tan(beta) / r_p \[rad\].
     pub helix_shift_rad: f64,
-    /// Fixed-frame angle of N's tooth 0 (about N's centre) at phi = 0 [rad]; N's tooth k sits
+    /// Fixed-frame angle of N's tooth 0 (about N's centre) at phi = 0 \[rad\]; N's tooth k sits
     /// at `driven_rotation_offset_rad + phi - k pitch`, G's tooth k at `k pitch - phi`.
     pub driven_rotation_offset_rad: f64,
-    /// Circumferential backlash on the working pitch circle [m].
+    /// Circumferential backlash on the working pitch circle \[m\].
     pub backlash_m: f64,
 }
 
 /// Everything the hydraulic and mechanical models read, built once by the Surface Tool.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SurfaceTables {
-    /// Sample spacing [rad].
+    /// Sample spacing \[rad\].
     pub dphi: f64,
     pub summary: GearPairSummary,
     /// Reference chamber of gear G.
@@ -270,7 +270,7 @@ impl SurfaceTables {
         self.drive.volume.len()
     }
 
-    /// Tooth pitch angle 2 pi / z [rad].
+    /// Tooth pitch angle 2 pi / z \[rad\].
     pub fn pitch(&self) -> f64 {
         std::f64::consts::TAU / self.summary.teeth as f64
     }
@@ -293,7 +293,7 @@ impl SurfaceTables {
     }
 
     /// Radial tip gap h_tip of tooth `k` at shaft angle `phi` when the gear's centre is
-    /// displaced by `eccentricity` [m] (fixed frame) from its bore's centre: the bore radius
+    /// displaced by `eccentricity` \[m\] (fixed frame) from its bore's centre: the bore radius
     /// minus the distance from the bore centre to the tooth tip, R - |e + r_a u| (the
     /// `tip_gap` table is the centred value R - r_a).
     pub fn tip_gap_eccentric(&self, gear: Gear, k: usize, phi: f64, eccentricity: [f64; 2]) -> f64 {

@@ -32,13 +32,13 @@
 use crate::fluid::{DensityState, Fluid, RELEASE_ONSET_HALF_WIDTH};
 use std::sync::{Arc, Mutex};
 
-/// Highest tabulated pressure [Pa].
+/// Highest tabulated pressure \[Pa\].
 pub const TABLE_MAX_PRESSURE: f64 = 1e9;
-/// Lowest tabulated gas pressure p - p_v [Pa].
+/// Lowest tabulated gas pressure p - p_v \[Pa\].
 pub const TABLE_MIN_GAS_PRESSURE: f64 = 1e-2;
 /// Required agreement with the exact inverse, relative to the pressure ...
 pub const RELATIVE_ACCURACY: f64 = 1e-10;
-/// ... plus this absolute part [Pa].
+/// ... plus this absolute part \[Pa\].
 pub const ABSOLUTE_ACCURACY: f64 = 1e-6;
 /// Required relative agreement of the slope d rho / dp (the Jacobian's).
 pub const SLOPE_ACCURACY: f64 = 1e-7;
@@ -212,7 +212,7 @@ impl PressureTable {
     }
 
     /// The lowest pressure above which every interval of the upper segment is answered by
-    /// the table [Pa].
+    /// the table \[Pa\].
     pub fn accurate_above(&self) -> f64 {
         let h = &self.high;
         match h.accurate.iter().rposition(|a| !a) {

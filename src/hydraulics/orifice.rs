@@ -23,7 +23,7 @@ pub struct OrificeLaw {
 
 impl OrificeLaw {
     /// Volumetric flow from a to b [m3/s] and its derivative with respect to
-    /// dp = p_a - p_b [m3/s/Pa], for area `area` [m2], hydraulic diameter `dh` [m],
+    /// dp = p_a - p_b [m3/s/Pa], for area `area` \[m2\], hydraulic diameter `dh` \[m\],
     /// density `rho` [kg/m3] and kinematic viscosity `nu` [m2/s].
     #[inline]
     pub fn flow(&self, area: f64, dh: f64, dp: f64, rho: f64, nu: f64) -> (f64, f64) {

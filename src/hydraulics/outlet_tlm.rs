@@ -11,9 +11,9 @@ use serde::{Deserialize, Serialize};
 /// p_port = c + Zc Q at the interface, solved within every step of the pump.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct OutletTlm {
-    /// Volume of the outlet port [m3] (`ports.outlet_volume_cm3`).
+    /// Volume of the outlet port \[m3\] (`ports.outlet_volume_cm3`).
     pub volume: f64,
-    /// Wave variable c [Pa].
+    /// Wave variable c \[Pa\].
     pub c: f64,
     /// Characteristic impedance Zc [Pa s/m3].
     pub zc: f64,
@@ -35,7 +35,7 @@ impl OutletTlm {
         (q_line, d.rho * q_line, mass_from_chambers - d.rho * q_line)
     }
 
-    /// Port-pressure change of a port-mass change `dm` [kg]: dp = dm / (rho' V).
+    /// Port-pressure change of a port-mass change `dm` \[kg\]: dp = dm / (rho' V).
     #[inline]
     pub fn pressure_change(&self, dm: f64, d: DensityState) -> f64 {
         dm / (d.drho_dp * self.volume)

@@ -27,7 +27,7 @@ impl ReleaseTracker {
         }
     }
 
-    /// (largest fraction [-], longest span [rad]) of the revolution, with `sample_angle` the
+    /// (largest fraction [-], longest span \[rad\]) of the revolution, with `sample_angle` the
     /// shaft angle between samples; starts the next revolution.
     pub fn finish(&mut self, sample_angle: f64) -> (f64, f64) {
         let longest = self.samples.iter().copied().max().unwrap_or(0);

@@ -35,7 +35,7 @@ use super::params::{FarEnd, FrictionModel, LineError, LineParams};
 /// exact.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WaveVariables {
-    /// Wave variable c [Pa].
+    /// Wave variable c \[Pa\].
     pub c: f64,
     /// Impedance seen by the pump [Pa s/m3].
     pub zc: f64,
@@ -129,7 +129,7 @@ impl DeliveryLine {
         &self.params
     }
 
-    /// Time step of the characteristic grid, L / (N a) [s].
+    /// Time step of the characteristic grid, L / (N a) \[s\].
     pub fn time_step(&self) -> f64 {
         self.dt
     }
@@ -144,7 +144,7 @@ impl DeliveryLine {
         self.zc
     }
 
-    /// Simulated time since construction [s].
+    /// Simulated time since construction \[s\].
     pub fn time(&self) -> f64 {
         self.time
     }
@@ -161,7 +161,7 @@ impl DeliveryLine {
     }
 
     /// Put the line in the steady state of a constant flow `q` [m3/s] discharging through
-    /// the far end to `p_tank` [Pa]: uniform flow, the far-end pressure of the termination
+    /// the far end to `p_tank` \[Pa\]: uniform flow, the far-end pressure of the termination
     /// and the steady friction gradient upstream. Unsteady-friction states are cleared.
     /// Returns an error for a closed far end with a non-zero flow (no steady state).
     pub fn set_steady_state(&mut self, q: f64, p_tank: f64) -> Result<(), LineError> {
@@ -257,7 +257,7 @@ impl DeliveryLine {
     }
 
     /// Advance one time step dt with the pump delivering `q_in` [m3/s] into the line and
-    /// the far end discharging to `p_tank` [Pa] (ignored for a closed end). Non-finite
+    /// the far end discharging to `p_tank` \[Pa\] (ignored for a closed end). Non-finite
     /// inputs are refused and leave the state untouched.
     pub fn step(&mut self, q_in: f64, p_tank: f64) -> Result<(), LineError> {
         if !q_in.is_finite() || !p_tank.is_finite() {
@@ -335,18 +335,18 @@ impl DeliveryLine {
         Ok(())
     }
 
-    /// Pressure at the pump end (node 0, equal to the lumped volume's) [Pa].
+    /// Pressure at the pump end (node 0, equal to the lumped volume's) \[Pa\].
     pub fn pump_end_pressure(&self) -> f64 {
         self.p[0]
     }
 
-    /// Pressure at the tap, linear between the two nodes around it [Pa].
+    /// Pressure at the tap, linear between the two nodes around it \[Pa\].
     pub fn tap_pressure(&self) -> f64 {
         self.pressure_at(self.params.tap_position_m)
     }
 
-    /// Pressure at a distance x [m] from the pump end (clamped to the line), linear
-    /// between nodes [Pa].
+    /// Pressure at a distance x \[m\] from the pump end (clamped to the line), linear
+    /// between nodes \[Pa\].
     pub fn pressure_at(&self, x: f64) -> f64 {
         let n = self.params.reaches;
         let s = (x / self.dx).clamp(0.0, n as f64);
@@ -361,7 +361,7 @@ impl DeliveryLine {
         self.q[self.params.reaches]
     }
 
-    /// Node pressures from the pump end to the far end [Pa].
+    /// Node pressures from the pump end to the far end \[Pa\].
     pub fn pressures(&self) -> &[f64] {
         &self.p
     }
@@ -372,7 +372,7 @@ impl DeliveryLine {
     }
 
     /// Fluid volume stored by compression (and wall stretch) above zero absolute
-    /// pressure [m3], i.e. the extra fluid, measured at the reference density, that the
+    /// pressure \[m3\], i.e. the extra fluid, measured at the reference density, that the
     /// line holds beyond its geometric volume.
     ///
     /// The line's compliance per reach is A dx / (rho a^2) = dt / Zc, which covers both
@@ -391,18 +391,18 @@ impl DeliveryLine {
         line + self.params.pump_end_volume_m3 * self.p[0] / self.params.bulk_modulus_pa
     }
 
-    /// Geometric volume of the line and the pump-end volume [m3].
+    /// Geometric volume of the line and the pump-end volume \[m3\].
     pub fn geometric_volume(&self) -> f64 {
         self.area * self.params.length_m + self.params.pump_end_volume_m3
     }
 
-    /// Stored fluid mass [kg]: rho (geometric volume + stored volume), with the linear
+    /// Stored fluid mass \[kg\]: rho (geometric volume + stored volume), with the linear
     /// compressibility rho(p) = rho0 (1 + p / beta_eff) of the line model.
     pub fn stored_mass(&self) -> f64 {
         self.params.density_kg_m3 * (self.geometric_volume() + self.stored_volume())
     }
 
-    /// Volume delivered into the line and discharged from it since construction [m3],
+    /// Volume delivered into the line and discharged from it since construction \[m3\],
     /// (sum of Q_in dt, sum of Q_N dt).
     pub fn cumulative_volumes(&self) -> (f64, f64) {
         (self.volume_in, self.volume_out)

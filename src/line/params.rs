@@ -52,41 +52,41 @@ pub enum FrictionModel {
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct LineParams {
-    /// Line length L [m]. Default 1.0 (assumption: the thesis gives no length).
+    /// Line length L \[m\]. Default 1.0 (assumption: the thesis gives no length).
     pub length_m: f64,
-    /// Inner (bore) diameter D [m]. Default 0.010 (assumption).
+    /// Inner (bore) diameter D \[m\]. Default 0.010 (assumption).
     pub inner_diameter_m: f64,
-    /// Wall thickness e [m], for the Korteweg wave speed. Default 0.002 (assumption).
+    /// Wall thickness e \[m\], for the Korteweg wave speed. Default 0.002 (assumption).
     pub wall_thickness_m: f64,
-    /// Young's modulus of the wall E [Pa]. Default 2.1e11 (steel: "rigid duct").
+    /// Young's modulus of the wall E \[Pa\]. Default 2.1e11 (steel: "rigid duct").
     pub young_modulus_pa: f64,
     /// Fluid density rho [kg/m3]. Default 851 (thesis Table 4).
     pub density_kg_m3: f64,
-    /// Effective bulk modulus of the fluid beta [Pa] (including any entrained air).
+    /// Effective bulk modulus of the fluid beta \[Pa\] (including any entrained air).
     /// Default 1.1e9 (11000 bar, thesis Table 4).
     pub bulk_modulus_pa: f64,
     /// Dynamic viscosity mu [Pa s]. Default 0.03763 (thesis Table 4).
     pub viscosity_pa_s: f64,
-    /// Far-end orifice diameter [m]. Default 1.72e-3 (thesis IV.4.2).
+    /// Far-end orifice diameter \[m\]. Default 1.72e-3 (thesis IV.4.2).
     pub orifice_diameter_m: f64,
     /// Far-end orifice discharge coefficient Cd [-]. Default 0.7 (the thesis's C_d,max).
     pub discharge_coefficient: f64,
-    /// Distance of the pressure tap from the pump end [m]. Default 0.1 (assumption: the
+    /// Distance of the pressure tap from the pump end \[m\]. Default 0.1 (assumption: the
     /// issue places transducer P3 near the pump).
     pub tap_position_m: f64,
     /// Number of reaches N of the characteristic grid; time step L / (N a). Default 20.
     pub reaches: usize,
     /// Far-end termination. Default [`FarEnd::Orifice`].
     pub far_end: FarEnd,
-    /// Lumped volume at the pump end (pump outlet passage) [m3]; 0 makes the pump end a
+    /// Lumped volume at the pump end (pump outlet passage) \[m3\]; 0 makes the pump end a
     /// pure flow boundary, which is what a TLM-coupled pump needs. Default 0.
     pub pump_end_volume_m3: f64,
-    /// Absolute wall roughness [m] for the turbulent (Haaland) friction factor.
+    /// Absolute wall roughness \[m\] for the turbulent (Haaland) friction factor.
     /// Default 1.5e-6 (drawn steel tube).
     pub roughness_m: f64,
     /// Wall-shear model. Default [`FrictionModel::Unsteady`].
     pub friction: FrictionModel,
-    /// Uniform initial pressure, absolute [Pa]. Default 1e5.
+    /// Uniform initial pressure, absolute \[Pa\]. Default 1e5.
     pub initial_pressure_pa: f64,
 }
 
@@ -187,7 +187,7 @@ impl LineParams {
         Ok(())
     }
 
-    /// Bore cross-section A [m2].
+    /// Bore cross-section A \[m2\].
     pub fn area_m2(&self) -> f64 {
         std::f64::consts::PI * 0.25 * self.inner_diameter_m * self.inner_diameter_m
     }

@@ -204,17 +204,17 @@ pub struct FilmSolution {
     pub load_normal: f64,
     /// Sommerfeld number `S = (R/c)^2 eta N / P = 1 / (6 pi w*)`, `w*` the load magnitude.
     pub sommerfeld: f64,
-    /// Attitude angle [rad]: from the load line to the line of centres, in the direction of
+    /// Attitude angle \[rad\]: from the load line to the line of centres, in the direction of
     /// rotation.
     pub attitude_angle: f64,
     /// Peak film pressure in units of `6 U eta R / c^2` (Eq. 76).
     pub peak_pressure: f64,
-    /// Angle of the peak pressure from the maximum film line [rad].
+    /// Angle of the peak pressure from the maximum film line \[rad\].
     pub peak_angle: f64,
     /// Mean (projected-area) pressure `P = W/(L D)` over the peak film pressure, the
     /// `P / p_max` of the Raimondi-Boyd charts.
     pub mean_to_peak_pressure_ratio: f64,
-    /// Circumferential extent of the pressurised film at the mid-plane [rad].
+    /// Circumferential extent of the pressurised film at the mid-plane \[rad\].
     pub film_extent: f64,
     /// Friction torque on the journal in units of `eta omega R^3 L / c` (see
     /// [`friction_torque_star`]): `int int dtheta dy* / h*` (Couette shear of a full film
@@ -744,7 +744,7 @@ impl BearingTable {
         )
     }
 
-    /// Interpolated attitude angle [rad] at `e`. As e -> 0 it tends to a limit that depends
+    /// Interpolated attitude angle \[rad\] at `e`. As e -> 0 it tends to a limit that depends
     /// on L/D: 90 deg only for a short bearing; with the Reynolds condition the film spans
     /// more than 180 deg (Raimondi & Boyd: 85 deg at L/D = 1, 70.9 deg at L/D = infinity).
     pub fn attitude_angle(&self, e: f64) -> Result<f64, BearingError> {
@@ -906,11 +906,11 @@ pub struct BearingFriction {
 /// Geometry of one plain journal bearing, SI.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct JournalBearing {
-    /// Journal diameter D [m].
+    /// Journal diameter D \[m\].
     pub diameter: f64,
-    /// Bearing length L [m].
+    /// Bearing length L \[m\].
     pub length: f64,
-    /// Radial clearance c [m].
+    /// Radial clearance c \[m\].
     pub radial_clearance: f64,
 }
 
@@ -967,9 +967,9 @@ pub enum Rotation {
 /// The load on one bearing and its running conditions, SI.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BearingLoad {
-    /// Magnitude of the radial force the journal puts on the film [N] (>= 0).
+    /// Magnitude of the radial force the journal puts on the film \[N\] (>= 0).
     pub magnitude: f64,
-    /// Direction of that force in the fixed frame [rad], from +x towards +y.
+    /// Direction of that force in the fixed frame \[rad\], from +x towards +y.
     pub direction: f64,
     /// Journal speed [rad/s] (> 0); the sense is [`BearingLoad::rotation`].
     pub speed: f64,
@@ -1016,15 +1016,15 @@ pub struct BearingOperatingPoint {
     pub sommerfeld: f64,
     /// Eccentricity ratio e/c.
     pub eccentricity_ratio: f64,
-    /// Attitude angle [rad], from the load line to the line of centres.
+    /// Attitude angle \[rad\], from the load line to the line of centres.
     pub attitude_angle: f64,
-    /// Minimum film thickness c (1 - e) [m].
+    /// Minimum film thickness c (1 - e) \[m\].
     pub min_film_thickness: f64,
-    /// Direction of the journal centre from the bearing centre [rad], fixed frame.
+    /// Direction of the journal centre from the bearing centre \[rad\], fixed frame.
     pub centre_angle: f64,
-    /// Journal centre x relative to the bearing centre [m] (Eq. 85-86).
+    /// Journal centre x relative to the bearing centre \[m\] (Eq. 85-86).
     pub centre_x: f64,
-    /// Journal centre y relative to the bearing centre [m] (Eq. 85-86).
+    /// Journal centre y relative to the bearing centre \[m\] (Eq. 85-86).
     pub centre_y: f64,
 }
 

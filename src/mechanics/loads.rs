@@ -104,27 +104,27 @@ use serde::{Deserialize, Serialize};
 /// evaluation of a 12-tooth pump.
 const STACK_TEETH: usize = 16;
 
-/// The loads on one gear at one instant (fixed frame; forces [N], moments [N m] CCW positive
+/// The loads on one gear at one instant (fixed frame; forces \[N\], moments [N m] CCW positive
 /// about the gear's own centre, axial forces +z towards the rear plate).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct GearLoads {
-    /// Pressure force (Eq. 43-50) [N].
+    /// Pressure force (Eq. 43-50) \[N\].
     pub pressure_force: [f64; 2],
     /// Pressure moment (Eq. 14-21) [N m].
     pub pressure_moment: f64,
-    /// Axial pressure force (Eq. 60-62) [N].
+    /// Axial pressure force (Eq. 60-62) \[N\].
     pub pressure_axial: f64,
-    /// Tip friction force (Eq. 51-52) [N] and moment (Eq. 29-31) [N m].
+    /// Tip friction force (Eq. 51-52) \[N\] and moment (Eq. 29-31) [N m].
     pub tip_friction_force: [f64; 2],
     pub tip_friction_moment: f64,
-    /// Side friction force (Eq. 53-54) [N] and moment (Eq. 33-37) [N m], both plates.
+    /// Side friction force (Eq. 53-54) \[N\] and moment (Eq. 33-37) [N m], both plates.
     pub side_friction_force: [f64; 2],
     pub side_friction_moment: f64,
-    /// Radial-leakage friction force (Eq. 55-59) [N] and moment (Eq. 38-41) [N m].
+    /// Radial-leakage friction force (Eq. 55-59) \[N\] and moment (Eq. 38-41) [N m].
     pub radial_friction_force: [f64; 2],
     pub radial_friction_moment: f64,
-    /// Teeth contact force on this gear (Eq. 64-65) [N], its moment [N m] and its axial
-    /// component (Eq. 66) [N].
+    /// Teeth contact force on this gear (Eq. 64-65) \[N\], its moment [N m] and its axial
+    /// component (Eq. 66) \[N\].
     pub contact_force: [f64; 2],
     pub contact_moment: f64,
     pub contact_axial: f64,
@@ -144,7 +144,7 @@ impl GearLoads {
         self.tip_friction_moment + self.side_friction_moment + self.radial_friction_moment
     }
 
-    /// Net radial (x, y) force on the gear, Eq. 67-68 [N]: what its bearings must carry.
+    /// Net radial (x, y) force on the gear, Eq. 67-68 \[N\]: what its bearings must carry.
     pub fn total_force(&self) -> [f64; 2] {
         let mut f = [0.0; 2];
         for part in [
@@ -160,26 +160,26 @@ impl GearLoads {
         f
     }
 
-    /// Net axial force, Eq. 69 [N] (the thrust the wear plates must carry).
+    /// Net axial force, Eq. 69 \[N\] (the thrust the wear plates must carry).
     pub fn total_axial(&self) -> f64 {
         self.pressure_axial + self.contact_axial
     }
 
-    /// Magnitude of the radial force, Eq. 70-71 [N].
+    /// Magnitude of the radial force, Eq. 70-71 \[N\].
     pub fn radial_magnitude(&self) -> f64 {
         let f = self.total_force();
         f[0].hypot(f[1])
     }
 
     /// Direction of the radial force from +x towards +y, Eq. 70-71 (atan2, all quadrants)
-    /// [rad].
+    /// \[rad\].
     pub fn direction(&self) -> f64 {
         let f = self.total_force();
         f[1].atan2(f[0])
     }
 
     /// Polar angle of the 3D resultant from the +z axis, Eq. 72-73 (theta = arccot(F_z /
-    /// F_radial)) [rad]; pi/2 for spur gears.
+    /// F_radial)) \[rad\]; pi/2 for spur gears.
     pub fn polar_angle(&self) -> f64 {
         self.radial_magnitude().atan2(self.total_axial())
     }
@@ -190,7 +190,7 @@ impl GearLoads {
 pub struct PumpLoads {
     pub drive: GearLoads,
     pub driven: GearLoads,
-    /// Contact force along the transverse line of action [N] (Eq. 63), positive when G
+    /// Contact force along the transverse line of action \[N\] (Eq. 63), positive when G
     /// drives N.
     pub contact_force: f64,
     /// Driving-shaft torque, Eq. 12-13 without the neglected terms [N m], positive when the
@@ -655,7 +655,7 @@ impl LoadModel {
         self
     }
 
-    /// Base radius of the working line of action r_b [m].
+    /// Base radius of the working line of action r_b \[m\].
     pub fn base_radius(&self) -> f64 {
         self.base_radius
     }

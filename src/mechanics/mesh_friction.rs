@@ -40,7 +40,7 @@
 //! ASLE Transactions 4 (1961) 59-70, fitted to disc-machine tests of gear steels with
 //! mineral oils: mu = 0.0127 C_R log10(3.17e8 W / (nu v_s v_sum^2)) with W the normal load
 //! per unit face width [lbf/in], nu the oil's absolute viscosity at the inlet temperature
-//! [cP], v_s, v_sum the sliding and sum speeds [in/s]. In SI (W [N/m], speeds [m/s],
+//! \[cP\], v_s, v_sum the sliding and sum speeds [in/s]. In SI (W [N/m], speeds [m/s],
 //! viscosity [mPa s]) the constant is 3.17e8 / (175.127 x 39.37^3) = 29.66. The roughness
 //! factor C_R = 50 / (50 - S) (S the mean rms roughness of the flanks in micro-inch) is 1
 //! here: smooth flanks, the pump definition having no roughness (a ground finish of
@@ -107,12 +107,12 @@ pub enum Flank {
 /// One contact of the loaded line in one slice of the face.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Contact {
-    /// Signed distance from the pitch point along the line (> 0 towards the inlet) [m].
+    /// Signed distance from the pitch point along the line (> 0 towards the inlet) \[m\].
     pub s: f64,
-    /// Radii of curvature of G's and N's involutes at the contact [m].
+    /// Radii of curvature of G's and N's involutes at the contact \[m\].
     pub rho_drive: f64,
     pub rho_driven: f64,
-    /// The contact point in the fixed frame [m].
+    /// The contact point in the fixed frame \[m\].
     pub point: [f64; 2],
     /// Share of the transverse contact force carried here (the shares sum to 1).
     pub share: f64,
@@ -121,9 +121,9 @@ pub struct Contact {
 /// The friction of the contacts at one instant, per unit transverse contact force.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct MeshFrictionMoments {
-    /// Friction moment on G, CCW positive, per newton of |F_t| [m].
+    /// Friction moment on G, CCW positive, per newton of |F_t| \[m\].
     pub on_drive: f64,
-    /// Friction moment on N, CCW positive, per newton of |F_t| [m].
+    /// Friction moment on N, CCW positive, per newton of |F_t| \[m\].
     pub on_driven: f64,
 }
 
@@ -182,7 +182,7 @@ impl MeshFriction {
         2.0 * omega.abs() * self.rolling_arm
     }
 
-    /// Half length of the path of contact [m].
+    /// Half length of the path of contact \[m\].
     pub fn half_path(&self) -> f64 {
         self.half_path
     }
@@ -252,7 +252,7 @@ impl MeshFriction {
 
     /// Friction moments per unit transverse contact force at shaft angle `phi`, shaft
     /// speed `omega`, viscosity `viscosity` [Pa s], with the friction coefficients taken at
-    /// the transverse contact force `f_t` [N] (its sign picks the loaded flanks).
+    /// the transverse contact force `f_t` \[N\] (its sign picks the loaded flanks).
     pub fn moments(&self, phi: f64, f_t: f64, omega: f64, viscosity: f64) -> MeshFrictionMoments {
         let mut m = MeshFrictionMoments::default();
         if f_t == 0.0 || omega == 0.0 {
@@ -284,7 +284,7 @@ impl MeshFriction {
         m
     }
 
-    /// The power the contact friction dissipates [W] at shaft angle `phi` under the
+    /// The power the contact friction dissipates \[W\] at shaft angle `phi` under the
     /// transverse contact force `f_t` (coefficients at `f_t` too): the sum of mu F_n v_s
     /// over the contacts, v_s from the rigid-body velocities of the two gears at each
     /// contact point (independent of the moment arms [`Self::moments`] uses).

@@ -36,7 +36,7 @@ use crate::geometry::Gear;
 use serde::{Deserialize, Serialize};
 use std::sync::{Arc, Mutex};
 
-/// Convergence tolerance of the micromotion loop: largest move of a gear centre [m].
+/// Convergence tolerance of the micromotion loop: largest move of a gear centre \[m\].
 pub const CENTRE_TOLERANCE: f64 = 0.1e-6;
 /// Largest number of centre updates of the micromotion loop.
 pub const MAX_ITERATIONS: u32 = 10;
@@ -59,17 +59,17 @@ pub enum MicromotionMode {
 /// The bearings of one gear under a mean load.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct BearingReport {
-    /// Load on each of the two bearings [N].
+    /// Load on each of the two bearings \[N\].
     pub load: f64,
-    /// Direction of the load from +x towards +y [rad].
+    /// Direction of the load from +x towards +y \[rad\].
     pub load_angle: f64,
     pub sommerfeld: f64,
     pub eccentricity_ratio: f64,
-    /// Attitude angle [rad].
+    /// Attitude angle \[rad\].
     pub attitude_angle: f64,
-    /// Minimum film thickness [m].
+    /// Minimum film thickness \[m\].
     pub min_film_thickness: f64,
-    /// Journal (= gear) centre relative to the bearing centre [m], Eq. 85-86.
+    /// Journal (= gear) centre relative to the bearing centre \[m\], Eq. 85-86.
     pub centre: [f64; 2],
 }
 
@@ -128,7 +128,7 @@ impl Bearings {
         })
     }
 
-    /// Operating point of the bearings of `gear` under its net radial force `force` [N]
+    /// Operating point of the bearings of `gear` under its net radial force `force` \[N\]
     /// at shaft speed `omega` [rad/s] and film viscosity `viscosity` [Pa s].
     pub fn operating_point(
         &self,
@@ -160,7 +160,7 @@ fn bearing_load(gear: Gear, force: [f64; 2], omega: f64, viscosity: f64) -> Bear
 
 impl Bearings {
     /// Friction torque of the two bearings of a gear [N m] under its net radial force
-    /// `force` [N] at journal speed `omega` [rad/s] (>= 0; 0 gives 0) and film viscosity
+    /// `force` \[N\] at journal speed `omega` [rad/s] (>= 0; 0 gives 0) and film viscosity
     /// `viscosity` [Pa s] (`BearingTable::friction_torque`, each bearing carrying half the
     /// force). NaN for invalid inputs (non-finite force), which the model reports.
     pub fn friction_torque(&self, gear: Gear, force: [f64; 2], omega: f64, viscosity: f64) -> f64 {
@@ -175,7 +175,7 @@ impl Bearings {
     }
 }
 
-/// Largest distance between two sets of gear-centre offsets [m].
+/// Largest distance between two sets of gear-centre offsets \[m\].
 pub fn largest_move(a: &[[f64; 2]; 2], b: &[[f64; 2]; 2]) -> f64 {
     (0..2)
         .map(|g| (a[g][0] - b[g][0]).hypot(a[g][1] - b[g][1]))
@@ -206,9 +206,9 @@ pub struct MicromotionReport {
     pub iterations: u32,
     /// Whether the last computed move was below [`CENTRE_TOLERANCE`].
     pub converged: bool,
-    /// The last computed move [m].
+    /// The last computed move \[m\].
     pub last_move: f64,
-    /// Final gear-centre offsets [m] (G, N).
+    /// Final gear-centre offsets \[m\] (G, N).
     pub centre_offsets: [[f64; 2]; 2],
 }
 

@@ -12,7 +12,7 @@ pub struct ModelParameters {
     /// Relative tolerance of the chamber masses (a pressure error of rtol x bulk modulus).
     /// Default 1e-6 (see the module documentation for the measurements behind it).
     pub rtol: f64,
-    /// Sample spacing of the surface tables [rad]. Default 0.25 deg.
+    /// Sample spacing of the surface tables \[rad\]. Default 0.25 deg.
     pub table_step: f64,
     /// Gear centres fixed at the bore centres (default) or placed by the journal bearings
     /// under the revolution-averaged loads (`mechanics::micromotion`).
@@ -75,9 +75,9 @@ pub const MAX_SHAFT_SPEED: f64 = 2000.0;
 /// The inputs at one instant, SI units.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Inputs {
-    /// Inlet port pressure, absolute [Pa].
+    /// Inlet port pressure, absolute \[Pa\].
     pub p_inlet: f64,
-    /// Outlet port pressure, absolute [Pa].
+    /// Outlet port pressure, absolute \[Pa\].
     pub p_outlet: f64,
     /// Driving-shaft speed [rad/s], >= 0 (reverse rotation is not modelled).
     pub omega: f64,
@@ -202,7 +202,7 @@ impl PumpModel {
     }
 
     /// Set the transmission-line variables of the outlet (held until the next call): the
-    /// wave variable c [Pa] and the characteristic impedance Zc [Pa s/m3] of the line at
+    /// wave variable c \[Pa\] and the characteristic impedance Zc [Pa s/m3] of the line at
     /// its pump end. Only for a model built with `OutletCoupling::TransmissionLine`.
     pub fn set_outlet_wave(&mut self, c: f64, zc: f64) -> Result<(), ModelError> {
         if !(c.is_finite() && c.abs() < 1e9) {

@@ -10,7 +10,7 @@ use std::f64::consts::TAU;
 use std::sync::Arc;
 
 impl PumpModel {
-    /// Present gear-centre offsets from the bore centres [m] (G, N).
+    /// Present gear-centre offsets from the bore centres \[m\] (G, N).
     pub fn centre_offsets(&self) -> [[f64; 2]; 2] {
         self.network.centre_offsets
     }
@@ -30,7 +30,7 @@ impl PumpModel {
         s.output_volumes_phi = None;
     }
 
-    /// Displace the gear centres from their bore centres by `offsets` [m] (G, N), which
+    /// Displace the gear centres from their bore centres by `offsets` \[m\] (G, N), which
     /// changes the local tip gaps from now on. Offsets beyond the bearings' radial clearance
     /// are refused. A change is a discontinuity of the right-hand side: the integrator is
     /// restarted from the current state.

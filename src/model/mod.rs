@@ -46,11 +46,11 @@
 //! first-order lag whose time constant is one revolution, applied at the communication
 //! point that ends the revolution (a restart of the integrator, as for an input step).
 //!
-//! Files: [`inputs`] (parameters, inputs and their ramps), [`rhs`] (the right-hand side and
-//! its Jacobian-vector product, with their scratch), [`outputs`] (outputs at a state and at
-//! the end of a step), [`step`] (stepping, stall guard, periodic steady state),
-//! [`revolution`] (uniform-angle samples and the per-revolution bookkeeping), [`state`]
-//! (save, restore, serialize), [`micromotion`] (the gear-centre iteration); the outlet's
+//! Files: `inputs` (parameters, inputs and their ramps), `rhs` (the right-hand side and
+//! its Jacobian-vector product, with their scratch), `outputs` (outputs at a state and at
+//! the end of a step), `step` (stepping, stall guard, periodic steady state),
+//! `revolution` (uniform-angle samples and the per-revolution bookkeeping), `state`
+//! (save, restore, serialize), `micromotion` (the gear-centre iteration); the outlet's
 //! transmission-line port equation is `hydraulics::outlet_tlm`.
 
 mod inputs;
@@ -309,7 +309,7 @@ impl PumpModel {
         self.integrator.time()
     }
 
-    /// Chamber pressures [Pa]: G0..G(z-1), N0..N(z-1).
+    /// Chamber pressures \[Pa\]: G0..G(z-1), N0..N(z-1).
     pub fn chamber_pressures(&self) -> Vec<f64> {
         self.pressures_of(&self.y)
     }
@@ -329,7 +329,7 @@ impl PumpModel {
     }
 
     /// Debug option: record every accepted internal step as (driving-shaft angle at its
-    /// start [rad], step size [s]) from now on (`on = false` stops and clears the record).
+    /// start \[rad\], step size \[s\]) from now on (`on = false` stops and clears the record).
     /// For the step-size histograms of the simulate bench; not part of a saved state.
     pub fn record_steps(&mut self, on: bool) {
         self.step_log = on.then(Vec::new);

@@ -16,11 +16,11 @@ pub(super) struct PointOutputs {
 /// Outputs at the end of a step.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct StepOutputs {
-    /// Time [s].
+    /// Time \[s\].
     pub time: f64,
-    /// Driving-shaft angle, accumulated [rad].
+    /// Driving-shaft angle, accumulated \[rad\].
     pub shaft_angle: f64,
-    /// Pressure at the outlet interface [Pa]: the input, or with TLM the port volume's.
+    /// Pressure at the outlet interface \[Pa\]: the input, or with TLM the port volume's.
     pub outlet_pressure: f64,
     /// Delivery flow into the outlet port at the communication point [m3/s] (outlet
     /// density), averaged over the last one to two table steps of shaft rotation: the
@@ -50,7 +50,7 @@ pub struct StepOutputs {
     pub delivery_flow_avg: f64,
     /// Suction flow averaged over the last step [m3/s].
     pub suction_flow_avg: f64,
-    /// Volume delivered since the start [m3].
+    /// Volume delivered since the start \[m3\].
     pub delivered_volume: f64,
     /// Tip, side and radial leakage at the communication point [m3/s].
     pub tip_leakage: f64,

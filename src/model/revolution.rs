@@ -11,7 +11,7 @@ use std::f64::consts::TAU;
 pub struct RevolutionStats {
     /// Index of the revolution (0 = the first).
     pub index: u64,
-    /// Duration [s].
+    /// Duration \[s\].
     pub duration: f64,
     /// Mean delivery flow [m3/s].
     pub mean_delivery_flow: f64,
@@ -21,11 +21,11 @@ pub struct RevolutionStats {
     pub volumetric_efficiency: f64,
     /// (max - min) / mean of the delivery flow over the revolution [-].
     pub flow_nonuniformity: f64,
-    /// Highest and lowest chamber pressure over the revolution [Pa].
+    /// Highest and lowest chamber pressure over the revolution \[Pa\].
     pub max_chamber_pressure: f64,
     pub min_chamber_pressure: f64,
     /// Largest released-gas (and vapour) volume fraction of any chamber [-], and the
-    /// longest shaft-angle span over which one chamber holds released gas [rad].
+    /// longest shaft-angle span over which one chamber holds released gas \[rad\].
     #[serde(default)]
     pub max_released_gas_fraction: f64,
     #[serde(default)]
@@ -42,9 +42,9 @@ pub struct RevolutionStats {
 /// Revolution-averaged loads of one gear and its bearings.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct GearMeanLoads {
-    /// Mean net radial force on the gear (Eq. 67-68) [N].
+    /// Mean net radial force on the gear (Eq. 67-68) \[N\].
     pub force: [f64; 2],
-    /// Mean axial force on the gear (Eq. 69) [N].
+    /// Mean axial force on the gear (Eq. 69) \[N\].
     pub axial_force: f64,
     /// Bearings under the mean force; `None` when no film can carry it (see
     /// `RevolutionLoads::bearing_error`) or the speed is zero.
@@ -65,7 +65,7 @@ pub struct RevolutionLoads {
     pub mean_bearing_friction_torque: f64,
     #[serde(default)]
     pub mean_mesh_friction_torque: f64,
-    /// Mean contact force along the line of action [N].
+    /// Mean contact force along the line of action \[N\].
     pub mean_contact_force: f64,
     /// (p_out - p_in) D / (2 pi T_mean), D the table displacement [-].
     pub hydromechanical_efficiency: f64,
@@ -73,40 +73,40 @@ pub struct RevolutionLoads {
     pub total_efficiency: f64,
     /// Why a bearing operating point is missing (overload), if it is.
     pub bearing_error: Option<String>,
-    /// Gear-centre offsets during this revolution [m] (G, N).
+    /// Gear-centre offsets during this revolution \[m\] (G, N).
     pub centre_offsets: [[f64; 2]; 2],
 }
 
 /// Samples of one revolution at uniform shaft angle (for ripple plots and the FFT).
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct RevolutionTrace {
-    /// Shaft angle within the revolution [rad].
+    /// Shaft angle within the revolution \[rad\].
     pub angle: Vec<f64>,
     pub time: Vec<f64>,
     /// Delivery and suction flows averaged over the sample interval that ends at this
     /// sample [m3/s]: delivered (sucked) volume over the interval / its duration, from the
     /// quadrature states. Unlike the orifice flows at an instant, this does not amplify the
-    /// error of the chamber pressures (see [`StepOutputs::delivery_flow`]). The first
+    /// error of the chamber pressures (see [`StepOutputs::delivery_flow`](super::StepOutputs::delivery_flow)). The first
     /// sample of a run, which has no interval behind it, holds the instantaneous flow.
     pub delivery_flow: Vec<f64>,
     pub suction_flow: Vec<f64>,
     pub torque: Vec<f64>,
-    /// Pressure of chamber G0 [Pa].
+    /// Pressure of chamber G0 \[Pa\].
     pub chamber_pressure: Vec<f64>,
-    /// Pressure at the outlet interface [Pa].
+    /// Pressure at the outlet interface \[Pa\].
     pub outlet_pressure: Vec<f64>,
     /// Pressure part of the torque [N m].
     #[serde(default)]
     pub pressure_torque: Vec<f64>,
-    /// Net radial force on G and on N (Eq. 67-68) [N].
+    /// Net radial force on G and on N (Eq. 67-68) \[N\].
     #[serde(default)]
     pub drive_force: Vec<[f64; 2]>,
     #[serde(default)]
     pub driven_force: Vec<[f64; 2]>,
-    /// Net axial force on G and on N (Eq. 69) [N].
+    /// Net axial force on G and on N (Eq. 69) \[N\].
     #[serde(default)]
     pub axial_force: Vec<[f64; 2]>,
-    /// Contact force along the line of action (Eq. 63) [N].
+    /// Contact force along the line of action (Eq. 63) \[N\].
     #[serde(default)]
     pub contact_force: Vec<f64>,
     /// Bearing and teeth-contact friction parts of the torque [N m].

@@ -9,7 +9,7 @@ use std::f64::consts::TAU;
 /// Internal steps over which [`PumpModel::step_to`] checks that the integration advances.
 pub const STALL_WINDOW_STEPS: u32 = 100_000;
 
-/// Smallest mean internal step over such a window [s]: a run below it has stalled. Normal
+/// Smallest mean internal step over such a window \[s\]: a run below it has stalled. Normal
 /// runs take 1e-6 s (20000 rev/min) to 1e-4 s per step; a stalled one took 1e-12 s.
 pub const STALL_MEAN_STEP: f64 = 1e-10;
 

@@ -49,14 +49,14 @@ use rayon::prelude::*;
 pub struct WindowOptions {
     /// Number n of TF2 points (Eq. 93).
     pub points: usize,
-    /// Their spacing dphi [rad].
+    /// Their spacing dphi \[rad\].
     pub spacing: f64,
-    /// Grid step of the section angles [rad]; `spacing` is rounded to a whole number of it.
+    /// Grid step of the section angles \[rad\]; `spacing` is rounded to a whole number of it.
     pub step: f64,
-    /// Half-width of the angle window about phi_DC_MIN [rad]; below half a pitch, where the
+    /// Half-width of the angle window about phi_DC_MIN \[rad\]; below half a pitch, where the
     /// next chamber's minimum is.
     pub half_window: f64,
-    /// Step of the chamber-volume table phi_DC_MIN is read from [rad].
+    /// Step of the chamber-volume table phi_DC_MIN is read from \[rad\].
     pub table_step: f64,
 }
 
@@ -94,7 +94,7 @@ pub struct SectionSample {
 }
 
 impl SectionSample {
-    /// Area of the chamber inside the rectangle [x0, x1, y0, y1] [m2].
+    /// Area of the chamber inside the rectangle [x0, x1, y0, y1] \[m2\].
     pub fn overlap(&self, rect: [f64; 4]) -> f64 {
         self.rings
             .iter()
@@ -107,7 +107,7 @@ impl SectionSample {
 /// One gear's reference chamber around its phi_DC_MIN.
 #[derive(Debug, Clone)]
 pub struct ChamberWindow {
-    /// phi_DC_MIN [rad] (shaft angle, the front plate's section angle).
+    /// phi_DC_MIN \[rad\] (shaft angle, the front plate's section angle).
     pub phi_min: f64,
     /// [front, rear] sections.
     pub plates: [Vec<SectionSample>; 2],
@@ -121,30 +121,30 @@ pub struct ChamberWindow {
 pub struct MeshWindow {
     /// [G, N].
     pub chambers: [ChamberWindow; 2],
-    /// Grid step [rad]; sample j of a plate is at phi_min + (j - J) step.
+    /// Grid step \[rad\]; sample j of a plate is at phi_min + (j - J) step.
     pub step: f64,
     /// J: samples per plate are 2 J + 1.
     pub half_samples: usize,
     /// TF2 points n and their spacing in grid steps.
     pub points: usize,
     pub spacing_steps: usize,
-    /// Centre distance a and normal module m_n [m].
+    /// Centre distance a and normal module m_n \[m\].
     pub center_distance: f64,
     pub module: f64,
-    /// Scales of the dimensionless sum: the tooth pitch angle [rad].
+    /// Scales of the dimensionless sum: the tooth pitch angle \[rad\].
     pub angle_scale: f64,
 }
 
 /// TF1 and TF2 of one groove.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GrooveObjectives {
-    /// phi_GRV [rad].
+    /// phi_GRV \[rad\].
     pub phi_grv: f64,
-    /// TF1 [rad].
+    /// TF1 \[rad\].
     pub tf1: f64,
-    /// TF2 [m2].
+    /// TF2 \[m2\].
     pub tf2: f64,
-    /// Mean chamber area at the TF2 points [m2] (the scale of TF2).
+    /// Mean chamber area at the TF2 points \[m2\] (the scale of TF2).
     pub area_scale: f64,
 }
 
@@ -378,7 +378,7 @@ fn check_options(o: &WindowOptions) -> Result<(usize, usize), OptimizeError> {
     Ok(((o.half_window / o.step).ceil() as usize, spacing_steps))
 }
 
-/// Angle of the minimum of a periodic table [rad]: the smallest sample refined by the
+/// Angle of the minimum of a periodic table \[rad\]: the smallest sample refined by the
 /// parabola through it and its two neighbours.
 pub fn minimum_angle(table: &PeriodicTable, dphi: f64) -> f64 {
     let v = &table.values;

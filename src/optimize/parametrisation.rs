@@ -68,13 +68,13 @@ impl ParameterRange {
 /// The grid of one plate's design (the same for both plates).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ParameterSpace {
-    /// Groove width W [m_n].
+    /// Groove width W \[m_n\].
     pub width: ParameterRange,
-    /// Groove height h [m_n].
+    /// Groove height h \[m_n\].
     pub height: ParameterRange,
-    /// Delivery groove distance d1 [m_n].
+    /// Delivery groove distance d1 \[m_n\].
     pub delivery_distance: ParameterRange,
-    /// Suction groove distance d2 [m_n].
+    /// Suction groove distance d2 \[m_n\].
     pub suction_distance: ParameterRange,
 }
 

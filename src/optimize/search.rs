@@ -98,7 +98,7 @@ pub fn groove_evaluations(space: &ParameterSpace) -> usize {
 }
 
 /// The minimum of the weighted TF1 + TF2 over the grid of `space` on both plates, among
-/// the designs whose delivery grooves close no later than `max_overlap` [rad] after the
+/// the designs whose delivery grooves close no later than `max_overlap` \[rad\] after the
 /// first suction groove opens, on each gear's chamber (0: no overlap). `progress` is called
 /// with the number of grooves just evaluated.
 pub fn exhaustive_search(

@@ -85,7 +85,7 @@ pub struct SolverSettings {
     pub rtol: f64,
     /// Absolute tolerance of each state, in that state's unit.
     pub atol: Vec<f64>,
-    /// First step size [s].
+    /// First step size \[s\].
     pub initial_step: f64,
 }
 
@@ -198,7 +198,7 @@ impl StiffIntegrator {
         self.nstates
     }
 
-    /// Current time [s].
+    /// Current time \[s\].
     pub fn time(&self) -> f64 {
         self.cell.with_dependent(|_, s| s.state().t)
     }
