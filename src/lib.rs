@@ -16,7 +16,13 @@
 //! * [`mechanics`]: pressure forces, torque, journal bearings.
 //! * [`line`]: a 1D delivery line (method of characteristics).
 //! * [`model`]: `PumpModel`, the FMI-agnostic seam driven by both the CLI and the FFI.
-//! * `fmi2` and `fmu`: the FMI 2.0 Co-Simulation layer and the `.fmu` packaging.
+//! * `fmi2`: the FMI 2.0 Co-Simulation layer (the exported C functions in `fmi2::ffi`).
+//! * `fmu` (features `package`, `importer`): the modelDescription.xml writer, the `.fmu`
+//!   packaging and the importer that runs packaged FMUs; not part of the FMU's library.
+
+// Safe code everywhere: the one exception is the C boundary `fmi2::ffi`, which allows
+// unsafe code for itself (it is the only `allow(unsafe_code)` of the crate).
+#![deny(unsafe_code)]
 
 pub mod cache;
 pub mod config;
@@ -29,6 +35,7 @@ pub use config::PumpDefinition;
 pub use error::{ConfigError, GeometryError};
 pub mod fluid;
 pub mod fmi2;
+#[cfg(feature = "package")]
 pub mod fmu;
 pub mod hydraulics;
 pub mod model;

@@ -8,7 +8,7 @@
 #![allow(non_snake_case)]
 #![allow(clippy::missing_safety_doc)]
 
-use super::{registry, FmuState, Instance, Status};
+use super::{registry, FmuState, Function, Instance, Status};
 use fmi_sys::fmi2::*;
 use std::ffi::{c_char, CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -124,9 +124,21 @@ unsafe fn state_ref<'a>(inst: &Instance, s: fmi2FMUstate) -> Option<&'a mut Stat
     Some(unsafe { &mut *b })
 }
 
-/// The boundary of every function that takes an instance: pointer check, panic catch.
+/// The boundary of every function that takes an instance, given its identity
+/// (`fmi2DoStep`: a [`Function`], whose name and state mask every check takes): the
+/// component-pointer check, then with `checked` the state check of the function, the body
+/// with `$f` the function, and the panic catch (fmi2Fatal, logged under the function's name).
 macro_rules! ffi_boundary {
-    ($name:literal, $c:expr, |$inst:ident| $body:block) => {{
+    ($function:ident, $c:expr, checked |$inst:ident, $f:ident| $body:block) => {
+        ffi_boundary!($function, $c, |$inst, $f| {
+            if let Err(status) = $inst.allowed($f) {
+                return status;
+            }
+            $body
+        })
+    };
+    ($function:ident, $c:expr, |$inst:ident, $f:ident| $body:block) => {{
+        let $f = Function::$function;
         match unsafe { instance_ptr($c) } {
             None => fmi2Status_fmi2Error,
             Some(ptr) => {
@@ -138,7 +150,7 @@ macro_rules! ffi_boundary {
                     Ok(status) => status as fmi2Status,
                     Err(payload) => {
                         let instance = unsafe { &mut *ptr };
-                        instance.set_fatal($name, &panic_text(payload.as_ref()));
+                        instance.set_fatal($f, &panic_text(payload.as_ref()));
                         fmi2Status_fmi2Fatal
                     }
                 }
@@ -147,12 +159,12 @@ macro_rules! ffi_boundary {
     }};
 }
 
-/// Refuse a call whose pointer argument is null.
+/// Refuse the call `$f` when a pointer argument is null (`$opt` is `None`), naming it.
 macro_rules! require {
-    ($inst:ident, $name:literal, $opt:expr, $what:literal) => {
+    ($inst:ident, $f:ident, $opt:expr, $what:literal) => {
         match $opt {
             Some(v) => v,
-            None => return $inst.refuse($name, concat!($what, " is NULL")),
+            None => return $inst.refuse($f, concat!($what, " is NULL")),
         }
     };
 }
@@ -198,17 +210,17 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
     nCategories: usize,
     categories: *const fmi2String,
 ) -> fmi2Status {
-    ffi_boundary!("fmi2SetDebugLogging", c, |inst| {
+    ffi_boundary!(fmi2SetDebugLogging, c, |inst, f| {
         let list = require!(
             inst,
-            "fmi2SetDebugLogging",
+            f,
             unsafe { slice(categories, nCategories) },
             "categories"
         );
         let mut names = Vec::with_capacity(list.len());
         for &p in list {
             if p.is_null() {
-                return inst.refuse("fmi2SetDebugLogging", "a category is NULL");
+                return inst.refuse(f, "a category is NULL");
             }
             names.push(unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned());
         }
@@ -326,10 +338,7 @@ pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
     let component = c as *mut Component;
     let _ = catch_unwind(AssertUnwindSafe(|| {
         let inst = unsafe { &mut *ptr };
-        if inst
-            .allowed("fmi2FreeInstance", super::mask::FREE_INSTANCE)
-            .is_ok()
-        {
+        if inst.allowed(Function::fmi2FreeInstance).is_ok() {
             // The states the master did not free are the instance's to free (issue 15: they
             // leaked).
             for s in std::mem::take(&mut inst.live_states) {
@@ -356,7 +365,7 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
     stopTimeDefined: fmi2Boolean,
     stopTime: fmi2Real,
 ) -> fmi2Status {
-    ffi_boundary!("fmi2SetupExperiment", c, |inst| {
+    ffi_boundary!(fmi2SetupExperiment, c, |inst, f| {
         inst.setup_experiment(
             (toleranceDefined != 0).then_some(tolerance),
             startTime,
@@ -368,7 +377,7 @@ const _: fmi2SetupExperimentTYPE = Some(fmi2SetupExperiment);
 
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
-    ffi_boundary!("fmi2EnterInitializationMode", c, |inst| {
+    ffi_boundary!(fmi2EnterInitializationMode, c, |inst, f| {
         inst.enter_initialization_mode()
     })
 }
@@ -376,7 +385,7 @@ const _: fmi2EnterInitializationModeTYPE = Some(fmi2EnterInitializationMode);
 
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
-    ffi_boundary!("fmi2ExitInitializationMode", c, |inst| {
+    ffi_boundary!(fmi2ExitInitializationMode, c, |inst, f| {
         inst.exit_initialization_mode()
     })
 }
@@ -384,13 +393,13 @@ const _: fmi2ExitInitializationModeTYPE = Some(fmi2ExitInitializationMode);
 
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
-    ffi_boundary!("fmi2Terminate", c, |inst| { inst.terminate() })
+    ffi_boundary!(fmi2Terminate, c, |inst, f| { inst.terminate() })
 }
 const _: fmi2TerminateTYPE = Some(fmi2Terminate);
 
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
-    ffi_boundary!("fmi2Reset", c, |inst| { inst.reset() })
+    ffi_boundary!(fmi2Reset, c, |inst, f| { inst.reset() })
 }
 const _: fmi2ResetTYPE = Some(fmi2Reset);
 
@@ -404,14 +413,9 @@ pub unsafe extern "C" fn fmi2GetReal(
     nvr: usize,
     value: *mut fmi2Real,
 ) -> fmi2Status {
-    ffi_boundary!("fmi2GetReal", c, |inst| {
-        let vrs = require!(inst, "fmi2GetReal", unsafe { slice(vr, nvr) }, "vr");
-        let out = require!(
-            inst,
-            "fmi2GetReal",
-            unsafe { slice_mut(value, nvr) },
-            "value"
-        );
+    ffi_boundary!(fmi2GetReal, c, |inst, f| {
+        let vrs = require!(inst, f, unsafe { slice(vr, nvr) }, "vr");
+        let out = require!(inst, f, unsafe { slice_mut(value, nvr) }, "value");
         inst.get_real(vrs, out)
     })
 }
@@ -424,14 +428,9 @@ pub unsafe extern "C" fn fmi2GetInteger(
     nvr: usize,
     value: *mut fmi2Integer,
 ) -> fmi2Status {
-    ffi_boundary!("fmi2GetInteger", c, |inst| {
-        let vrs = require!(inst, "fmi2GetInteger", unsafe { slice(vr, nvr) }, "vr");
-        let out = require!(
-            inst,
-            "fmi2GetInteger",
-            unsafe { slice_mut(value, nvr) },
-            "value"
-        );
+    ffi_boundary!(fmi2GetInteger, c, |inst, f| {
+        let vrs = require!(inst, f, unsafe { slice(vr, nvr) }, "vr");
+        let out = require!(inst, f, unsafe { slice_mut(value, nvr) }, "value");
         inst.get_integer(vrs, out)
     })
 }
@@ -444,14 +443,9 @@ pub unsafe extern "C" fn fmi2GetBoolean(
     nvr: usize,
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
-    ffi_boundary!("fmi2GetBoolean", c, |inst| {
-        let vrs = require!(inst, "fmi2GetBoolean", unsafe { slice(vr, nvr) }, "vr");
-        let out = require!(
-            inst,
-            "fmi2GetBoolean",
-            unsafe { slice_mut(value, nvr) },
-            "value"
-        );
+    ffi_boundary!(fmi2GetBoolean, c, |inst, f| {
+        let vrs = require!(inst, f, unsafe { slice(vr, nvr) }, "vr");
+        let out = require!(inst, f, unsafe { slice_mut(value, nvr) }, "value");
         let mut values: Vec<bool> = out.iter().map(|&b| b != 0).collect();
         let status = inst.get_boolean(vrs, &mut values);
         for (o, v) in out.iter_mut().zip(values) {
@@ -469,14 +463,9 @@ pub unsafe extern "C" fn fmi2GetString(
     nvr: usize,
     value: *mut fmi2String,
 ) -> fmi2Status {
-    ffi_boundary!("fmi2GetString", c, |inst| {
-        let vrs = require!(inst, "fmi2GetString", unsafe { slice(vr, nvr) }, "vr");
-        let out = require!(
-            inst,
-            "fmi2GetString",
-            unsafe { slice_mut(value, nvr) },
-            "value"
-        );
+    ffi_boundary!(fmi2GetString, c, |inst, f| {
+        let vrs = require!(inst, f, unsafe { slice(vr, nvr) }, "vr");
+        let out = require!(inst, f, unsafe { slice_mut(value, nvr) }, "value");
         let mut values = vec![String::new(); nvr];
         let status = inst.get_string(vrs, &mut values);
         // The strings stay valid until the next call of this instance (FMI 2.0 2.1.7).
@@ -498,9 +487,9 @@ pub unsafe extern "C" fn fmi2SetReal(
     nvr: usize,
     value: *const fmi2Real,
 ) -> fmi2Status {
-    ffi_boundary!("fmi2SetReal", c, |inst| {
-        let vrs = require!(inst, "fmi2SetReal", unsafe { slice(vr, nvr) }, "vr");
-        let values = require!(inst, "fmi2SetReal", unsafe { slice(value, nvr) }, "value");
+    ffi_boundary!(fmi2SetReal, c, |inst, f| {
+        let vrs = require!(inst, f, unsafe { slice(vr, nvr) }, "vr");
+        let values = require!(inst, f, unsafe { slice(value, nvr) }, "value");
         inst.set_real(vrs, values)
     })
 }
@@ -513,14 +502,9 @@ pub unsafe extern "C" fn fmi2SetInteger(
     nvr: usize,
     value: *const fmi2Integer,
 ) -> fmi2Status {
-    ffi_boundary!("fmi2SetInteger", c, |inst| {
-        let vrs = require!(inst, "fmi2SetInteger", unsafe { slice(vr, nvr) }, "vr");
-        let values = require!(
-            inst,
-            "fmi2SetInteger",
-            unsafe { slice(value, nvr) },
-            "value"
-        );
+    ffi_boundary!(fmi2SetInteger, c, |inst, f| {
+        let vrs = require!(inst, f, unsafe { slice(vr, nvr) }, "vr");
+        let values = require!(inst, f, unsafe { slice(value, nvr) }, "value");
         inst.set_integer(vrs, values)
     })
 }
@@ -533,14 +517,9 @@ pub unsafe extern "C" fn fmi2SetBoolean(
     nvr: usize,
     value: *const fmi2Boolean,
 ) -> fmi2Status {
-    ffi_boundary!("fmi2SetBoolean", c, |inst| {
-        let vrs = require!(inst, "fmi2SetBoolean", unsafe { slice(vr, nvr) }, "vr");
-        let values = require!(
-            inst,
-            "fmi2SetBoolean",
-            unsafe { slice(value, nvr) },
-            "value"
-        );
+    ffi_boundary!(fmi2SetBoolean, c, |inst, f| {
+        let vrs = require!(inst, f, unsafe { slice(vr, nvr) }, "vr");
+        let values = require!(inst, f, unsafe { slice(value, nvr) }, "value");
         let values: Vec<bool> = values.iter().map(|&b| b != 0).collect();
         inst.set_boolean(vrs, &values)
     })
@@ -554,13 +533,13 @@ pub unsafe extern "C" fn fmi2SetString(
     nvr: usize,
     value: *const fmi2String,
 ) -> fmi2Status {
-    ffi_boundary!("fmi2SetString", c, |inst| {
-        let vrs = require!(inst, "fmi2SetString", unsafe { slice(vr, nvr) }, "vr");
-        let ptrs = require!(inst, "fmi2SetString", unsafe { slice(value, nvr) }, "value");
+    ffi_boundary!(fmi2SetString, c, |inst, f| {
+        let vrs = require!(inst, f, unsafe { slice(vr, nvr) }, "vr");
+        let ptrs = require!(inst, f, unsafe { slice(value, nvr) }, "value");
         let mut values = Vec::with_capacity(nvr);
         for &p in ptrs {
             if p.is_null() {
-                return inst.refuse("fmi2SetString", "a value is NULL");
+                return inst.refuse(f, "a value is NULL");
             }
             values.push(unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned());
         }
@@ -578,9 +557,9 @@ pub unsafe extern "C" fn fmi2GetFMUstate(
     c: fmi2Component,
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    ffi_boundary!("fmi2GetFMUstate", c, |inst| {
+    ffi_boundary!(fmi2GetFMUstate, c, |inst, f| {
         if FMUstate.is_null() {
-            return inst.refuse("fmi2GetFMUstate", "FMUstate is NULL");
+            return inst.refuse(f, "FMUstate is NULL");
         }
         let existing = unsafe { *FMUstate };
         let old = if existing.is_null() {
@@ -588,12 +567,7 @@ pub unsafe extern "C" fn fmi2GetFMUstate(
         } else {
             match unsafe { state_ref(inst, existing) } {
                 Some(b) => Some(b),
-                None => {
-                    return inst.refuse(
-                        "fmi2GetFMUstate",
-                        "*FMUstate is not NULL and not a state of this FMU",
-                    )
-                }
+                None => return inst.refuse(f, "*FMUstate is not NULL and not a state of this FMU"),
             }
         };
         match inst.get_fmu_state() {
@@ -620,10 +594,10 @@ const _: fmi2GetFMUstateTYPE = Some(fmi2GetFMUstate);
 
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status {
-    ffi_boundary!("fmi2SetFMUstate", c, |inst| {
+    ffi_boundary!(fmi2SetFMUstate, c, |inst, f| {
         let b = require!(
             inst,
-            "fmi2SetFMUstate",
+            f,
             unsafe { state_ref(inst, FMUstate) },
             "FMUstate (or not a state of this FMU)"
         );
@@ -637,33 +611,35 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(
     c: fmi2Component,
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    ffi_boundary!("fmi2FreeFMUstate", c, |inst| {
-        if let Err(s) = inst.allowed("fmi2FreeFMUstate", super::mask::FMU_STATE) {
-            return s;
+    ffi_boundary!(
+        fmi2FreeFMUstate,
+        c,
+        checked | inst,
+        f | {
+            if FMUstate.is_null() {
+                return inst.refuse(f, "FMUstate is NULL");
+            }
+            let s = unsafe { *FMUstate };
+            if s.is_null() {
+                return Status::Ok; // nothing to free (FMI 2.0 2.1.8)
+            }
+            let Some(b) = (unsafe { state_ref(inst, s) }) else {
+                return inst.refuse(f, "*FMUstate is not a state of this FMU");
+            };
+            if inst
+                .serialize_cache
+                .as_ref()
+                .is_some_and(|(p, _)| *p == s as usize)
+            {
+                inst.serialize_cache = None;
+            }
+            b.magic = 0;
+            inst.live_states.remove(&(s as usize));
+            drop(unsafe { Box::from_raw(s as *mut StateBox) });
+            unsafe { *FMUstate = std::ptr::null_mut() };
+            Status::Ok
         }
-        if FMUstate.is_null() {
-            return inst.refuse("fmi2FreeFMUstate", "FMUstate is NULL");
-        }
-        let s = unsafe { *FMUstate };
-        if s.is_null() {
-            return Status::Ok; // nothing to free (FMI 2.0 2.1.8)
-        }
-        let Some(b) = (unsafe { state_ref(inst, s) }) else {
-            return inst.refuse("fmi2FreeFMUstate", "*FMUstate is not a state of this FMU");
-        };
-        if inst
-            .serialize_cache
-            .as_ref()
-            .is_some_and(|(p, _)| *p == s as usize)
-        {
-            inst.serialize_cache = None;
-        }
-        b.magic = 0;
-        inst.live_states.remove(&(s as usize));
-        drop(unsafe { Box::from_raw(s as *mut StateBox) });
-        unsafe { *FMUstate = std::ptr::null_mut() };
-        Status::Ok
-    })
+    )
 }
 const _: fmi2FreeFMUstateTYPE = Some(fmi2FreeFMUstate);
 
@@ -673,11 +649,10 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
     FMUstate: fmi2FMUstate,
     size: *mut usize,
 ) -> fmi2Status {
-    ffi_boundary!("fmi2SerializedFMUstateSize", c, |inst| {
-        let f = "fmi2SerializedFMUstateSize";
+    ffi_boundary!(fmi2SerializedFMUstateSize, c, |inst, f| {
         let b = require!(
             inst,
-            "fmi2SerializedFMUstateSize",
+            f,
             unsafe { state_ref(inst, FMUstate) },
             "FMUstate (or not a state of this FMU)"
         );
@@ -703,11 +678,10 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     serializedState: *mut fmi2Byte,
     size: usize,
 ) -> fmi2Status {
-    ffi_boundary!("fmi2SerializeFMUstate", c, |inst| {
-        let f = "fmi2SerializeFMUstate";
+    ffi_boundary!(fmi2SerializeFMUstate, c, |inst, f| {
         let b = require!(
             inst,
-            "fmi2SerializeFMUstate",
+            f,
             unsafe { state_ref(inst, FMUstate) },
             "FMUstate (or not a state of this FMU)"
         );
@@ -725,7 +699,7 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
         }
         let out = require!(
             inst,
-            "fmi2SerializeFMUstate",
+            f,
             unsafe { slice_mut(serializedState as *mut u8, bytes.len()) },
             "serializedState"
         );
@@ -742,11 +716,10 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     size: usize,
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    ffi_boundary!("fmi2DeSerializeFMUstate", c, |inst| {
-        let f = "fmi2DeSerializeFMUstate";
+    ffi_boundary!(fmi2DeSerializeFMUstate, c, |inst, f| {
         let bytes = require!(
             inst,
-            "fmi2DeSerializeFMUstate",
+            f,
             unsafe { slice(serializedState as *const u8, size) },
             "serializedState"
         );
@@ -793,16 +766,17 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
     _dvKnown: *const fmi2Real,
     _dvUnknown: *mut fmi2Real,
 ) -> fmi2Status {
-    ffi_boundary!("fmi2GetDirectionalDerivative", c, |inst| {
-        let f = "fmi2GetDirectionalDerivative";
-        if let Err(s) = inst.allowed(f, super::mask::DIRECTIONAL_DERIVATIVE) {
-            return s;
+    ffi_boundary!(
+        fmi2GetDirectionalDerivative,
+        c,
+        checked | inst,
+        f | {
+            inst.refuse(
+                f,
+                "directional derivatives are not provided (providesDirectionalDerivative = false)",
+            )
         }
-        inst.refuse(
-            f,
-            "directional derivatives are not provided (providesDirectionalDerivative = false)",
-        )
-    })
+    )
 }
 const _: fmi2GetDirectionalDerivativeTYPE = Some(fmi2GetDirectionalDerivative);
 
@@ -817,13 +791,14 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
     _order: *const fmi2Integer,
     _value: *const fmi2Real,
 ) -> fmi2Status {
-    ffi_boundary!("fmi2SetRealInputDerivatives", c, |inst| {
-        let f = "fmi2SetRealInputDerivatives";
-        if let Err(s) = inst.allowed(f, super::mask::SET_REAL_INPUT_DERIVATIVES) {
-            return s;
+    ffi_boundary!(
+        fmi2SetRealInputDerivatives,
+        c,
+        checked | inst,
+        f | {
+            inst.refuse(f, "input derivatives are not used (canInterpolateInputs = false; see the parameter inputs.linear)")
         }
-        inst.refuse(f, "input derivatives are not used (canInterpolateInputs = false; see the parameter inputs.linear)")
-    })
+    )
 }
 const _: fmi2SetRealInputDerivativesTYPE = Some(fmi2SetRealInputDerivatives);
 
@@ -835,16 +810,17 @@ pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
     _order: *const fmi2Integer,
     _value: *mut fmi2Real,
 ) -> fmi2Status {
-    ffi_boundary!("fmi2GetRealOutputDerivatives", c, |inst| {
-        let f = "fmi2GetRealOutputDerivatives";
-        if let Err(s) = inst.allowed(f, super::mask::GET_REAL_OUTPUT_DERIVATIVES) {
-            return s;
+    ffi_boundary!(
+        fmi2GetRealOutputDerivatives,
+        c,
+        checked | inst,
+        f | {
+            inst.refuse(
+                f,
+                "output derivatives are not provided (maxOutputDerivativeOrder = 0)",
+            )
         }
-        inst.refuse(
-            f,
-            "output derivatives are not provided (maxOutputDerivativeOrder = 0)",
-        )
-    })
+    )
 }
 const _: fmi2GetRealOutputDerivativesTYPE = Some(fmi2GetRealOutputDerivatives);
 
@@ -855,7 +831,7 @@ pub unsafe extern "C" fn fmi2DoStep(
     communicationStepSize: fmi2Real,
     _noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
 ) -> fmi2Status {
-    ffi_boundary!("fmi2DoStep", c, |inst| {
+    ffi_boundary!(fmi2DoStep, c, |inst, f| {
         inst.do_step(currentCommunicationPoint, communicationStepSize)
     })
 }
@@ -863,130 +839,99 @@ const _: fmi2DoStepTYPE = Some(fmi2DoStep);
 
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
-    ffi_boundary!("fmi2CancelStep", c, |inst| {
-        // Steps are synchronous: there is never a step in progress to cancel.
-        match inst.allowed("fmi2CancelStep", super::mask::CANCEL_STEP) {
-            Ok(()) => Status::Ok,
-            Err(s) => s,
+    ffi_boundary!(
+        fmi2CancelStep,
+        c,
+        checked | inst,
+        f | {
+            // Steps are synchronous: there is never a step in progress to cancel.
+            Status::Ok
         }
-    })
+    )
 }
 const _: fmi2CancelStepTYPE = Some(fmi2CancelStep);
 
 /// Status kinds this FMU does not report (no asynchronous steps): fmi2Discard, logged.
-fn unavailable(inst: &Instance, function: &str, kind: fmi2StatusKind) -> Status {
+fn unavailable(inst: &Instance, function: Function, kind: fmi2StatusKind) -> Status {
     inst.log(
         Status::Discard,
-        &format!("{function}: status kind {kind} is not available (steps are synchronous, never pending)"),
+        &format!(
+            "{}: status kind {kind} is not available (steps are synchronous, never pending)",
+            function.name()
+        ),
     );
     Status::Discard
 }
 
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2GetStatus(
-    c: fmi2Component,
-    s: fmi2StatusKind,
-    value: *mut fmi2Status,
-) -> fmi2Status {
-    ffi_boundary!("fmi2GetStatus", c, |inst| {
-        let f = "fmi2GetStatus";
-        if let Err(st) = inst.allowed(f, super::mask::GET_STATUS) {
-            return st;
+/// One fmi2Get*Status function (the five share this body): the state check, the null check
+/// of `value`, then the answer to the status kind when this FMU has one, else fmi2Discard.
+macro_rules! get_status {
+    ($function:ident, $value:ty, $signature:ident, |$inst:ident, $kind:ident| $answer:expr) => {
+        #[unsafe(no_mangle)]
+        pub unsafe extern "C" fn $function(
+            c: fmi2Component,
+            s: fmi2StatusKind,
+            value: *mut $value,
+        ) -> fmi2Status {
+            ffi_boundary!(
+                $function,
+                c,
+                checked | inst,
+                f | {
+                    if value.is_null() {
+                        return inst.refuse(f, "value is NULL");
+                    }
+                    let answer: Option<$value> = {
+                        let ($inst, $kind): (&Instance, fmi2StatusKind) = (inst, s);
+                        $answer
+                    };
+                    match answer {
+                        Some(v) => {
+                            unsafe { *value = v };
+                            Status::Ok
+                        }
+                        None => unavailable(inst, f, s),
+                    }
+                }
+            )
         }
-        if value.is_null() {
-            return inst.refuse(f, "value is NULL");
-        }
-        unavailable(inst, f, s)
-    })
+        const _: $signature = Some($function);
+    };
 }
-const _: fmi2GetStatusTYPE = Some(fmi2GetStatus);
 
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2GetRealStatus(
-    c: fmi2Component,
-    s: fmi2StatusKind,
-    value: *mut fmi2Real,
-) -> fmi2Status {
-    ffi_boundary!("fmi2GetRealStatus", c, |inst| {
-        let f = "fmi2GetRealStatus";
-        if let Err(st) = inst.allowed(f, super::mask::GET_STATUS) {
-            return st;
-        }
-        if value.is_null() {
-            return inst.refuse(f, "value is NULL");
-        }
-        if s == fmi2StatusKind_fmi2LastSuccessfulTime {
-            unsafe { *value = inst.last_successful_time() };
-            Status::Ok
-        } else {
-            unavailable(inst, f, s)
-        }
-    })
-}
-const _: fmi2GetRealStatusTYPE = Some(fmi2GetRealStatus);
-
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2GetIntegerStatus(
-    c: fmi2Component,
-    s: fmi2StatusKind,
-    value: *mut fmi2Integer,
-) -> fmi2Status {
-    ffi_boundary!("fmi2GetIntegerStatus", c, |inst| {
-        let f = "fmi2GetIntegerStatus";
-        if let Err(st) = inst.allowed(f, super::mask::GET_STATUS) {
-            return st;
-        }
-        if value.is_null() {
-            return inst.refuse(f, "value is NULL");
-        }
-        unavailable(inst, f, s)
-    })
-}
-const _: fmi2GetIntegerStatusTYPE = Some(fmi2GetIntegerStatus);
-
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2GetBooleanStatus(
-    c: fmi2Component,
-    s: fmi2StatusKind,
-    value: *mut fmi2Boolean,
-) -> fmi2Status {
-    ffi_boundary!("fmi2GetBooleanStatus", c, |inst| {
-        let f = "fmi2GetBooleanStatus";
-        if let Err(st) = inst.allowed(f, super::mask::GET_STATUS) {
-            return st;
-        }
-        if value.is_null() {
-            return inst.refuse(f, "value is NULL");
-        }
-        if s == fmi2StatusKind_fmi2Terminated {
-            // The pump never asks to end the simulation.
-            unsafe { *value = fmi2False as fmi2Boolean };
-            Status::Ok
-        } else {
-            unavailable(inst, f, s)
-        }
-    })
-}
-const _: fmi2GetBooleanStatusTYPE = Some(fmi2GetBooleanStatus);
-
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2GetStringStatus(
-    c: fmi2Component,
-    s: fmi2StatusKind,
-    value: *mut fmi2String,
-) -> fmi2Status {
-    ffi_boundary!("fmi2GetStringStatus", c, |inst| {
-        let f = "fmi2GetStringStatus";
-        if let Err(st) = inst.allowed(f, super::mask::GET_STATUS) {
-            return st;
-        }
-        if value.is_null() {
-            return inst.refuse(f, "value is NULL");
-        }
-        unavailable(inst, f, s)
-    })
-}
-const _: fmi2GetStringStatusTYPE = Some(fmi2GetStringStatus);
+get_status!(
+    fmi2GetStatus,
+    fmi2Status,
+    fmi2GetStatusTYPE,
+    |_inst, _kind| None
+);
+get_status!(
+    fmi2GetRealStatus,
+    fmi2Real,
+    fmi2GetRealStatusTYPE,
+    |inst, kind| {
+        (kind == fmi2StatusKind_fmi2LastSuccessfulTime).then(|| inst.last_successful_time())
+    }
+);
+get_status!(
+    fmi2GetIntegerStatus,
+    fmi2Integer,
+    fmi2GetIntegerStatusTYPE,
+    |_inst, _kind| None
+);
+// The pump never asks to end the simulation.
+get_status!(
+    fmi2GetBooleanStatus,
+    fmi2Boolean,
+    fmi2GetBooleanStatusTYPE,
+    |_inst, kind| { (kind == fmi2StatusKind_fmi2Terminated).then_some(fmi2False as fmi2Boolean) }
+);
+get_status!(
+    fmi2GetStringStatus,
+    fmi2String,
+    fmi2GetStringStatusTYPE,
+    |_inst, _kind| None
+);
 
 #[cfg(test)]
 mod tests {

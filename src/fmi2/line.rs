@@ -55,7 +55,7 @@
 
 use super::{FmuModel, StepOutcome};
 use crate::line::{DeliveryLine, FarEnd, LineError, LineParams};
-use crate::variables::{line_vr, ModelInfo, Start, VarType, LINE_PARAMETERS};
+use crate::variables::{line_vr, ModelInfo, LINE_PARAMETERS};
 use serde::{Deserialize, Serialize};
 use std::any::Any;
 
@@ -78,17 +78,7 @@ struct Layer {
     initialized: bool,
 }
 
-struct Snapshot {
-    layer: Layer,
-    line: Option<DeliveryLine>,
-}
-
-#[derive(Serialize, Deserialize)]
-struct SerializedHeader {
-    guid: String,
-    layer: Layer,
-    has_line: bool,
-}
+type Snapshot = super::snapshot::Snapshot<Layer, DeliveryLine>;
 
 const MAGIC: &[u8; 8] = b"GPLFMU1\0";
 
@@ -109,13 +99,6 @@ pub struct LineFmu {
     events: Vec<String>,
 }
 
-fn start_real(info: &ModelInfo, vr: u32) -> f64 {
-    match info.find(VarType::Real, vr).and_then(|v| v.start.clone()) {
-        Some(Start::Real(x)) => x,
-        _ => unreachable!("the input {vr} has a Real start value in the table"),
-    }
-}
-
 fn line_params() -> LineParams {
     LineParams {
         far_end: FarEnd::Orifice,
@@ -127,8 +110,8 @@ impl LineFmu {
     pub fn new(info: ModelInfo) -> Self {
         let start = Layer {
             params: line_params(),
-            q_in: start_real(&info, line_vr::PUMP_Q),
-            p_tank: start_real(&info, line_vr::TANK_P),
+            q_in: super::start_real(&info, line_vr::PUMP_Q),
+            p_tank: super::start_real(&info, line_vr::TANK_P),
             start_time: 0.0,
             elapsed: 0.0,
             steps: 0,
@@ -553,59 +536,29 @@ impl FmuModel for LineFmu {
         };
         Ok(Box::new(Snapshot {
             layer: self.layer.clone(),
-            line,
+            model: line,
         }))
     }
 
     fn restore(&mut self, snapshot: &dyn Any) -> Result<(), String> {
-        let snap = snapshot
-            .downcast_ref::<Snapshot>()
-            .ok_or("the FMU state was not made by this model")?;
+        let snap = Snapshot::of(snapshot)?;
         self.layer = snap.layer.clone();
-        self.line = snap.line.clone();
+        self.line = snap.model.clone();
         Ok(())
     }
 
     fn serialize(&mut self, snapshot: &dyn Any) -> Result<Vec<u8>, String> {
-        let snap = snapshot
-            .downcast_ref::<Snapshot>()
-            .ok_or("the FMU state was not made by this model")?;
-        let header = serde_json::to_vec(&SerializedHeader {
-            guid: self.info.guid.clone(),
-            layer: snap.layer.clone(),
-            has_line: snap.line.is_some(),
-        })
-        .map_err(|e| e.to_string())?;
-        let mut bytes = MAGIC.to_vec();
-        bytes.extend_from_slice(&(header.len() as u64).to_le_bytes());
-        bytes.extend_from_slice(&header);
-        if let Some(line) = &snap.line {
-            bytes.extend_from_slice(&line.save_state());
-        }
-        Ok(bytes)
+        let snap = Snapshot::of(snapshot)?;
+        let line = snap.model.as_ref().map(|l| l.save_state());
+        super::snapshot::encode(MAGIC, &self.info.guid, &snap.layer, line.as_deref())
     }
 
     fn deserialize(&mut self, bytes: &[u8]) -> Result<Box<dyn Any>, String> {
-        let bad = || "not a serialized state of DeliveryLine (bad header)".to_string();
-        let rest = bytes.strip_prefix(MAGIC.as_slice()).ok_or_else(bad)?;
-        let (len, rest) = rest.split_first_chunk::<8>().ok_or_else(bad)?;
-        let len = usize::try_from(u64::from_le_bytes(*len)).map_err(|_| bad())?;
-        if rest.len() < len {
-            return Err(bad());
-        }
-        let (header, line_bytes) = rest.split_at(len);
-        let header: SerializedHeader =
-            serde_json::from_slice(header).map_err(|e| format!("{}: {e}", bad()))?;
-        if header.guid != self.info.guid {
-            return Err(format!(
-                "the serialized state belongs to the FMU {}, not to this one ({})",
-                header.guid, self.info.guid
-            ));
-        }
-        Self::check_layer(&header.layer)
-            .map_err(|e| format!("implausible serialized state: {e}"))?;
-        let line = if header.has_line {
-            let mut line = DeliveryLine::new(header.layer.params.clone())
+        let (layer, line_bytes) =
+            super::snapshot::decode::<Layer>(MAGIC, "DeliveryLine", &self.info.guid, bytes)?;
+        Self::check_layer(&layer).map_err(|e| format!("implausible serialized state: {e}"))?;
+        let line = if let Some(line_bytes) = line_bytes {
+            let mut line = DeliveryLine::new(layer.params.clone())
                 .map_err(|e| format!("serialized state: {e}"))?;
             line.restore_state(line_bytes)
                 .map_err(|e| format!("serialized state: {e}"))?;
@@ -616,10 +569,7 @@ impl FmuModel for LineFmu {
         } else {
             None
         };
-        Ok(Box::new(Snapshot {
-            layer: header.layer,
-            line,
-        }))
+        Ok(Box::new(Snapshot { layer, model: line }))
     }
 
     fn take_events(&mut self) -> Vec<String> {

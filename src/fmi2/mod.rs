@@ -27,6 +27,7 @@ pub mod ffi;
 pub mod line;
 pub mod pump;
 pub mod registry;
+mod snapshot;
 
 use crate::variables::{Causality, ModelInfo, VarType, Variability, LOG_CATEGORIES};
 use std::any::Any;
@@ -150,6 +151,87 @@ pub mod mask {
     pub const GET_STATUS: u32 = m(&[StepComplete, StepInProgress, StepFailed, Terminated]);
 }
 
+/// Declares the FMI functions that take an instance, each with the mask of the states in
+/// which it may be called: one token (`fmi2DoStep`) gives the function's name in every
+/// message and its state check (`Instance::allowed`), in the FFI boundary and here.
+macro_rules! functions {
+    ($($id:ident => $mask:ident),* $(,)?) => {
+        /// An FMI 2.0 function that takes an instance.
+        #[allow(non_camel_case_types)]
+        #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+        pub enum Function {
+            $($id),*
+        }
+
+        impl Function {
+            /// Its C name, as the messages print it.
+            pub const fn name(self) -> &'static str {
+                match self {
+                    $(Function::$id => stringify!($id)),*
+                }
+            }
+
+            /// The states in which it may be called ([`mask`]).
+            pub const fn mask(self) -> u32 {
+                match self {
+                    $(Function::$id => mask::$mask),*
+                }
+            }
+
+            /// The function of a C name.
+            pub fn named(name: &str) -> Option<Function> {
+                [$(Function::$id),*].into_iter().find(|f| f.name() == name)
+            }
+        }
+    };
+}
+
+functions! {
+    fmi2SetDebugLogging => SET_DEBUG_LOGGING,
+    fmi2FreeInstance => FREE_INSTANCE,
+    fmi2SetupExperiment => SETUP_EXPERIMENT,
+    fmi2EnterInitializationMode => ENTER_INITIALIZATION_MODE,
+    fmi2ExitInitializationMode => EXIT_INITIALIZATION_MODE,
+    fmi2Terminate => TERMINATE,
+    fmi2Reset => RESET,
+    fmi2GetReal => GET,
+    fmi2GetInteger => GET,
+    fmi2GetBoolean => GET,
+    fmi2GetString => GET,
+    fmi2SetReal => SET,
+    fmi2SetInteger => SET,
+    fmi2SetBoolean => SET,
+    fmi2SetString => SET,
+    fmi2GetFMUstate => FMU_STATE,
+    fmi2SetFMUstate => FMU_STATE,
+    fmi2FreeFMUstate => FMU_STATE,
+    fmi2SerializedFMUstateSize => FMU_STATE,
+    fmi2SerializeFMUstate => FMU_STATE,
+    fmi2DeSerializeFMUstate => FMU_STATE,
+    fmi2GetDirectionalDerivative => DIRECTIONAL_DERIVATIVE,
+    fmi2SetRealInputDerivatives => SET_REAL_INPUT_DERIVATIVES,
+    fmi2GetRealOutputDerivatives => GET_REAL_OUTPUT_DERIVATIVES,
+    fmi2DoStep => DO_STEP,
+    fmi2CancelStep => CANCEL_STEP,
+    fmi2GetStatus => GET_STATUS,
+    fmi2GetRealStatus => GET_STATUS,
+    fmi2GetIntegerStatus => GET_STATUS,
+    fmi2GetBooleanStatus => GET_STATUS,
+    fmi2GetStringStatus => GET_STATUS,
+}
+
+impl AsRef<str> for Function {
+    fn as_ref(&self) -> &str {
+        self.name()
+    }
+}
+
+impl std::fmt::Display for Function {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 /// The outcome of a communication step.
 #[derive(Debug, Clone, PartialEq)]
 pub enum StepOutcome {
@@ -208,6 +290,14 @@ pub trait FmuModel {
     /// Informational messages gathered since the last call (sent under logEvents).
     fn take_events(&mut self) -> Vec<String> {
         Vec::new()
+    }
+}
+
+/// The start value of the Real variable `vr` of a table (the adapters' inputs start there).
+pub(crate) fn start_real(info: &ModelInfo, vr: u32) -> f64 {
+    match info.find(VarType::Real, vr).and_then(|v| v.start.clone()) {
+        Some(crate::variables::Start::Real(x)) => x,
+        _ => unreachable!("the input {vr} has a Real start value in the table"),
     }
 }
 
@@ -292,14 +382,15 @@ impl Instance {
     }
 
     /// Log and return `status` (Error unless said otherwise) for a refused call.
-    pub fn refuse(&self, function: &str, message: impl AsRef<str>) -> Status {
+    pub fn refuse(&self, function: impl AsRef<str>, message: impl AsRef<str>) -> Status {
+        let function = function.as_ref();
         self.log(Status::Error, &format!("{function}: {}", message.as_ref()));
         Status::Error
     }
 
-    /// The state-machine check of every function.
-    pub fn allowed(&self, function: &str, mask: u32) -> Result<(), Status> {
-        if self.state as u32 & mask != 0 {
+    /// The state-machine check of every function (its mask of [`Function::mask`]).
+    pub fn allowed(&self, function: Function) -> Result<(), Status> {
+        if self.state as u32 & function.mask() != 0 {
             return Ok(());
         }
         if self.state == State::Fatal {
@@ -313,7 +404,7 @@ impl Instance {
     }
 
     /// Called by the FFI boundary after a caught panic.
-    pub fn set_fatal(&mut self, function: &str, what: &str) {
+    pub fn set_fatal(&mut self, function: Function, what: &str) {
         self.state = State::Fatal;
         self.log(
             Status::Fatal,
@@ -321,14 +412,14 @@ impl Instance {
         );
     }
 
-    fn fail(&mut self, function: &str, message: String) -> Status {
+    fn fail(&mut self, function: Function, message: String) -> Status {
         self.state = State::Error;
         self.refuse(function, message)
     }
 
     pub fn set_debug_logging(&mut self, on: bool, categories: &[String]) -> Status {
-        let f = "fmi2SetDebugLogging";
-        if let Err(s) = self.allowed(f, mask::SET_DEBUG_LOGGING) {
+        let f = Function::fmi2SetDebugLogging;
+        if let Err(s) = self.allowed(f) {
             return s;
         }
         let known: Vec<&'static str> = LOG_CATEGORIES.iter().map(|c| c.0).collect();
@@ -366,8 +457,8 @@ impl Instance {
         start: f64,
         stop: Option<f64>,
     ) -> Status {
-        let f = "fmi2SetupExperiment";
-        if let Err(s) = self.allowed(f, mask::SETUP_EXPERIMENT) {
+        let f = Function::fmi2SetupExperiment;
+        if let Err(s) = self.allowed(f) {
             return s;
         }
         if !start.is_finite() || stop.is_some_and(|s| !(s.is_finite() && s >= start)) {
@@ -395,10 +486,7 @@ impl Instance {
     }
 
     pub fn enter_initialization_mode(&mut self) -> Status {
-        if let Err(s) = self.allowed(
-            "fmi2EnterInitializationMode",
-            mask::ENTER_INITIALIZATION_MODE,
-        ) {
+        if let Err(s) = self.allowed(Function::fmi2EnterInitializationMode) {
             return s;
         }
         self.state = State::InitializationMode;
@@ -406,8 +494,8 @@ impl Instance {
     }
 
     pub fn exit_initialization_mode(&mut self) -> Status {
-        let f = "fmi2ExitInitializationMode";
-        if let Err(s) = self.allowed(f, mask::EXIT_INITIALIZATION_MODE) {
+        let f = Function::fmi2ExitInitializationMode;
+        if let Err(s) = self.allowed(f) {
             return s;
         }
         let result = self.model.exit_initialization();
@@ -423,7 +511,7 @@ impl Instance {
     }
 
     pub fn terminate(&mut self) -> Status {
-        if let Err(s) = self.allowed("fmi2Terminate", mask::TERMINATE) {
+        if let Err(s) = self.allowed(Function::fmi2Terminate) {
             return s;
         }
         self.state = State::Terminated;
@@ -431,8 +519,8 @@ impl Instance {
     }
 
     pub fn reset(&mut self) -> Status {
-        let f = "fmi2Reset";
-        if let Err(s) = self.allowed(f, mask::RESET) {
+        let f = Function::fmi2Reset;
+        if let Err(s) = self.allowed(f) {
             return s;
         }
         match self.model.reset() {
@@ -449,7 +537,7 @@ impl Instance {
     /// Look a value reference up; `Err` is the (logged) refusal.
     fn variable(
         &self,
-        function: &str,
+        function: Function,
         ty: VarType,
         vr: u32,
     ) -> Result<(Causality, Variability, String), Status> {
@@ -463,7 +551,7 @@ impl Instance {
     }
 
     /// FMI 2.0 section 4.2.4: who may be set in which state.
-    fn may_set(&self, function: &str, ty: VarType, vr: u32) -> Result<(), Status> {
+    fn may_set(&self, function: Function, ty: VarType, vr: u32) -> Result<(), Status> {
         let (causality, variability, name) = self.variable(function, ty, vr)?;
         let ok = match self.state {
             State::Instantiated | State::InitializationMode => {
@@ -495,13 +583,13 @@ impl Instance {
     /// written only where the get succeeded.
     fn get_each<T>(
         &mut self,
-        function: &str,
+        function: Function,
         ty: VarType,
         vrs: &[u32],
         out: &mut [T],
         get: impl Fn(&mut dyn FmuModel, u32) -> Result<T, String>,
     ) -> Status {
-        if let Err(s) = self.allowed(function, mask::GET) {
+        if let Err(s) = self.allowed(function) {
             return s;
         }
         let mut status = Status::Ok;
@@ -520,13 +608,13 @@ impl Instance {
 
     fn set_each<T: Copy>(
         &mut self,
-        function: &str,
+        function: Function,
         ty: VarType,
         vrs: &[u32],
         values: &[T],
         set: impl Fn(&mut dyn FmuModel, u32, T) -> Result<(), String>,
     ) -> Status {
-        if let Err(s) = self.allowed(function, mask::SET) {
+        if let Err(s) = self.allowed(function) {
             return s;
         }
         // Atomic (README "Behaviour at the FMI interface"): every value reference is checked
@@ -558,33 +646,49 @@ impl Instance {
     }
 
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Status {
-        self.get_each("fmi2GetReal", VarType::Real, vrs, out, |m, vr| {
+        self.get_each(Function::fmi2GetReal, VarType::Real, vrs, out, |m, vr| {
             m.get_real(vr)
         })
     }
     pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Status {
-        self.get_each("fmi2GetInteger", VarType::Integer, vrs, out, |m, vr| {
-            m.get_integer(vr)
-        })
+        self.get_each(
+            Function::fmi2GetInteger,
+            VarType::Integer,
+            vrs,
+            out,
+            |m, vr| m.get_integer(vr),
+        )
     }
     pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> Status {
-        self.get_each("fmi2GetBoolean", VarType::Boolean, vrs, out, |m, vr| {
-            m.get_boolean(vr)
-        })
+        self.get_each(
+            Function::fmi2GetBoolean,
+            VarType::Boolean,
+            vrs,
+            out,
+            |m, vr| m.get_boolean(vr),
+        )
     }
     pub fn get_string(&mut self, vrs: &[u32], out: &mut [String]) -> Status {
-        self.get_each("fmi2GetString", VarType::String, vrs, out, |m, vr| {
-            m.get_string(vr)
-        })
+        self.get_each(
+            Function::fmi2GetString,
+            VarType::String,
+            vrs,
+            out,
+            |m, vr| m.get_string(vr),
+        )
     }
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Status {
-        self.set_each("fmi2SetReal", VarType::Real, vrs, values, |m, vr, v| {
-            m.set_real(vr, v)
-        })
+        self.set_each(
+            Function::fmi2SetReal,
+            VarType::Real,
+            vrs,
+            values,
+            |m, vr, v| m.set_real(vr, v),
+        )
     }
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Status {
         self.set_each(
-            "fmi2SetInteger",
+            Function::fmi2SetInteger,
             VarType::Integer,
             vrs,
             values,
@@ -593,7 +697,7 @@ impl Instance {
     }
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Status {
         self.set_each(
-            "fmi2SetBoolean",
+            Function::fmi2SetBoolean,
             VarType::Boolean,
             vrs,
             values,
@@ -601,14 +705,18 @@ impl Instance {
         )
     }
     pub fn set_string(&mut self, vrs: &[u32], values: &[&str]) -> Status {
-        self.set_each("fmi2SetString", VarType::String, vrs, values, |m, vr, v| {
-            m.set_string(vr, v)
-        })
+        self.set_each(
+            Function::fmi2SetString,
+            VarType::String,
+            vrs,
+            values,
+            |m, vr, v| m.set_string(vr, v),
+        )
     }
 
     pub fn get_fmu_state(&mut self) -> Result<FmuState, Status> {
-        let f = "fmi2GetFMUstate";
-        self.allowed(f, mask::FMU_STATE)?;
+        let f = Function::fmi2GetFMUstate;
+        self.allowed(f)?;
         self.serialize_cache = None;
         match self.model.snapshot() {
             Ok(model) => Ok(FmuState {
@@ -620,8 +728,8 @@ impl Instance {
     }
 
     pub fn set_fmu_state(&mut self, state: &FmuState) -> Status {
-        let f = "fmi2SetFMUstate";
-        if let Err(s) = self.allowed(f, mask::FMU_STATE) {
+        let f = Function::fmi2SetFMUstate;
+        if let Err(s) = self.allowed(f) {
             return s;
         }
         match self.model.restore(state.model.as_ref()) {
@@ -634,12 +742,15 @@ impl Instance {
         }
     }
 
+    /// For fmi2SerializedFMUstateSize and fmi2SerializeFMUstate (`function`, by its name).
     pub fn serialize_fmu_state(
         &mut self,
-        function: &str,
+        function: impl AsRef<str>,
         state: &FmuState,
     ) -> Result<Vec<u8>, Status> {
-        self.allowed(function, mask::FMU_STATE)?;
+        let function =
+            Function::named(function.as_ref()).unwrap_or(Function::fmi2SerializeFMUstate);
+        self.allowed(function)?;
         let mut payload = vec![state_code(state.state)];
         match self.model.serialize(state.model.as_ref()) {
             Ok(b) => {
@@ -651,14 +762,16 @@ impl Instance {
     }
 
     pub fn deserialize_fmu_state(&mut self, bytes: &[u8]) -> Result<FmuState, Status> {
-        let f = "fmi2DeSerializeFMUstate";
-        self.allowed(f, mask::FMU_STATE)?;
+        let f = Function::fmi2DeSerializeFMUstate;
+        self.allowed(f)?;
         let id = self.model.info().model_identifier;
         let payload = unframe(bytes).map_err(|e| self.refuse(f, format!("{id}: {e}")))?;
         let Some((&code, rest)) = payload.split_first() else {
             return Err(self.refuse(f, "empty serialized state"));
         };
-        let Some(state) = state_of_code(code).filter(|s| *s as u32 & mask::FMU_STATE != 0) else {
+        let Some(state) =
+            state_of_code(code).filter(|s| *s as u32 & Function::fmi2SetFMUstate.mask() != 0)
+        else {
             return Err(self.refuse(
                 f,
                 format!("serialized state has the lifecycle code {code}: not a state this FMU can return to"),
@@ -671,8 +784,8 @@ impl Instance {
     }
 
     pub fn do_step(&mut self, current: f64, h: f64) -> Status {
-        let f = "fmi2DoStep";
-        if let Err(s) = self.allowed(f, mask::DO_STEP) {
+        let f = Function::fmi2DoStep;
+        if let Err(s) = self.allowed(f) {
             return s;
         }
         if !(h.is_finite() && h > 0.0) {

@@ -39,7 +39,7 @@ use crate::model::{
     GeometryError, Inputs, MicromotionMode, MicromotionReport, ModelParameters, OutletCoupling,
     PumpDefinition, PumpModel, SolverStatistics, SurfaceTables, BEARINGS_PER_GEAR,
 };
-use crate::variables::{vr, ModelInfo, Start, VarType, PUMP_PARAMETERS};
+use crate::variables::{vr, ModelInfo, PUMP_PARAMETERS};
 use serde::{Deserialize, Serialize};
 use std::any::Any;
 use std::collections::BTreeMap;
@@ -96,17 +96,7 @@ pub const MICROMOTION_STEADY_TOLERANCE: f64 = 1e-4;
 /// to it and a fresh one given its bytes continue bit for bit. (An in-memory checkpoint kept
 /// the BDF history of the order and step in use, which the serialized form cannot carry:
 /// the original instance then continued differently from a fresh one.)
-struct Snapshot {
-    layer: Layer,
-    model: Option<Vec<u8>>,
-}
-
-#[derive(Serialize, Deserialize)]
-struct SerializedHeader {
-    guid: String,
-    layer: Layer,
-    has_model: bool,
-}
+type Snapshot = super::snapshot::Snapshot<Layer, Vec<u8>>;
 
 const MAGIC: &[u8; 8] = b"GPFMU01\0";
 
@@ -154,13 +144,6 @@ pub struct PumpFmu {
     statistics_base: SolverStatistics,
 }
 
-fn start_real(info: &ModelInfo, vr: u32) -> f64 {
-    match info.find(VarType::Real, vr).and_then(|v| v.start.clone()) {
-        Some(Start::Real(x)) => x,
-        _ => unreachable!("the input {vr} has a Real start value in the table"),
-    }
-}
-
 impl PumpFmu {
     pub fn new(packaged: PumpDefinition, info: ModelInfo) -> Self {
         Self::with_table_builder(packaged, info, surface_tables)
@@ -173,13 +156,13 @@ impl PumpFmu {
         table_builder: TableBuilder,
     ) -> Self {
         let start_inputs = Inputs {
-            p_inlet: start_real(&info, vr::INLET_P),
-            p_outlet: start_real(&info, vr::OUTLET_P),
-            omega: start_real(&info, vr::SHAFT_W),
+            p_inlet: super::start_real(&info, vr::INLET_P),
+            p_outlet: super::start_real(&info, vr::OUTLET_P),
+            omega: super::start_real(&info, vr::SHAFT_W),
         };
         let start_wave = (
-            start_real(&info, vr::OUTLET_C),
-            start_real(&info, vr::OUTLET_ZC),
+            super::start_real(&info, vr::OUTLET_C),
+            super::start_real(&info, vr::OUTLET_ZC),
         );
         Self {
             info,
@@ -772,9 +755,7 @@ impl FmuModel for PumpFmu {
     }
 
     fn restore(&mut self, snapshot: &dyn Any) -> Result<(), String> {
-        let snap = snapshot
-            .downcast_ref::<Snapshot>()
-            .ok_or("the FMU state was not made by this model")?;
+        let snap = Snapshot::of(snapshot)?;
         self.layer = snap.layer.clone();
         match &snap.model {
             Some(state) => {
@@ -787,46 +768,19 @@ impl FmuModel for PumpFmu {
     }
 
     fn serialize(&mut self, snapshot: &dyn Any) -> Result<Vec<u8>, String> {
-        let snap = snapshot
-            .downcast_ref::<Snapshot>()
-            .ok_or("the FMU state was not made by this model")?;
-        let model_bytes = snap.model.clone().unwrap_or_default();
-        let header = serde_json::to_vec(&SerializedHeader {
-            guid: self.info.guid.clone(),
-            layer: snap.layer.clone(),
-            has_model: snap.model.is_some(),
-        })
-        .map_err(|e| e.to_string())?;
-        let mut bytes = MAGIC.to_vec();
-        bytes.extend_from_slice(&(header.len() as u64).to_le_bytes());
-        bytes.extend_from_slice(&header);
-        bytes.extend_from_slice(&model_bytes);
-        Ok(bytes)
+        let snap = Snapshot::of(snapshot)?;
+        super::snapshot::encode(MAGIC, &self.info.guid, &snap.layer, snap.model.as_deref())
     }
 
     fn deserialize(&mut self, bytes: &[u8]) -> Result<Box<dyn Any>, String> {
-        let bad = || "not a serialized state of GearPump (bad header)".to_string();
-        let rest = bytes.strip_prefix(MAGIC.as_slice()).ok_or_else(bad)?;
-        let (len, rest) = rest.split_first_chunk::<8>().ok_or_else(bad)?;
-        let len = usize::try_from(u64::from_le_bytes(*len)).map_err(|_| bad())?;
-        if rest.len() < len {
-            return Err(bad());
-        }
-        let (header, model_bytes) = rest.split_at(len);
-        let header: SerializedHeader =
-            serde_json::from_slice(header).map_err(|e| format!("{}: {e}", bad()))?;
-        if header.guid != self.info.guid {
-            return Err(format!(
-                "the serialized state belongs to the FMU {} , not to this one ({})",
-                header.guid, self.info.guid
-            ));
-        }
+        let (layer, model_bytes) =
+            super::snapshot::decode::<Layer>(MAGIC, "GearPump", &self.info.guid, bytes)?;
         let implausible = |e: String| format!("implausible serialized state: {e}");
-        self.check_layer(&header.layer).map_err(implausible)?;
-        let elapsed = header.layer.elapsed;
-        let model = if header.has_model {
-            Some(
-                self.with_model_for(&header.layer, |m| {
+        self.check_layer(&layer).map_err(implausible)?;
+        let elapsed = layer.elapsed;
+        let model = match model_bytes {
+            Some(model_bytes) => Some(
+                self.with_model_for(&layer, |m| {
                     m.deserialize_state(model_bytes)
                         .map_err(|e| e.to_string())?;
                     // The model's clock is the layer's, or ahead of it within the step
@@ -840,14 +794,10 @@ impl FmuModel for PumpFmu {
                     Ok(model_bytes.to_vec())
                 })
                 .map_err(implausible)?,
-            )
-        } else {
-            None
+            ),
+            None => None,
         };
-        Ok(Box::new(Snapshot {
-            layer: header.layer,
-            model,
-        }))
+        Ok(Box::new(Snapshot { layer, model }))
     }
 
     fn take_events(&mut self) -> Vec<String> {

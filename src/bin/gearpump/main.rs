@@ -1,5 +1,6 @@
 //! `gearpump`: the command-line tool. It drives the library directly (never the FFI).
 //! Each subcommand lives in its own module of this directory.
+#![forbid(unsafe_code)]
 
 mod bearing;
 mod fmu;

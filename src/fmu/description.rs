@@ -1,0 +1,205 @@
+//! The modelDescription.xml writer (quick-xml).
+//!
+//! The description is generated from the variable table ([`crate::variables`]): unit
+//! definitions with display units, structured names, explicit variability on every
+//! variable, `ModelStructure` with every output under `Outputs` and, since all outputs are
+//! `initial="calculated"`, under `InitialUnknowns` too (FMI 2.0 section 2.2.8), and a
+//! `DefaultExperiment`. No generation date is written, so the output is reproducible and
+//! `modelDescription/GearPump.xml` and `modelDescription/DeliveryLine.xml` can be compared
+//! byte for byte with it.
+#![forbid(unsafe_code)]
+
+use crate::config::PumpDefinition;
+use crate::variables::{
+    line_model_info, pump_model_info, Causality, ModelInfo, Start, LOG_CATEGORIES, UNITS,
+};
+use quick_xml::events::{BytesDecl, Event};
+use quick_xml::Writer;
+use std::io::Cursor;
+
+fn fmt_real(x: f64) -> String {
+    // Shortest representation that reads back to the same double.
+    format!("{x:?}")
+}
+
+/// The modelDescription.xml of a model.
+pub fn model_description_xml(info: &ModelInfo) -> String {
+    write_description(info).expect("writing XML into memory cannot fail")
+}
+
+fn write_description(info: &ModelInfo) -> std::io::Result<String> {
+    let mut w = Writer::new_with_indent(Cursor::new(Vec::new()), b' ', 2);
+    w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
+    let generation_tool = format!("gearpump {}", info.version);
+    w.create_element("fmiModelDescription")
+        .with_attributes([
+            ("fmiVersion", "2.0"),
+            ("modelName", info.model_name),
+            ("guid", info.guid.as_str()),
+            ("description", info.description.as_str()),
+            ("version", info.version),
+            ("generationTool", generation_tool.as_str()),
+            ("variableNamingConvention", "structured"),
+            ("numberOfEventIndicators", "0"),
+        ])
+        .write_inner_content(|w| {
+            w.create_element("CoSimulation")
+                .with_attributes([
+                    ("modelIdentifier", info.model_identifier),
+                    ("needsExecutionTool", "false"),
+                    ("canHandleVariableCommunicationStepSize", "true"),
+                    ("canInterpolateInputs", "false"),
+                    ("maxOutputDerivativeOrder", "0"),
+                    ("canRunAsynchronuously", "false"),
+                    ("canBeInstantiatedOnlyOncePerProcess", "false"),
+                    ("canNotUseMemoryManagementFunctions", "true"),
+                    ("canGetAndSetFMUstate", "true"),
+                    ("canSerializeFMUstate", "true"),
+                    ("providesDirectionalDerivative", "false"),
+                ])
+                .write_empty()?;
+            let used: Vec<&str> = info.variables.iter().filter_map(|v| v.unit).collect();
+            w.create_element("UnitDefinitions")
+                .write_inner_content(|w| {
+                    for u in UNITS.iter().filter(|u| used.contains(&u.name)) {
+                        w.create_element("Unit")
+                            .with_attribute(("name", u.name))
+                            .write_inner_content(|w| {
+                                let exps: Vec<(&str, String)> = u
+                                    .base
+                                    .iter()
+                                    .filter(|(_, e)| *e != 0)
+                                    .map(|(n, e)| (*n, e.to_string()))
+                                    .collect();
+                                w.create_element("BaseUnit")
+                                    .with_attributes(exps.iter().map(|(n, e)| (*n, e.as_str())))
+                                    .write_empty()?;
+                                for (name, factor, offset) in u.display {
+                                    let (f, o) = (fmt_real(*factor), fmt_real(*offset));
+                                    let mut e = w
+                                        .create_element("DisplayUnit")
+                                        .with_attributes([("name", *name), ("factor", f.as_str())]);
+                                    if *offset != 0.0 {
+                                        e = e.with_attribute(("offset", o.as_str()));
+                                    }
+                                    e.write_empty()?;
+                                }
+                                Ok(())
+                            })?;
+                    }
+                    Ok(())
+                })?;
+            w.create_element("LogCategories").write_inner_content(|w| {
+                for (name, description) in LOG_CATEGORIES {
+                    w.create_element("Category")
+                        .with_attributes([("name", *name), ("description", *description)])
+                        .write_empty()?;
+                }
+                Ok(())
+            })?;
+            let (start, stop, tol, step) = info.default_experiment;
+            let (start, stop, tol, step) = (
+                fmt_real(start),
+                fmt_real(stop),
+                fmt_real(tol),
+                fmt_real(step),
+            );
+            w.create_element("DefaultExperiment")
+                .with_attributes([
+                    ("startTime", start.as_str()),
+                    ("stopTime", stop.as_str()),
+                    ("tolerance", tol.as_str()),
+                    ("stepSize", step.as_str()),
+                ])
+                .write_empty()?;
+            w.create_element("ModelVariables")
+                .write_inner_content(|w| {
+                    for v in &info.variables {
+                        let vr = v.vr.to_string();
+                        let mut attrs: Vec<(&str, String)> = vec![
+                            ("name", v.name.clone()),
+                            ("valueReference", vr),
+                            ("description", v.description.clone()),
+                            ("causality", v.causality.xml_name().into()),
+                            ("variability", v.variability.xml_name().into()),
+                        ];
+                        if let Some(i) = v.initial {
+                            attrs.push(("initial", i.xml_name().into()));
+                        }
+                        w.create_element("ScalarVariable")
+                            .with_attributes(attrs.iter().map(|(k, v)| (*k, v.as_str())))
+                            .write_inner_content(|w| {
+                                let mut a: Vec<(&str, String)> = Vec::new();
+                                if let Some(u) = v.unit {
+                                    a.push(("unit", u.into()));
+                                }
+                                if let Some(d) = v.display_unit {
+                                    a.push(("displayUnit", d.into()));
+                                }
+                                match &v.start {
+                                    Some(Start::Real(x)) => a.push(("start", fmt_real(*x))),
+                                    Some(Start::Integer(x)) => a.push(("start", x.to_string())),
+                                    Some(Start::Boolean(x)) => a.push(("start", x.to_string())),
+                                    Some(Start::String(x)) => a.push(("start", x.clone())),
+                                    None => {}
+                                }
+                                w.create_element(v.ty.xml_name())
+                                    .with_attributes(a.iter().map(|(k, v)| (*k, v.as_str())))
+                                    .write_empty()?;
+                                Ok(())
+                            })?;
+                    }
+                    Ok(())
+                })?;
+            let indices = |keep: &dyn Fn(Causality) -> bool| -> Vec<String> {
+                info.variables
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, v)| keep(v.causality))
+                    .map(|(i, _)| (i + 1).to_string())
+                    .collect()
+            };
+            let outputs = indices(&|c| c == Causality::Output);
+            // FMI 2.0 section 2.2.8: the initial unknowns of Co-Simulation are the outputs
+            // (all initial="calculated" here) and the calculated parameters.
+            let initial_unknowns =
+                indices(&|c| c == Causality::Output || c == Causality::CalculatedParameter);
+            w.create_element("ModelStructure")
+                .write_inner_content(|w| {
+                    for (section, list) in [
+                        ("Outputs", &outputs),
+                        ("InitialUnknowns", &initial_unknowns),
+                    ] {
+                        w.create_element(section).write_inner_content(|w| {
+                            for i in list {
+                                w.create_element("Unknown")
+                                    .with_attribute(("index", i.as_str()))
+                                    .write_empty()?;
+                            }
+                            Ok(())
+                        })?;
+                    }
+                    Ok(())
+                })?;
+            Ok(())
+        })?;
+    let mut text = String::from_utf8(w.into_inner().into_inner()).expect("quick-xml writes UTF-8");
+    text.push('\n');
+    Ok(text)
+}
+
+/// The description of the GearPump FMU for a pump definition.
+pub fn pump_model_description(pump: &PumpDefinition) -> String {
+    model_description_xml(&pump_model_info(pump))
+}
+
+/// Where the committed description of the reference pump lives (relative to the crate).
+pub const COMMITTED_DESCRIPTION: &str = "modelDescription/GearPump.xml";
+
+/// The description of the DeliveryLine FMU.
+pub fn line_model_description() -> String {
+    model_description_xml(&line_model_info())
+}
+
+/// Where the committed description of the line lives (relative to the crate).
+pub const COMMITTED_LINE_DESCRIPTION: &str = "modelDescription/DeliveryLine.xml";

@@ -1,0 +1,25 @@
+//! The `.fmu` side of the crate, outside the FMU's shared library: the modelDescription.xml
+//! writer ([`description`], quick-xml), the packaging ([`package`], zip) and the importer
+//! that runs a packaged FMU through the FMI interface ([`run`], the `fmi` crate).
+//!
+//! Features: `package` (the description and the packaging) and `importer` (the runs, with
+//! `package`); the command-line program (`cli`, default) needs both. The FMU's shared
+//! library needs neither: `cargo build --release --lib --no-default-features` builds it
+//! with the model and the FMI layer only.
+#![forbid(unsafe_code)]
+
+pub mod description;
+pub mod package;
+#[cfg(feature = "importer")]
+pub mod run;
+
+pub use description::{
+    line_model_description, model_description_xml, pump_model_description, COMMITTED_DESCRIPTION,
+    COMMITTED_LINE_DESCRIPTION,
+};
+pub use package::{default_library, package_line_fmu, package_pump_fmu, FmuError};
+#[cfg(feature = "importer")]
+pub use run::{
+    run_coupled, run_fmu, CoupledResult, CoupledSettings, Coupling, EndValues, GearEndValues,
+    RunSettings, RunSummary,
+};
