@@ -3,6 +3,11 @@
 //! through it and checks who may set what when; the modelDescription writer (`fmu`) prints
 //! it. Nothing else declares a variable.
 //!
+//! Parameters ([`PUMP_PARAMETERS`], [`LINE_PARAMETERS`]) carry how they are read from and
+//! written to the definition; outputs ([`pump_outputs`]) carry how they are read from the
+//! model ([`PumpView`]): the FMU's getters, `gearpump simulate`'s summary and the runs of
+//! the packaged FMU all read them from there.
+//!
 //! The GearPump table is built from the packaged pump definition: the chamber-pressure
 //! arrays `pG[1..z]`, `pN[1..z]` are sized by its tooth count `z`, and the parameters' start
 //! values are the definition's values in SI units. The GUID is a UUID v5 of the model name,
@@ -12,7 +17,10 @@
 
 use crate::config::PumpDefinition;
 use crate::line::LineParams;
-use crate::model::ModelParameters;
+use crate::mechanics::micromotion::{MicromotionReport, BEARINGS_PER_GEAR};
+use crate::model::{GearMeanLoads, ModelParameters, PumpModel, RevolutionStats};
+use crate::solver::SolverStatistics;
+use std::collections::BTreeMap;
 use std::f64::consts::TAU;
 use std::fmt::Write as _;
 
@@ -518,8 +526,148 @@ fn real(
     }
 }
 
-/// Outputs of the mechanics (issue 5 item 4) and of the last revolution beyond the flow
-/// statistics, with the Integer and Boolean outputs (micromotion, solver statistics).
+// ---- GearPump outputs ----------------------------------------------------------------------
+
+/// What the outputs are read from: the live model and what the FMI layer keeps beside it.
+pub struct PumpView<'a> {
+    pub model: &'a PumpModel,
+    /// Solver statistics when initialisation was left: the `solver.*` counters count from
+    /// there (zero outside FMI: the whole run).
+    pub statistics_base: SolverStatistics,
+    /// What the micromotion loop did (`None`: it was not run).
+    pub micromotion: Option<MicromotionReport>,
+}
+
+/// How an output's value is read from a [`PumpView`].
+#[derive(Clone, Copy)]
+pub enum Read {
+    Real(fn(&PumpView) -> f64),
+    /// A quantity of gear 0 (G) or 1 (N).
+    GearReal(usize, fn(&PumpView, usize) -> f64),
+    /// The pressure of chamber `k` of the model's chamber vector (G's z chambers, then N's).
+    Chamber(usize),
+    /// A counter, saturated to the i32 range.
+    Integer(fn(&PumpView) -> u64),
+    Boolean(fn(&PumpView) -> bool),
+    GearBoolean(usize, fn(&PumpView, usize) -> bool),
+}
+
+/// The value of an output.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[serde(untagged)]
+pub enum Value {
+    Real(f64),
+    Integer(i32),
+    Boolean(bool),
+}
+
+/// One output of the GearPump model: its variable (name, unit, description, causality and
+/// variability) and how its value is read from the model.
+pub struct PumpOutput {
+    pub variable: Variable,
+    pub read: Read,
+}
+
+impl PumpOutput {
+    pub fn value(&self, view: &PumpView) -> Value {
+        match self.read {
+            Read::Real(f) => Value::Real(f(view)),
+            Read::GearReal(g, f) => Value::Real(f(view, g)),
+            Read::Chamber(k) => Value::Real(view.model.chamber_pressures()[k]),
+            Read::Integer(f) => Value::Integer(i32::try_from(f(view)).unwrap_or(i32::MAX)),
+            Read::Boolean(f) => Value::Boolean(f(view)),
+            Read::GearBoolean(g, f) => Value::Boolean(f(view, g)),
+        }
+    }
+}
+
+/// The outputs by name, the chamber arrays left out: read from a model ([`Self::of_model`])
+/// or through FMI from a packaged FMU (`fmu::run_fmu`), for the same summary.
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize)]
+pub struct OutputValues(pub BTreeMap<String, Value>);
+
+impl OutputValues {
+    /// Every output but the chamber arrays, read from the model as the FMU reads it.
+    pub fn of_model(view: &PumpView) -> Self {
+        Self(
+            pump_outputs(0)
+                .iter()
+                .map(|o| (o.variable.name.clone(), o.value(view)))
+                .collect(),
+        )
+    }
+
+    fn get(&self, name: &str) -> Value {
+        *self
+            .0
+            .get(name)
+            .unwrap_or_else(|| panic!("`{name}` is not an output of the catalogue"))
+    }
+
+    /// The Real output `name` (a name of [`pump_outputs`]).
+    pub fn real(&self, name: &str) -> f64 {
+        match self.get(name) {
+            Value::Real(x) => x,
+            other => panic!("`{name}` is not a Real output: {other:?}"),
+        }
+    }
+
+    pub fn integer(&self, name: &str) -> i32 {
+        match self.get(name) {
+            Value::Integer(x) => x,
+            other => panic!("`{name}` is not an Integer output: {other:?}"),
+        }
+    }
+
+    pub fn boolean(&self, name: &str) -> bool {
+        match self.get(name) {
+            Value::Boolean(x) => x,
+            other => panic!("`{name}` is not a Boolean output: {other:?}"),
+        }
+    }
+}
+
+/// A statistic of the last completed revolution, 0 before the first.
+fn per_rev(v: &PumpView, f: fn(&RevolutionStats) -> f64) -> f64 {
+    v.model.last_revolution().map(f).unwrap_or(0.0)
+}
+
+/// The revolution-mean loads of gear `g` (0 = G, 1 = N).
+fn gear_mean(r: &RevolutionStats, g: usize) -> &GearMeanLoads {
+    if g == 0 {
+        &r.loads.drive
+    } else {
+        &r.loads.driven
+    }
+}
+
+/// A quantity of the last revolution's mean loads of gear `g`, 0 before the first.
+fn per_rev_gear(v: &PumpView, g: usize, f: fn(&GearMeanLoads) -> f64) -> f64 {
+    v.model
+        .last_revolution()
+        .map(|r| f(gear_mean(r, g)))
+        .unwrap_or(0.0)
+}
+
+/// The loads of gear `g` at the communication point.
+fn gear_now<'a>(v: &'a PumpView, g: usize) -> &'a crate::mechanics::loads::GearLoads {
+    let loads = &v.model.outputs().loads;
+    if g == 0 {
+        &loads.drive
+    } else {
+        &loads.driven
+    }
+}
+
+/// A solver counter since initialisation was left.
+fn since_start(v: &PumpView, f: fn(&SolverStatistics) -> u64) -> u64 {
+    f(&v.model.statistics()).saturating_sub(f(&v.statistics_base))
+}
+
+/// Every output of the GearPump model for a pump of `z` teeth, in the order of the
+/// description: the flows and the chamber pressures, then (issue 5 item 4) the mechanics
+/// and the per-revolution outputs beyond the flow statistics, with the Integer and Boolean
+/// outputs (micromotion, solver statistics).
 ///
 /// The gear forces are given as fixed-frame (x, y) components of the net radial force on
 /// each gear (the load its two journal bearings carry together), not as magnitude and
@@ -533,19 +681,147 @@ fn real(
 /// under the revolution-averaged load (`mechanics::micromotion`), and applying that table to
 /// the instantaneous load would give an eccentricity the model's centres do not have
 /// (squeeze-film dynamics are not modelled).
-fn mechanics_outputs(v: &mut Vec<Variable>) {
+pub fn pump_outputs(z: usize) -> Vec<PumpOutput> {
     use Causality::Output;
     use Variability::{Continuous, Discrete};
-    let out = |vr, name: &str, var, unit, display, desc: String| Variable {
-        display_unit: display,
-        ..real(vr, name, Output, var, unit, desc)
+    let mut v = Vec::new();
+    let out = |vr, name: &str, var, unit, display, desc: String, read| PumpOutput {
+        variable: Variable {
+            display_unit: display,
+            ..real(vr, name, Output, var, unit, desc)
+        },
+        read,
     };
+    v.push(out(
+        vr::OUTLET_Q,
+        "outlet.Q",
+        Continuous,
+        "m3/s",
+        Some("l/min"),
+        "Delivery flow into the outlet port at the communication point: volume delivered since the latest table sample at least one table step (solver.table_step of rotation) back, over that time (robust to the solver tolerance; the orifice flow itself with the shaft stopped)".into(),
+        Read::Real(|v| v.model.outputs().delivery_flow),
+    ));
+    v.push(out(
+        vr::INLET_Q,
+        "inlet.Q",
+        Continuous,
+        "m3/s",
+        Some("l/min"),
+        "Suction flow from the inlet port at the communication point: volume sucked since the latest table sample at least one table step back, over that time".into(),
+        Read::Real(|v| v.model.outputs().suction_flow),
+    ));
+    v.push(out(
+        vr::OUTLET_Q_AVG,
+        "outlet.Q_avg",
+        Continuous,
+        "m3/s",
+        Some("l/min"),
+        "Delivery flow averaged over the last communication step".into(),
+        Read::Real(|v| v.model.outputs().delivery_flow_avg),
+    ));
+    v.push(out(
+        vr::INLET_Q_AVG,
+        "inlet.Q_avg",
+        Continuous,
+        "m3/s",
+        Some("l/min"),
+        "Suction flow averaged over the last communication step".into(),
+        Read::Real(|v| v.model.outputs().suction_flow_avg),
+    ));
+    v.push(out(
+        vr::OUTLET_V,
+        "outlet.V",
+        Continuous,
+        "m3",
+        Some("cm3"),
+        "Volume delivered since the start".into(),
+        Read::Real(|v| v.model.outputs().delivered_volume),
+    ));
+    v.push(out(
+        vr::SHAFT_TAU,
+        "shaft.tau",
+        Continuous,
+        "N.m",
+        None,
+        "Shaft torque (pressure, gap, bearing and teeth-contact friction, Eq. 12-13)".into(),
+        Read::Real(|v| v.model.outputs().torque),
+    ));
+    v.push(out(
+        vr::SHAFT_PHI,
+        "shaft.phi",
+        Continuous,
+        "rad",
+        Some("deg"),
+        "Driving-shaft angle, accumulated since the start".into(),
+        Read::Real(|v| v.model.outputs().shaft_angle),
+    ));
+    v.push(out(
+        vr::Q_MEAN,
+        "Q_mean",
+        Discrete,
+        "m3/s",
+        Some("l/min"),
+        "Mean delivery flow of the last completed revolution (0 before the first)".into(),
+        Read::Real(|v| per_rev(v, |r| r.mean_delivery_flow)),
+    ));
+    v.push(out(
+        vr::ETA_V,
+        "eta_v",
+        Discrete,
+        "1",
+        None,
+        "Volumetric efficiency of the last completed revolution (0 before the first)".into(),
+        Read::Real(|v| per_rev(v, |r| r.volumetric_efficiency)),
+    ));
+    v.push(out(
+        vr::FLOW_NONUNIFORMITY,
+        "flow_nonuniformity",
+        Discrete,
+        "1",
+        None,
+        "(max - min) / mean delivery flow over the last completed revolution (0 before the first)"
+            .into(),
+        Read::Real(|v| per_rev(v, |r| r.flow_nonuniformity)),
+    ));
+    v.push(out(
+        vr::P_CHAMBER_MAX,
+        "p_chamber_max",
+        Discrete,
+        "Pa",
+        Some("bar"),
+        "Highest chamber pressure over the last completed revolution (0 before the first)".into(),
+        Read::Real(|v| per_rev(v, |r| r.max_chamber_pressure)),
+    ));
+    for (g, (array, vr0, long)) in [("pG", vr::PG0, "driving"), ("pN", vr::PN0, "driven")]
+        .into_iter()
+        .enumerate()
+    {
+        for k in 0..z {
+            v.push(out(
+                vr0 + k as u32,
+                &format!("{array}[{}]", k + 1),
+                Continuous,
+                "Pa",
+                Some("bar"),
+                format!(
+                    "Pressure of tooth-space volume {} of the {long} gear",
+                    k + 1
+                ),
+                Read::Chamber(g * z + k),
+            ));
+        }
+    }
     let frame = "fixed frame: x along the line of centres from G to N, y towards the outlet";
-    for (gear, fx, fy, fz, long) in [
-        ("G", vr::G_FX, vr::G_FY, vr::G_FZ, "driving gear G"),
-        ("N", vr::N_FX, vr::N_FY, vr::N_FZ, "driven gear N"),
-    ] {
-        for (vr, axis) in [(fx, "x"), (fy, "y")] {
+    let gears = [
+        (0, "G", vr::G_FX, vr::G_FY, vr::G_FZ, "driving gear G"),
+        (1, "N", vr::N_FX, vr::N_FY, vr::N_FZ, "driven gear N"),
+    ];
+    for (g, gear, fx, fy, fz, long) in gears {
+        let components: [(u32, &str, fn(&PumpView, usize) -> f64); 2] = [
+            (fx, "x", |v, g| gear_now(v, g).total_force()[0]),
+            (fy, "y", |v, g| gear_now(v, g).total_force()[1]),
+        ];
+        for (vr, axis, read) in components {
             v.push(out(
                 vr,
                 &format!("{gear}.F_{axis}"),
@@ -555,6 +831,7 @@ fn mechanics_outputs(v: &mut Vec<Variable>) {
                 format!(
                     "Net radial force on the {long}, {axis} component ({frame}), at the communication point: pressure, friction and contact (Eq. 67-68); the load its two journal bearings carry together"
                 ),
+                Read::GearReal(g, read),
             ));
         }
         v.push(out(
@@ -566,6 +843,7 @@ fn mechanics_outputs(v: &mut Vec<Variable>) {
             format!(
                 "Net axial force on the {long} at the communication point (Eq. 69), + towards the rear plate; 0 for spur gears"
             ),
+            Read::GearReal(g, |v, g| gear_now(v, g).total_axial()),
         ));
     }
     v.push(out(
@@ -575,6 +853,7 @@ fn mechanics_outputs(v: &mut Vec<Variable>) {
         "N",
         None,
         "Teeth contact force along the transverse line of action at the communication point (Eq. 63), positive when G drives N".into(),
+        Read::Real(|v| v.model.outputs().loads.contact_force),
     ));
     v.push(out(
         vr::SHAFT_TAU_PRESSURE,
@@ -583,12 +862,17 @@ fn mechanics_outputs(v: &mut Vec<Variable>) {
         "N.m",
         None,
         "Pressure part of the shaft torque at the communication point (Eq. 12-13; shaft.tau minus the friction of the gaps)".into(),
+        Read::Real(|v| v.model.outputs().pressure_torque),
     ));
-    for (gear, cx, cy, long) in [
-        ("G", vr::G_CENTRE_X, vr::G_CENTRE_Y, "driving gear G"),
-        ("N", vr::N_CENTRE_X, vr::N_CENTRE_Y, "driven gear N"),
+    for (g, gear, cx, cy, long) in [
+        (0, "G", vr::G_CENTRE_X, vr::G_CENTRE_Y, "driving gear G"),
+        (1, "N", vr::N_CENTRE_X, vr::N_CENTRE_Y, "driven gear N"),
     ] {
-        for (vr, axis) in [(cx, "x"), (cy, "y")] {
+        let components: [(u32, &str, fn(&PumpView, usize) -> f64); 2] = [
+            (cx, "x", |v, g| v.model.centre_offsets()[g][0]),
+            (cy, "y", |v, g| v.model.centre_offsets()[g][1]),
+        ];
+        for (vr, axis, read) in components {
             v.push(out(
                 vr,
                 &format!("{gear}.centre.{axis}"),
@@ -598,26 +882,37 @@ fn mechanics_outputs(v: &mut Vec<Variable>) {
                 format!(
                     "Offset of the {long}'s centre from its bore centre, {axis} component ({frame}); 0 with fixed centres (micromotion = false)"
                 ),
+                Read::GearReal(g, read),
             ));
         }
     }
-    let per_rev = "of the last completed revolution (0 before the first)";
-    for (vr, name, unit, display, what) in [
-        (vr::TAU_MEAN, "tau_mean", "N.m", None, "Mean shaft torque (Eq. 12-13: pressure, gap, bearing and teeth-contact friction; neglected: churning, gear inertia)"),
-        (vr::TAU_PRESSURE_MEAN, "tau_pressure_mean", "N.m", None, "Mean pressure part of the shaft torque"),
-        (vr::TAU_FRICTION_MEAN, "tau_friction_mean", "N.m", None, "Mean gap-friction part of the shaft torque (tip, side and radial gaps, Eq. 29-41)"),
-        (vr::TAU_BEARING_MEAN, "tau_bearing_mean", "N.m", None, "Mean journal-bearing friction part of the shaft torque (M_bear of Eq. 12, four bearings, Reynolds film)"),
-        (vr::TAU_MESH_MEAN, "tau_mesh_mean", "N.m", None, "Mean teeth-contact friction part of the shaft torque (M_EHL of Eq. 12, Benedict-Kelley friction coefficient)"),
-        (vr::ETA_HM, "eta_hm", "1", None, "Hydromechanical efficiency (p_out - p_in) D / (2 pi tau_mean)"),
-        (vr::ETA_TOTAL, "eta_total", "1", None, "Total efficiency (p_out - p_in) Q_mean / (tau_mean omega)"),
-        (vr::CONTACT_F_MEAN, "contact.F_mean", "N", None, "Mean teeth contact force along the line of action (Eq. 63)"),
-        (vr::Q_SUCTION_MEAN, "Q_suction_mean", "m3/s", Some("l/min"), "Mean suction flow"),
-        (vr::P_CHAMBER_MIN, "p_chamber_min", "Pa", Some("bar"), "Lowest chamber pressure"),
-        (vr::MASS_BALANCE_ERROR, "mass_balance_error", "1", None, "Mass balance (m_in - m_out - m_drain - change of stored mass) / m_out"),
-        (vr::GAS_FRACTION_MAX, "gas_fraction_max", "1", None, "Largest volume fraction of released gas (dissolved gas out of solution below its saturation pressure, with the vapour in its bubbles) of any chamber"),
-        (vr::GAS_RELEASE_SPAN, "gas_release_span", "rad", Some("deg"), "Longest shaft-angle span over which one chamber holds released gas"),
-    ] {
-        v.push(out(vr, name, Discrete, unit, display, format!("{what}, {per_rev}")));
+    let per_revolution = "of the last completed revolution (0 before the first)";
+    type RevRead = fn(&PumpView) -> f64;
+    let revolution: [(u32, &str, &str, Option<&str>, &str, RevRead); 13] = [
+        (vr::TAU_MEAN, "tau_mean", "N.m", None, "Mean shaft torque (Eq. 12-13: pressure, gap, bearing and teeth-contact friction; neglected: churning, gear inertia)", |v| per_rev(v, |r| r.mean_torque)),
+        (vr::TAU_PRESSURE_MEAN, "tau_pressure_mean", "N.m", None, "Mean pressure part of the shaft torque", |v| per_rev(v, |r| r.loads.mean_pressure_torque)),
+        (vr::TAU_FRICTION_MEAN, "tau_friction_mean", "N.m", None, "Mean gap-friction part of the shaft torque (tip, side and radial gaps, Eq. 29-41)", |v| per_rev(v, |r| r.loads.mean_friction_torque)),
+        (vr::TAU_BEARING_MEAN, "tau_bearing_mean", "N.m", None, "Mean journal-bearing friction part of the shaft torque (M_bear of Eq. 12, four bearings, Reynolds film)", |v| per_rev(v, |r| r.loads.mean_bearing_friction_torque)),
+        (vr::TAU_MESH_MEAN, "tau_mesh_mean", "N.m", None, "Mean teeth-contact friction part of the shaft torque (M_EHL of Eq. 12, Benedict-Kelley friction coefficient)", |v| per_rev(v, |r| r.loads.mean_mesh_friction_torque)),
+        (vr::ETA_HM, "eta_hm", "1", None, "Hydromechanical efficiency (p_out - p_in) D / (2 pi tau_mean)", |v| per_rev(v, |r| r.loads.hydromechanical_efficiency)),
+        (vr::ETA_TOTAL, "eta_total", "1", None, "Total efficiency (p_out - p_in) Q_mean / (tau_mean omega)", |v| per_rev(v, |r| r.loads.total_efficiency)),
+        (vr::CONTACT_F_MEAN, "contact.F_mean", "N", None, "Mean teeth contact force along the line of action (Eq. 63)", |v| per_rev(v, |r| r.loads.mean_contact_force)),
+        (vr::Q_SUCTION_MEAN, "Q_suction_mean", "m3/s", Some("l/min"), "Mean suction flow", |v| per_rev(v, |r| r.mean_suction_flow)),
+        (vr::P_CHAMBER_MIN, "p_chamber_min", "Pa", Some("bar"), "Lowest chamber pressure", |v| per_rev(v, |r| r.min_chamber_pressure)),
+        (vr::MASS_BALANCE_ERROR, "mass_balance_error", "1", None, "Mass balance (m_in - m_out - m_drain - change of stored mass) / m_out", |v| per_rev(v, |r| r.mass_balance_error)),
+        (vr::GAS_FRACTION_MAX, "gas_fraction_max", "1", None, "Largest volume fraction of released gas (dissolved gas out of solution below its saturation pressure, with the vapour in its bubbles) of any chamber", |v| per_rev(v, |r| r.max_released_gas_fraction)),
+        (vr::GAS_RELEASE_SPAN, "gas_release_span", "rad", Some("deg"), "Longest shaft-angle span over which one chamber holds released gas", |v| per_rev(v, |r| r.released_gas_span)),
+    ];
+    for (vr, name, unit, display, what, read) in revolution {
+        v.push(out(
+            vr,
+            name,
+            Discrete,
+            unit,
+            display,
+            format!("{what}, {per_revolution}"),
+            Read::Real(read),
+        ));
     }
     v.push(out(
         vr::DISPLACEMENT,
@@ -626,58 +921,102 @@ fn mechanics_outputs(v: &mut Vec<Variable>) {
         "m3",
         Some("cm3"),
         "Geometric displacement per revolution of the surface tables (theoretical flow = displacement * shaft.w / (2 pi))".into(),
+        Read::Real(|v| v.model.displacement()),
     ));
-    for (gear, base, long) in [
-        ("G", vr::G_BEARING, "driving gear G"),
-        ("N", vr::N_BEARING, "driven gear N"),
+    for (g, gear, base, long) in [
+        (0, "G", vr::G_BEARING, "driving gear G"),
+        (1, "N", vr::N_BEARING, "driven gear N"),
     ] {
         let film = "under the mean load (steady Reynolds table); eccentricity 1 and film 0 when no film carries it (bearing.carried = false)";
-        for (k, name, unit, display, what) in [
-            (vr::BEARING_LOAD, "bearing.F", "N", None, format!("Mean load on each of the two journal bearings of the {long}")),
-            (vr::BEARING_ANGLE, "bearing.angle", "rad", Some("deg"), format!("Direction of the mean load on the bearings of the {long}, from +x towards +y ({frame})")),
-            (vr::BEARING_ECCENTRICITY, "bearing.eccentricity", "1", None, format!("Eccentricity ratio of the bearings of the {long} {film}")),
-            (vr::BEARING_ATTITUDE, "bearing.attitude", "rad", Some("deg"), format!("Attitude angle of the bearings of the {long} {film}")),
-            (vr::BEARING_H_MIN, "bearing.h_min", "m", Some("um"), format!("Minimum film thickness of the bearings of the {long} {film}")),
-            (vr::BEARING_AXIAL_MEAN, "F_z_mean", "N", None, format!("Mean axial force on the {long} (Eq. 69), + towards the rear plate")),
-        ] {
-            v.push(out(base + k, &format!("{gear}.{name}"), Discrete, unit, display, format!("{what}, {per_rev}")));
+        type GearRead = fn(&PumpView, usize) -> f64;
+        let bearing: [(u32, &str, &str, Option<&str>, String, GearRead); 6] = [
+            (vr::BEARING_LOAD, "bearing.F", "N", None, format!("Mean load on each of the two journal bearings of the {long}"),
+                |v, g| per_rev_gear(v, g, |m| m.force[0].hypot(m.force[1]) / BEARINGS_PER_GEAR)),
+            (vr::BEARING_ANGLE, "bearing.angle", "rad", Some("deg"), format!("Direction of the mean load on the bearings of the {long}, from +x towards +y ({frame})"),
+                |v, g| per_rev_gear(v, g, |m| m.force[1].atan2(m.force[0]))),
+            // No film carries the load: the journal touches its bearing.
+            (vr::BEARING_ECCENTRICITY, "bearing.eccentricity", "1", None, format!("Eccentricity ratio of the bearings of the {long} {film}"),
+                |v, g| per_rev_gear(v, g, |m| m.bearing.map_or(1.0, |b| b.eccentricity_ratio))),
+            (vr::BEARING_ATTITUDE, "bearing.attitude", "rad", Some("deg"), format!("Attitude angle of the bearings of the {long} {film}"),
+                |v, g| per_rev_gear(v, g, |m| m.bearing.map_or(0.0, |b| b.attitude_angle))),
+            (vr::BEARING_H_MIN, "bearing.h_min", "m", Some("um"), format!("Minimum film thickness of the bearings of the {long} {film}"),
+                |v, g| per_rev_gear(v, g, |m| m.bearing.map_or(0.0, |b| b.min_film_thickness))),
+            (vr::BEARING_AXIAL_MEAN, "F_z_mean", "N", None, format!("Mean axial force on the {long} (Eq. 69), + towards the rear plate"),
+                |v, g| per_rev_gear(v, g, |m| m.axial_force)),
+        ];
+        for (k, name, unit, display, what, read) in bearing {
+            v.push(out(
+                base + k,
+                &format!("{gear}.{name}"),
+                Discrete,
+                unit,
+                display,
+                format!("{what}, {per_revolution}"),
+                Read::GearReal(g, read),
+            ));
         }
     }
-    let discrete = |vr, name: &str, ty, desc: String| Variable {
-        vr,
-        name: name.into(),
-        ty,
-        causality: Output,
-        variability: Discrete,
-        initial: Some(Initial::Calculated),
-        start: None,
-        unit: None,
-        display_unit: None,
-        description: desc,
+    let discrete = |vr, name: &str, ty, desc: String, read| PumpOutput {
+        variable: Variable {
+            vr,
+            name: name.into(),
+            ty,
+            causality: Output,
+            variability: Discrete,
+            initial: Some(Initial::Calculated),
+            start: None,
+            unit: None,
+            display_unit: None,
+            description: desc,
+        },
+        read,
     };
     let work = "of this instance since initialisation was left (the micromotion loop of the initialisation not included; not rolled back by fmi2SetFMUstate)";
-    for (vr, name, desc) in [
-        (vr::REVOLUTIONS, "revolutions", "Completed revolutions since the start (saturates at 2^31 - 1)".to_string()),
-        (vr::MICROMOTION_ITERATIONS, "micromotion.iterations", "Centre updates made by the micromotion loop at initialisation (0 with micromotion = false)".to_string()),
-        (vr::SOLVER_STEPS, "solver.steps", format!("Accepted BDF steps {work}")),
-        (vr::SOLVER_RHS, "solver.rhs_evaluations", format!("Right-hand-side evaluations {work}")),
-        (vr::SOLVER_JACOBIANS, "solver.jacobian_evaluations", format!("Jacobian evaluations {work}")),
-        (vr::SOLVER_ERROR_TEST_FAILURES, "solver.error_test_failures", format!("Steps rejected by the error test {work}")),
-    ] {
-        v.push(discrete(vr, name, VarType::Integer, desc));
+    type Count = fn(&PumpView) -> u64;
+    let counters: [(u32, &str, String, Count); 6] = [
+        (vr::REVOLUTIONS, "revolutions", "Completed revolutions since the start (saturates at 2^31 - 1)".to_string(),
+            |v| v.model.completed_revolutions()),
+        (vr::MICROMOTION_ITERATIONS, "micromotion.iterations", "Centre updates made by the micromotion loop at initialisation (0 with micromotion = false)".to_string(),
+            |v| v.micromotion.map_or(0, |r| u64::from(r.iterations))),
+        (vr::SOLVER_STEPS, "solver.steps", format!("Accepted BDF steps {work}"),
+            |v| since_start(v, |s| s.steps)),
+        (vr::SOLVER_RHS, "solver.rhs_evaluations", format!("Right-hand-side evaluations {work}"),
+            |v| since_start(v, |s| s.rhs_evaluations)),
+        (vr::SOLVER_JACOBIANS, "solver.jacobian_evaluations", format!("Jacobian evaluations {work}"),
+            |v| since_start(v, |s| s.jacobian_evaluations)),
+        (vr::SOLVER_ERROR_TEST_FAILURES, "solver.error_test_failures", format!("Steps rejected by the error test {work}"),
+            |v| since_start(v, |s| s.error_test_failures)),
+    ];
+    for (vr, name, desc, read) in counters {
+        v.push(discrete(
+            vr,
+            name,
+            VarType::Integer,
+            desc,
+            Read::Integer(read),
+        ));
     }
     v.push(discrete(
         vr::MICROMOTION_CONVERGED,
         "micromotion.converged",
         VarType::Boolean,
         "The micromotion loop at initialisation ended with a centre move below 0.1 um (false with micromotion = false)".into(),
+        Read::Boolean(|v| v.micromotion.is_some_and(|r| r.converged)),
     ));
-    for (vr, gear) in [(vr::G_BEARING_CARRIED, "G"), (vr::N_BEARING_CARRIED, "N")] {
+    for (g, vr, gear) in [
+        (0, vr::G_BEARING_CARRIED, "G"),
+        (1, vr::N_BEARING_CARRIED, "N"),
+    ] {
         v.push(discrete(
             vr,
             &format!("{gear}.bearing.carried"),
             VarType::Boolean,
             format!("A film carries the mean load of the last completed revolution on the bearings of {gear} (eccentricity ratio <= 0.995); false before the first revolution"),
+            Read::GearBoolean(g, |v, g| {
+                v.model
+                    .last_revolution()
+                    .is_some_and(|r| gear_mean(r, g).bearing.is_some())
+            }),
         ));
     }
     v.push(discrete(
@@ -685,7 +1024,9 @@ fn mechanics_outputs(v: &mut Vec<Variable>) {
         "flows.windowed",
         VarType::Boolean,
         "outlet.Q and inlet.Q are means over the last one to two table steps of rotation (true), or the instantaneous orifice flows at the present pressures (false): at t = 0, where they reflect the start pressures (a delivery flow of about -78 L/min at the default inputs), and with the shaft at rest. Skip samples with false when plotting the flow ripple".into(),
+        Read::Boolean(|v| v.model.outputs().flows_windowed),
     ));
+    v
 }
 
 /// The variable table of the GearPump model for a pump definition.
@@ -743,125 +1084,7 @@ pub fn pump_model_info(pump: &PumpDefinition) -> ModelInfo {
             "TLM characteristic impedance of the line at the outlet (used when outlet.tlm), > 0",
         )
     });
-    let output = |vr, name: &str, var, unit, display, desc: &str| Variable {
-        display_unit: display,
-        ..real(vr, name, Output, var, unit, desc)
-    };
-    v.push(output(
-        vr::OUTLET_Q,
-        "outlet.Q",
-        Continuous,
-        "m3/s",
-        Some("l/min"),
-        "Delivery flow into the outlet port at the communication point: volume delivered since the latest table sample at least one table step (solver.table_step of rotation) back, over that time (robust to the solver tolerance; the orifice flow itself with the shaft stopped)",
-    ));
-    v.push(output(
-        vr::INLET_Q,
-        "inlet.Q",
-        Continuous,
-        "m3/s",
-        Some("l/min"),
-        "Suction flow from the inlet port at the communication point: volume sucked since the latest table sample at least one table step back, over that time",
-    ));
-    v.push(output(
-        vr::OUTLET_Q_AVG,
-        "outlet.Q_avg",
-        Continuous,
-        "m3/s",
-        Some("l/min"),
-        "Delivery flow averaged over the last communication step",
-    ));
-    v.push(output(
-        vr::INLET_Q_AVG,
-        "inlet.Q_avg",
-        Continuous,
-        "m3/s",
-        Some("l/min"),
-        "Suction flow averaged over the last communication step",
-    ));
-    v.push(output(
-        vr::OUTLET_V,
-        "outlet.V",
-        Continuous,
-        "m3",
-        Some("cm3"),
-        "Volume delivered since the start",
-    ));
-    v.push(output(
-        vr::SHAFT_TAU,
-        "shaft.tau",
-        Continuous,
-        "N.m",
-        None,
-        "Shaft torque (pressure, gap, bearing and teeth-contact friction, Eq. 12-13)",
-    ));
-    v.push(output(
-        vr::SHAFT_PHI,
-        "shaft.phi",
-        Continuous,
-        "rad",
-        Some("deg"),
-        "Driving-shaft angle, accumulated since the start",
-    ));
-    v.push(output(
-        vr::Q_MEAN,
-        "Q_mean",
-        Discrete,
-        "m3/s",
-        Some("l/min"),
-        "Mean delivery flow of the last completed revolution (0 before the first)",
-    ));
-    v.push(output(
-        vr::ETA_V,
-        "eta_v",
-        Discrete,
-        "1",
-        None,
-        "Volumetric efficiency of the last completed revolution (0 before the first)",
-    ));
-    v.push(output(
-        vr::FLOW_NONUNIFORMITY,
-        "flow_nonuniformity",
-        Discrete,
-        "1",
-        None,
-        "(max - min) / mean delivery flow over the last completed revolution (0 before the first)",
-    ));
-    v.push(output(
-        vr::P_CHAMBER_MAX,
-        "p_chamber_max",
-        Discrete,
-        "Pa",
-        Some("bar"),
-        "Highest chamber pressure over the last completed revolution (0 before the first)",
-    ));
-    for k in 0..z {
-        v.push(output(
-            vr::PG0 + k as u32,
-            &format!("pG[{}]", k + 1),
-            Continuous,
-            "Pa",
-            Some("bar"),
-            &format!(
-                "Pressure of tooth-space volume {} of the driving gear",
-                k + 1
-            ),
-        ));
-    }
-    for k in 0..z {
-        v.push(output(
-            vr::PN0 + k as u32,
-            &format!("pN[{}]", k + 1),
-            Continuous,
-            "Pa",
-            Some("bar"),
-            &format!(
-                "Pressure of tooth-space volume {} of the driven gear",
-                k + 1
-            ),
-        ));
-    }
-    mechanics_outputs(&mut v);
+    v.extend(pump_outputs(z).into_iter().map(|o| o.variable));
     for p in PUMP_PARAMETERS {
         v.push(Variable {
             start: Some(Start::Real((p.get)(pump, &parameters))),

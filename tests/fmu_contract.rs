@@ -3,30 +3,20 @@
 //! that could hang run in a thread under a bounded timeout, so a regression fails instead
 //! of blocking the test run.
 
+mod common;
+
+use common::pump_fmu as fmu_path;
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 use fmi::fmi2::Fmi2Error;
 use fmi::traits::FmiStatus;
-use gearpump::fmu::{default_library, package_pump_fmu};
+use gearpump::fmu::default_library;
 use gearpump::variables::vr;
-use gearpump::PumpDefinition;
 use serde_json::Value;
-use std::path::PathBuf;
 use std::sync::mpsc;
-use std::sync::OnceLock;
 use std::time::Duration;
 
 const H: f64 = 1e-4;
-
-fn fmu_path() -> &'static PathBuf {
-    static FMU: OnceLock<PathBuf> = OnceLock::new();
-    FMU.get_or_init(|| {
-        let lib = default_library()
-            .expect("target/release/libgearpump.so (cargo test --release builds it)");
-        let dir = std::env::temp_dir().join(format!("gearpump-contract-{}", std::process::id()));
-        package_pump_fmu(&PumpDefinition::reference(), &lib, &dir).unwrap()
-    })
-}
 
 fn import() -> Fmi2Import {
     fmi::import::from_path(fmu_path()).unwrap()

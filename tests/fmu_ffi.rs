@@ -5,18 +5,19 @@
 //! through the importer's logger callback (fmi-sys's C logger, forwarded to the `log`
 //! crate) and are captured per instance name.
 
+mod common;
+
+use common::pump_fmu as fmu_path;
 use fmi::fmi2::binding as b;
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 use fmi::fmi2::Fmi2Error;
 use fmi::traits::{FmiImport, FmiStatus};
-use gearpump::fmu::{default_library, package_pump_fmu};
 use gearpump::geometry::build_tables;
 use gearpump::model::{Inputs, ModelParameters, PumpModel};
 use gearpump::variables::{pump_model_info, vr};
 use gearpump::PumpDefinition;
 use std::ffi::CString;
-use std::path::PathBuf;
 use std::sync::{Arc, Mutex, OnceLock};
 
 const H: f64 = 1e-4;
@@ -27,17 +28,6 @@ fn rig() -> Inputs {
         p_outlet: 200e5,
         omega: 1500.0 * std::f64::consts::TAU / 60.0,
     }
-}
-
-/// The FMU of the reference pump, packaged once per test process from the release cdylib.
-fn fmu_path() -> &'static PathBuf {
-    static FMU: OnceLock<PathBuf> = OnceLock::new();
-    FMU.get_or_init(|| {
-        let lib = default_library()
-            .expect("target/release/libgearpump.so (cargo test --release builds it)");
-        let dir = std::env::temp_dir().join(format!("gearpump-fmu-test-{}", std::process::id()));
-        package_pump_fmu(&PumpDefinition::reference(), &lib, &dir).unwrap()
-    })
 }
 
 fn import() -> Fmi2Import {

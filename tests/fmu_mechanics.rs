@@ -1,19 +1,20 @@
 //! The mechanics outputs of GearPump.fmu and its `micromotion` parameter, through the FMI
 //! interface (the packaged FMU imported with the `fmi` crate, as a master imports it).
 
+mod common;
+
+use common::pump_fmu as fmu_path;
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 use fmi::traits::FmiStatus;
-use gearpump::fmu::{default_library, package_pump_fmu};
 use gearpump::geometry::build_tables;
 use gearpump::mechanics::micromotion::BEARINGS_PER_GEAR;
 use gearpump::model::{Inputs, ModelParameters, PumpModel};
 use gearpump::variables::vr;
 use gearpump::PumpDefinition;
 use std::f64::consts::TAU;
-use std::path::PathBuf;
 use std::process::Command;
-use std::sync::{Arc, OnceLock};
+use std::sync::Arc;
 
 const H: f64 = 1e-4;
 const OMEGA: f64 = 1500.0 * TAU / 60.0;
@@ -24,16 +25,6 @@ fn inputs(p_outlet: f64) -> Inputs {
         p_outlet,
         omega: OMEGA,
     }
-}
-
-fn fmu_path() -> &'static PathBuf {
-    static FMU: OnceLock<PathBuf> = OnceLock::new();
-    FMU.get_or_init(|| {
-        let lib = default_library()
-            .expect("target/release/libgearpump.so (cargo test --release builds it)");
-        let dir = std::env::temp_dir().join(format!("gearpump-fmu-mech-{}", std::process::id()));
-        package_pump_fmu(&PumpDefinition::reference(), &lib, &dir).unwrap()
-    })
 }
 
 fn start(import: &Fmi2Import, name: &str, micromotion: bool, i: Inputs) -> InstanceCS {

@@ -5,11 +5,14 @@
 //! over the coming communication step; wrong parameters, inputs and states get the documented status and a message;
 //! FMU states round-trip.
 
+mod common;
+
+use common::line_fmu as fmu_path;
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 use fmi::fmi2::Fmi2Error;
 use fmi::traits::FmiStatus;
-use gearpump::fmu::{default_library, package_line_fmu, package_pump_fmu};
+use gearpump::fmu::{default_library, package_pump_fmu};
 use gearpump::line::{DeliveryLine, LineParams};
 use gearpump::variables::{line_vr, LINE_PARAMETERS};
 use gearpump::PumpDefinition;
@@ -22,14 +25,6 @@ const Q0: f64 = 4.0e-4;
 
 fn dir() -> PathBuf {
     std::env::temp_dir().join(format!("gearpump-line-fmu-test-{}", std::process::id()))
-}
-
-fn fmu_path() -> &'static PathBuf {
-    static FMU: OnceLock<PathBuf> = OnceLock::new();
-    FMU.get_or_init(|| {
-        let lib = default_library().expect("target/release/libgearpump.so");
-        package_line_fmu(&lib, &dir()).unwrap()
-    })
 }
 
 fn import() -> Fmi2Import {

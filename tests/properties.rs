@@ -10,11 +10,12 @@
 //!   no fmi2Fatal (no panic), every call returns within a bounded time, and every status
 //!   other than fmi2OK comes with a log message.
 
+mod common;
+
 use fmi::fmi2::binding as b;
 use fmi::fmi2::import::Fmi2Import;
 use fmi::traits::FmiImport;
 use gearpump::config::REFERENCE_PUMP_TOML;
-use gearpump::fmu::{default_library, package_pump_fmu};
 use gearpump::geometry::build_tables;
 use gearpump::model::{Inputs, ModelParameters, PumpModel};
 use gearpump::variables::{pump_model_info, vr};
@@ -166,17 +167,6 @@ fn logged(name: &str) -> usize {
         .count()
 }
 
-fn fmu() -> &'static std::path::PathBuf {
-    static FMU: OnceLock<std::path::PathBuf> = OnceLock::new();
-    FMU.get_or_init(|| {
-        log::set_logger(&Capture).unwrap();
-        log::set_max_level(log::LevelFilter::Trace);
-        let lib = default_library().expect("target/release/libgearpump.so");
-        let dir = std::env::temp_dir().join(format!("gearpump-props-{}", std::process::id()));
-        package_pump_fmu(&PumpDefinition::reference(), &lib, &dir).unwrap()
-    })
-}
-
 #[derive(Debug, Clone)]
 enum Call {
     Setup(f64, Option<f64>),
@@ -229,6 +219,16 @@ fn call() -> impl Strategy<Value = Call> {
         Just(Call::Terminate),
         Just(Call::Reset),
     ]
+}
+
+/// The FMU, packaged once per test process, with the log capture installed first.
+fn fmu() -> &'static std::path::PathBuf {
+    static FMU: OnceLock<std::path::PathBuf> = OnceLock::new();
+    FMU.get_or_init(|| {
+        log::set_logger(&Capture).unwrap();
+        log::set_max_level(log::LevelFilter::Trace);
+        common::pump_fmu().clone()
+    })
 }
 
 #[test]

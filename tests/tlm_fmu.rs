@@ -15,11 +15,10 @@
 //! coupling. Span: 3 revolutions from the steady start, then 2 recorded (80 ms, a whole
 //! number of 600 Hz periods for the Fourier amplitudes).
 
+mod common;
+
 use fmi::fmi2::instance::{CoSimulation, Common};
-use gearpump::fmu::{
-    default_library, package_line_fmu, package_pump_fmu, run_coupled, CoupledResult,
-    CoupledSettings, Coupling,
-};
+use gearpump::fmu::{run_coupled, CoupledResult, CoupledSettings, Coupling};
 use gearpump::geometry::{build_tables, SurfaceTables};
 use gearpump::line::LineParams;
 use gearpump::model::{Inputs, ModelParameters, OutletCoupling, PumpModel};
@@ -42,14 +41,7 @@ fn omega() -> f64 {
 
 fn fmus() -> &'static (PathBuf, PathBuf) {
     static FMUS: OnceLock<(PathBuf, PathBuf)> = OnceLock::new();
-    FMUS.get_or_init(|| {
-        let lib = default_library().expect("target/release/libgearpump.so");
-        let dir = std::env::temp_dir().join(format!("gearpump-tlm-test-{}", std::process::id()));
-        (
-            package_pump_fmu(&PumpDefinition::reference(), &lib, &dir).unwrap(),
-            package_line_fmu(&lib, &dir).unwrap(),
-        )
-    })
+    FMUS.get_or_init(|| (common::pump_fmu().clone(), common::line_fmu().clone()))
 }
 
 fn tables() -> Arc<SurfaceTables> {

@@ -924,7 +924,7 @@ get_status!(
     fmi2GetBooleanStatus,
     fmi2Boolean,
     fmi2GetBooleanStatusTYPE,
-    |_inst, kind| { (kind == fmi2StatusKind_fmi2Terminated).then_some(fmi2False as fmi2Boolean) }
+    |_inst, kind| (kind == fmi2StatusKind_fmi2Terminated).then_some(fmi2False as fmi2Boolean)
 );
 get_status!(
     fmi2GetStringStatus,

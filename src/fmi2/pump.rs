@@ -37,9 +37,11 @@
 use super::{FmuModel, StepOutcome};
 use crate::model::{
     GeometryError, Inputs, MicromotionMode, MicromotionReport, ModelParameters, OutletCoupling,
-    PumpDefinition, PumpModel, SolverStatistics, SurfaceTables, BEARINGS_PER_GEAR,
+    PumpDefinition, PumpModel, SolverStatistics, SurfaceTables,
 };
-use crate::variables::{vr, ModelInfo, PUMP_PARAMETERS};
+use crate::variables::{
+    pump_outputs, vr, ModelInfo, PumpOutput, PumpView, Value, VarType, PUMP_PARAMETERS,
+};
 use serde::{Deserialize, Serialize};
 use std::any::Any;
 use std::collections::BTreeMap;
@@ -142,6 +144,8 @@ pub struct PumpFmu {
     /// Solver statistics when initialisation was left (the statistics outputs count from
     /// there).
     statistics_base: SolverStatistics,
+    /// The outputs of the table and how each is read from the model.
+    outputs: Vec<PumpOutput>,
 }
 
 impl PumpFmu {
@@ -164,8 +168,10 @@ impl PumpFmu {
             super::start_real(&info, vr::OUTLET_C),
             super::start_real(&info, vr::OUTLET_ZC),
         );
+        let outputs = pump_outputs(packaged.gears.teeth as usize);
         Self {
             info,
+            outputs,
             packaged,
             table_builder,
             start_inputs,
@@ -293,10 +299,6 @@ impl PumpFmu {
         f(&mut temporary)
     }
 
-    fn model_ref(&mut self) -> Result<&mut PumpModel, String> {
-        self.ensure_model()
-    }
-
     fn set_input(&mut self, vr: u32, value: f64) -> Result<(), String> {
         let mut inputs = self.layer.inputs;
         match vr {
@@ -377,104 +379,21 @@ impl PumpFmu {
         Ok(Some(def))
     }
 
-    fn output(&mut self, vr: u32) -> Result<f64, String> {
-        let z = self.teeth();
-        let model = self.model_ref()?;
-        let out = *model.outputs();
-        let rev = model.last_revolution();
-        let per_rev = |f: fn(&crate::model::RevolutionStats) -> f64| rev.map(f).unwrap_or(0.0);
-        let loads = &out.loads;
-        let centres = model.centre_offsets();
-        let bearing = |base: u32, k: u32| -> Option<f64> {
-            let gear = match base {
-                vr::G_BEARING => &rev?.loads.drive,
-                _ => &rev?.loads.driven,
-            };
-            let f = gear.force;
-            let film = gear.bearing;
-            Some(match k {
-                vr::BEARING_LOAD => f[0].hypot(f[1]) / BEARINGS_PER_GEAR,
-                vr::BEARING_ANGLE => f[1].atan2(f[0]),
-                // No film carries the load: the journal touches its bearing.
-                vr::BEARING_ECCENTRICITY => film.map_or(1.0, |b| b.eccentricity_ratio),
-                vr::BEARING_ATTITUDE => film.map_or(0.0, |b| b.attitude_angle),
-                vr::BEARING_H_MIN => film.map_or(0.0, |b| b.min_film_thickness),
-                _ => gear.axial_force,
-            })
+    /// The output `vr` of type `ty`, read from the model as the catalogue says
+    /// ([`crate::variables::pump_outputs`]).
+    fn output(&mut self, ty: VarType, vr: u32) -> Result<Value, String> {
+        let k = self
+            .outputs
+            .iter()
+            .position(|o| o.variable.ty == ty && o.variable.vr == vr)
+            .ok_or_else(|| format!("no {} output with value reference {vr}", ty.xml_name()))?;
+        self.ensure_model()?;
+        let view = PumpView {
+            model: self.model.as_ref().expect("built above"),
+            statistics_base: self.statistics_base,
+            micromotion: self.layer.micromotion_report,
         };
-        Ok(match vr {
-            vr::G_FX => loads.drive.total_force()[0],
-            vr::G_FY => loads.drive.total_force()[1],
-            vr::N_FX => loads.driven.total_force()[0],
-            vr::N_FY => loads.driven.total_force()[1],
-            vr::G_FZ => loads.drive.total_axial(),
-            vr::N_FZ => loads.driven.total_axial(),
-            vr::CONTACT_F => loads.contact_force,
-            vr::SHAFT_TAU_PRESSURE => out.pressure_torque,
-            vr::G_CENTRE_X => centres[0][0],
-            vr::G_CENTRE_Y => centres[0][1],
-            vr::N_CENTRE_X => centres[1][0],
-            vr::N_CENTRE_Y => centres[1][1],
-            vr::TAU_MEAN => per_rev(|r| r.mean_torque),
-            vr::TAU_PRESSURE_MEAN => per_rev(|r| r.loads.mean_pressure_torque),
-            vr::TAU_FRICTION_MEAN => per_rev(|r| r.loads.mean_friction_torque),
-            vr::TAU_BEARING_MEAN => per_rev(|r| r.loads.mean_bearing_friction_torque),
-            vr::TAU_MESH_MEAN => per_rev(|r| r.loads.mean_mesh_friction_torque),
-            vr::ETA_HM => per_rev(|r| r.loads.hydromechanical_efficiency),
-            vr::ETA_TOTAL => per_rev(|r| r.loads.total_efficiency),
-            vr::CONTACT_F_MEAN => per_rev(|r| r.loads.mean_contact_force),
-            vr::Q_SUCTION_MEAN => per_rev(|r| r.mean_suction_flow),
-            vr::P_CHAMBER_MIN => per_rev(|r| r.min_chamber_pressure),
-            vr::MASS_BALANCE_ERROR => per_rev(|r| r.mass_balance_error),
-            vr::GAS_FRACTION_MAX => per_rev(|r| r.max_released_gas_fraction),
-            vr::GAS_RELEASE_SPAN => per_rev(|r| r.released_gas_span),
-            vr::DISPLACEMENT => model.displacement(),
-            v if (vr::G_BEARING..=vr::G_BEARING + vr::BEARING_AXIAL_MEAN).contains(&v) => {
-                bearing(vr::G_BEARING, v - vr::G_BEARING).unwrap_or(0.0)
-            }
-            v if (vr::N_BEARING..=vr::N_BEARING + vr::BEARING_AXIAL_MEAN).contains(&v) => {
-                bearing(vr::N_BEARING, v - vr::N_BEARING).unwrap_or(0.0)
-            }
-            vr::OUTLET_Q => out.delivery_flow,
-            vr::INLET_Q => out.suction_flow,
-            vr::OUTLET_Q_AVG => out.delivery_flow_avg,
-            vr::INLET_Q_AVG => out.suction_flow_avg,
-            vr::OUTLET_V => out.delivered_volume,
-            vr::SHAFT_TAU => out.torque,
-            vr::SHAFT_PHI => out.shaft_angle,
-            vr::Q_MEAN => per_rev(|r| r.mean_delivery_flow),
-            vr::ETA_V => per_rev(|r| r.volumetric_efficiency),
-            vr::FLOW_NONUNIFORMITY => per_rev(|r| r.flow_nonuniformity),
-            vr::P_CHAMBER_MAX => per_rev(|r| r.max_chamber_pressure),
-            v if (vr::PG0..vr::PG0 + z).contains(&v) => {
-                model.chamber_pressures()[(v - vr::PG0) as usize]
-            }
-            v if (vr::PN0..vr::PN0 + z).contains(&v) => {
-                model.chamber_pressures()[(z + v - vr::PN0) as usize]
-            }
-            _ => return Err(format!("value reference {vr} is not an output")),
-        })
-    }
-
-    /// Integer outputs: counters, saturated to the i32 range.
-    fn integer_output(&mut self, vr: u32) -> Result<i32, String> {
-        let iterations = self.layer.micromotion_report.map_or(0, |r| r.iterations);
-        let base = self.statistics_base;
-        let model = self.model_ref()?;
-        let stats = model.statistics();
-        let since = |now: u64, then: u64| now.saturating_sub(then);
-        let count = match vr {
-            vr::REVOLUTIONS => model.completed_revolutions(),
-            vr::MICROMOTION_ITERATIONS => u64::from(iterations),
-            vr::SOLVER_STEPS => since(stats.steps, base.steps),
-            vr::SOLVER_RHS => since(stats.rhs_evaluations, base.rhs_evaluations),
-            vr::SOLVER_JACOBIANS => since(stats.jacobian_evaluations, base.jacobian_evaluations),
-            vr::SOLVER_ERROR_TEST_FAILURES => {
-                since(stats.error_test_failures, base.error_test_failures)
-            }
-            _ => return self.unknown("Integer", vr),
-        };
-        Ok(i32::try_from(count).unwrap_or(i32::MAX))
+        Ok(self.outputs[k].value(&view))
     }
 
     fn unknown<T>(&self, ty: &str, vr: u32) -> Result<T, String> {
@@ -536,7 +455,10 @@ impl FmuModel for PumpFmu {
                     let (def, mp) = self.settings_of(&self.layer)?;
                     return Ok((p.get)(&def, &mp));
                 }
-                self.output(vr)
+                match self.output(VarType::Real, vr)? {
+                    Value::Real(x) => Ok(x),
+                    _ => unreachable!("a Real output reads a Real"),
+                }
             }
         }
     }
@@ -550,7 +472,10 @@ impl FmuModel for PumpFmu {
     }
 
     fn get_integer(&mut self, vr: u32) -> Result<i32, String> {
-        self.integer_output(vr)
+        match self.output(VarType::Integer, vr)? {
+            Value::Integer(x) => Ok(x),
+            _ => unreachable!("an Integer output reads an Integer"),
+        }
     }
 
     fn set_integer(&mut self, vr: u32, _: i32) -> Result<(), String> {
@@ -561,23 +486,11 @@ impl FmuModel for PumpFmu {
         match vr {
             vr::INPUTS_LINEAR => Ok(self.layer.linear),
             vr::MICROMOTION => Ok(self.layer.micromotion),
-            vr::MICROMOTION_CONVERGED => {
-                Ok(self.layer.micromotion_report.is_some_and(|r| r.converged))
-            }
-            vr::G_BEARING_CARRIED | vr::N_BEARING_CARRIED => {
-                let model = self.model_ref()?;
-                Ok(model.last_revolution().is_some_and(|r| {
-                    let gear = if vr == vr::G_BEARING_CARRIED {
-                        &r.loads.drive
-                    } else {
-                        &r.loads.driven
-                    };
-                    gear.bearing.is_some()
-                }))
-            }
             vr::OUTLET_TLM => Ok(self.layer.tlm),
-            vr::FLOWS_WINDOWED => Ok(self.model_ref()?.outputs().flows_windowed),
-            _ => self.unknown("Boolean", vr),
+            _ => match self.output(VarType::Boolean, vr)? {
+                Value::Boolean(x) => Ok(x),
+                _ => unreachable!("a Boolean output reads a Boolean"),
+            },
         }
     }
 

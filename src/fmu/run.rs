@@ -3,6 +3,7 @@
 //! Behind the `importer` feature: the FMU's own shared library does not carry it.
 #![forbid(unsafe_code)]
 
+use crate::variables::{OutputValues, Value, VarType};
 use std::path::Path;
 
 /// A run of a packaged FMU through the FMI interface (imported with the `fmi` crate).
@@ -19,72 +20,19 @@ pub struct RunSettings {
     pub micromotion: bool,
 }
 
-/// Per-revolution outputs of one gear's bearings and its axial force, read at the end.
-#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
-pub struct GearEndValues {
-    /// `X.bearing.F` [N], `X.bearing.angle` [rad].
-    pub bearing_load: f64,
-    pub bearing_angle: f64,
-    /// `X.bearing.eccentricity`, `X.bearing.attitude` [rad], `X.bearing.h_min` [m];
-    /// meaningful when `carried`.
-    pub eccentricity_ratio: f64,
-    pub attitude_angle: f64,
-    pub min_film_thickness: f64,
-    /// `X.bearing.carried`.
-    pub carried: bool,
-    /// `X.F_z_mean` [N].
-    pub axial_force: f64,
-    /// `X.centre.x`, `X.centre.y` [m] (present offsets).
-    pub centre_offset: [f64; 2],
-}
-
-/// The FMU's outputs (and inputs, read back) at the end of a run: every quantity of
-/// `gearpump simulate`'s summary, read through fmi2GetReal/Integer/Boolean (SI units).
+/// The FMU's variables at the end of a run, read through fmi2GetReal/Integer/Boolean (SI
+/// units): the inputs read back, the parameters the summary names, and every output of the
+/// catalogue but the chamber arrays ([`crate::variables::pump_outputs`]).
 #[derive(Debug, Clone, Default, PartialEq, serde::Serialize)]
 pub struct EndValues {
     pub p_inlet: f64,
     pub p_outlet: f64,
     pub omega: f64,
+    /// The Boolean parameter `micromotion`.
     pub micromotion: bool,
-    /// `Q_mean`, `Q_suction_mean` [m3/s], `eta_v`, `flow_nonuniformity`, `p_chamber_max`,
-    /// `p_chamber_min` [Pa], `mass_balance_error` of the last revolution.
-    pub mean_delivery_flow: f64,
-    pub mean_suction_flow: f64,
-    pub volumetric_efficiency: f64,
-    pub flow_nonuniformity: f64,
-    pub max_chamber_pressure: f64,
-    pub min_chamber_pressure: f64,
-    pub mass_balance_error: f64,
-    /// `gas_fraction_max` [-], `gas_release_span` [rad].
-    pub max_released_gas_fraction: f64,
-    pub released_gas_span: f64,
     /// The parameter `solver.rtol` (the tolerance the run integrated at).
     pub rtol: f64,
-    /// `tau_mean`, `tau_pressure_mean`, `tau_friction_mean` [N m], `eta_hm`, `eta_total`,
-    /// `contact.F_mean` [N].
-    pub mean_torque: f64,
-    pub mean_pressure_torque: f64,
-    pub mean_friction_torque: f64,
-    /// `tau_bearing_mean`, `tau_mesh_mean` [N m].
-    pub mean_bearing_friction_torque: f64,
-    pub mean_mesh_friction_torque: f64,
-    pub hydromechanical_efficiency: f64,
-    pub total_efficiency: f64,
-    pub mean_contact_force: f64,
-    /// `displacement` [m3].
-    pub displacement: f64,
-    /// G, N.
-    pub gears: [GearEndValues; 2],
-    /// `revolutions`, `micromotion.iterations`, `micromotion.converged`.
-    pub revolutions: i32,
-    pub micromotion_iterations: i32,
-    pub micromotion_converged: bool,
-    /// `solver.steps`, `solver.rhs_evaluations`, `solver.jacobian_evaluations`,
-    /// `solver.error_test_failures`.
-    pub steps: i32,
-    pub rhs_evaluations: i32,
-    pub jacobian_evaluations: i32,
-    pub error_test_failures: i32,
+    pub outputs: OutputValues,
 }
 
 /// What a run reports: the outputs at the end, the mean of each completed revolution, and
@@ -182,127 +130,47 @@ pub fn run_fmu(fmu_path: &Path, s: &RunSettings) -> Result<RunSummary, String> {
     summary.run_mean_delivery_flow = sum_avg / n as f64;
     summary.delivered_volume = values[3];
 
-    let mut real = |vrs: &[u32]| -> Result<Vec<f64>, String> {
-        let mut v = vec![0.0; vrs.len()];
-        inst.get_real(vrs, &mut v)
-            .map_err(|e| fail("fmi2GetReal", e))?;
-        Ok(v)
-    };
-    let r = real(&[
-        vr::INLET_P,
-        vr::OUTLET_P,
-        vr::SHAFT_W,
-        vr::Q_MEAN,
-        vr::Q_SUCTION_MEAN,
-        vr::ETA_V,
-        vr::FLOW_NONUNIFORMITY,
-        vr::P_CHAMBER_MAX,
-        vr::P_CHAMBER_MIN,
-        vr::MASS_BALANCE_ERROR,
-        vr::TAU_MEAN,
-        vr::TAU_PRESSURE_MEAN,
-        vr::TAU_FRICTION_MEAN,
-        vr::ETA_HM,
-        vr::ETA_TOTAL,
-        vr::CONTACT_F_MEAN,
-        vr::DISPLACEMENT,
-        vr::TAU_BEARING_MEAN,
-        vr::TAU_MESH_MEAN,
-        vr::GAS_FRACTION_MAX,
-        vr::GAS_RELEASE_SPAN,
-        crate::variables::PUMP_PARAMETERS
-            .iter()
-            .find(|p| p.name == "solver.rtol")
-            .expect("the parameter table has solver.rtol")
-            .vr,
-    ])?;
-    let mut gears = [GearEndValues::default(); 2];
-    for (g, (base, cx, cy)) in [
-        (vr::G_BEARING, vr::G_CENTRE_X, vr::G_CENTRE_Y),
-        (vr::N_BEARING, vr::N_CENTRE_X, vr::N_CENTRE_Y),
-    ]
-    .into_iter()
-    .enumerate()
-    {
-        let b = real(&[
-            base + vr::BEARING_LOAD,
-            base + vr::BEARING_ANGLE,
-            base + vr::BEARING_ECCENTRICITY,
-            base + vr::BEARING_ATTITUDE,
-            base + vr::BEARING_H_MIN,
-            base + vr::BEARING_AXIAL_MEAN,
-            cx,
-            cy,
-        ])?;
-        gears[g] = GearEndValues {
-            bearing_load: b[0],
-            bearing_angle: b[1],
-            eccentricity_ratio: b[2],
-            attitude_angle: b[3],
-            min_film_thickness: b[4],
-            carried: false,
-            axial_force: b[5],
-            centre_offset: [b[6], b[7]],
-        };
+    let rtol_vr = crate::variables::PUMP_PARAMETERS
+        .iter()
+        .find(|p| p.name == "solver.rtol")
+        .expect("the parameter table has solver.rtol")
+        .vr;
+    let mut r = [0.0; 4];
+    inst.get_real(&[vr::INLET_P, vr::OUTLET_P, vr::SHAFT_W, rtol_vr], &mut r)
+        .map_err(|e| fail("fmi2GetReal", e))?;
+    let mut micromotion = [0];
+    inst.get_boolean(&[vr::MICROMOTION], &mut micromotion)
+        .map_err(|e| fail("fmi2GetBoolean", e))?;
+    let mut outputs = OutputValues::default();
+    for o in crate::variables::pump_outputs(0) {
+        let v = &o.variable;
+        let value = match v.ty {
+            VarType::Real => {
+                let mut x = [0.0];
+                inst.get_real(&[v.vr], &mut x).map(|_| Value::Real(x[0]))
+            }
+            VarType::Integer => {
+                let mut x = [0];
+                inst.get_integer(&[v.vr], &mut x)
+                    .map(|_| Value::Integer(x[0]))
+            }
+            VarType::Boolean => {
+                let mut x = [0];
+                inst.get_boolean(&[v.vr], &mut x)
+                    .map(|_| Value::Boolean(x[0] != 0))
+            }
+            VarType::String => unreachable!("the pump has no String output"),
+        }
+        .map_err(|e| fail(&format!("fmi2Get{} of `{}`", v.ty.xml_name(), v.name), e))?;
+        outputs.0.insert(v.name.clone(), value);
     }
-    let mut ints = [0; 6];
-    inst.get_integer(
-        &[
-            vr::REVOLUTIONS,
-            vr::MICROMOTION_ITERATIONS,
-            vr::SOLVER_STEPS,
-            vr::SOLVER_RHS,
-            vr::SOLVER_JACOBIANS,
-            vr::SOLVER_ERROR_TEST_FAILURES,
-        ],
-        &mut ints,
-    )
-    .map_err(|e| fail("fmi2GetInteger", e))?;
-    let mut bools = [0; 4];
-    inst.get_boolean(
-        &[
-            vr::MICROMOTION,
-            vr::MICROMOTION_CONVERGED,
-            vr::G_BEARING_CARRIED,
-            vr::N_BEARING_CARRIED,
-        ],
-        &mut bools,
-    )
-    .map_err(|e| fail("fmi2GetBoolean", e))?;
-    gears[0].carried = bools[2] != 0;
-    gears[1].carried = bools[3] != 0;
     summary.end = EndValues {
         p_inlet: r[0],
         p_outlet: r[1],
         omega: r[2],
-        micromotion: bools[0] != 0,
-        mean_delivery_flow: r[3],
-        mean_suction_flow: r[4],
-        volumetric_efficiency: r[5],
-        flow_nonuniformity: r[6],
-        max_chamber_pressure: r[7],
-        min_chamber_pressure: r[8],
-        mass_balance_error: r[9],
-        mean_torque: r[10],
-        mean_pressure_torque: r[11],
-        mean_friction_torque: r[12],
-        hydromechanical_efficiency: r[13],
-        total_efficiency: r[14],
-        mean_contact_force: r[15],
-        displacement: r[16],
-        mean_bearing_friction_torque: r[17],
-        mean_mesh_friction_torque: r[18],
-        max_released_gas_fraction: r[19],
-        released_gas_span: r[20],
-        rtol: r[21],
-        gears,
-        revolutions: ints[0],
-        micromotion_iterations: ints[1],
-        micromotion_converged: bools[1] != 0,
-        steps: ints[2],
-        rhs_evaluations: ints[3],
-        jacobian_evaluations: ints[4],
-        error_test_failures: ints[5],
+        micromotion: micromotion[0] != 0,
+        rtol: r[3],
+        outputs,
     };
     inst.terminate().map_err(|e| fail("fmi2Terminate", e))?;
     Ok(summary)

@@ -115,3 +115,32 @@ pub fn ideal_pump_tables(
         displacement_m3: 2.0 * teeth as f64 * dv,
     }
 }
+
+/// GearPump.fmu of the reference pump, packaged once per test process from the release
+/// cdylib (`cargo test --release` builds it) into a directory of this process.
+pub fn pump_fmu() -> &'static std::path::PathBuf {
+    static FMU: std::sync::OnceLock<std::path::PathBuf> = std::sync::OnceLock::new();
+    FMU.get_or_init(|| {
+        gearpump::fmu::package_pump_fmu(
+            &gearpump::PumpDefinition::reference(),
+            &release_library(),
+            &fmu_dir(),
+        )
+        .unwrap()
+    })
+}
+
+/// DeliveryLine.fmu, packaged once per test process from the same cdylib.
+pub fn line_fmu() -> &'static std::path::PathBuf {
+    static FMU: std::sync::OnceLock<std::path::PathBuf> = std::sync::OnceLock::new();
+    FMU.get_or_init(|| gearpump::fmu::package_line_fmu(&release_library(), &fmu_dir()).unwrap())
+}
+
+fn release_library() -> std::path::PathBuf {
+    gearpump::fmu::default_library()
+        .expect("target/release/libgearpump.so (cargo test --release builds it)")
+}
+
+fn fmu_dir() -> std::path::PathBuf {
+    std::env::temp_dir().join(format!("gearpump-test-fmus-{}", std::process::id()))
+}

@@ -3,13 +3,14 @@
 
 use crate::plot::{line_chart, Series};
 use clap::Args;
-use gearpump::fmu::{GearEndValues, RunSummary};
+use gearpump::fmu::RunSummary;
 use gearpump::geometry::{surface_tables, SurfaceTables};
 use gearpump::mechanics::micromotion::{MicromotionMode, MicromotionReport};
 use gearpump::model::{
-    GearMeanLoads, Inputs, ModelParameters, PumpModel, RevolutionStats, SteadyState,
-    MAX_SHAFT_SPEED,
+    Inputs, ModelParameters, PumpModel, RevolutionStats, SteadyState, MAX_SHAFT_SPEED,
 };
+use gearpump::solver::SolverStatistics;
+use gearpump::variables::{OutputValues, PumpView};
 use gearpump::PumpDefinition;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
@@ -298,8 +299,24 @@ fn micromotion_name(on: bool) -> &'static str {
     }
 }
 
+/// What the summary takes besides the outputs: the operating point, the settings and the
+/// run's own facts.
+struct RunFacts {
+    p_inlet: f64,
+    p_outlet: f64,
+    omega: f64,
+    rtol: f64,
+    /// Centres placed by the micromotion loop (false: fixed at the bore centres).
+    micromotion: bool,
+    bearing_error: Option<String>,
+    revolutions: u64,
+    converged: bool,
+    wall: f64,
+}
+
 impl PointReport {
-    /// The summary of a model run to its periodic steady state (`simulate`, `map`).
+    /// The summary of a model run to its periodic steady state (`simulate`, `map`): its
+    /// outputs read from the model as the FMU reads them (`variables::pump_outputs`).
     fn from_model(
         model: &PumpModel,
         parameters: &ModelParameters,
@@ -312,74 +329,25 @@ impl PointReport {
             .last_revolution()
             .cloned()
             .ok_or("no revolution was completed")?;
-        let stats = model.statistics();
-        let d = model.displacement();
-        let rpm = as_given(inputs.omega * 60.0 / TAU);
-        let l = &rev.loads;
-        let per_bearing = |g: &GearMeanLoads| {
-            g.force[0].hypot(g.force[1]) / gearpump::mechanics::micromotion::BEARINGS_PER_GEAR
-        };
-        let angle = |g: &GearMeanLoads| g.force[1].atan2(g.force[0]).to_degrees();
-        let offset_um = |e: [f64; 2]| [e[0] * 1e6, e[1] * 1e6];
-        let report = PointReport {
-            speed_rpm: rpm,
-            p_in_bar: as_given(inputs.p_inlet / 1e5),
-            p_out_bar: as_given(inputs.p_outlet / 1e5),
-            mean_delivery_flow_l_min: rev.mean_delivery_flow * 6e4,
-            mean_suction_flow_l_min: rev.mean_suction_flow * 6e4,
-            theoretical_flow_l_min: d * rpm * 1e3,
-            volumetric_efficiency: rev.volumetric_efficiency,
-            flow_nonuniformity: rev.flow_nonuniformity,
-            max_chamber_pressure_bar: rev.max_chamber_pressure / 1e5,
-            min_chamber_pressure_bar: rev.min_chamber_pressure / 1e5,
-            max_released_gas_fraction: rev.max_released_gas_fraction,
-            released_gas_span_deg: rev.released_gas_span.to_degrees(),
-            mean_torque_n_m: rev.mean_torque,
-            mean_pressure_torque_n_m: l.mean_pressure_torque,
-            mean_friction_torque_n_m: l.mean_friction_torque,
-            mean_bearing_friction_torque_n_m: l.mean_bearing_friction_torque,
-            mean_mesh_friction_torque_n_m: l.mean_mesh_friction_torque,
-            mean_churning_torque_n_m: None,
-            hydromechanical_efficiency: pumping(
-                inputs.p_inlet,
-                inputs.p_outlet,
-                l.hydromechanical_efficiency,
-            ),
-            total_efficiency: pumping(inputs.p_inlet, inputs.p_outlet, l.total_efficiency),
-            mean_contact_force_n: l.mean_contact_force,
-            drive_bearing_load_n: per_bearing(&l.drive),
-            drive_bearing_load_angle_deg: angle(&l.drive),
-            drive_eccentricity_ratio: l.drive.bearing.map(|b| b.eccentricity_ratio),
-            drive_attitude_angle_deg: l.drive.bearing.map(|b| b.attitude_angle.to_degrees()),
-            drive_min_film_thickness_um: l.drive.bearing.map(|b| b.min_film_thickness * 1e6),
-            drive_axial_force_n: l.drive.axial_force,
-            driven_bearing_load_n: per_bearing(&l.driven),
-            driven_bearing_load_angle_deg: angle(&l.driven),
-            driven_eccentricity_ratio: l.driven.bearing.map(|b| b.eccentricity_ratio),
-            driven_attitude_angle_deg: l.driven.bearing.map(|b| b.attitude_angle.to_degrees()),
-            driven_min_film_thickness_um: l.driven.bearing.map(|b| b.min_film_thickness * 1e6),
-            driven_axial_force_n: l.driven.axial_force,
-            drive_centre_offset_um: offset_um(l.centre_offsets[0]),
-            driven_centre_offset_um: offset_um(l.centre_offsets[1]),
-            micromotion: micromotion_name(parameters.micromotion == MicromotionMode::Converged),
-            micromotion_iterations: micromotion.map(|m| m.iterations).unwrap_or(0),
-            micromotion_converged: micromotion.map(|m| m.converged),
-            bearing_error: l.bearing_error.clone(),
-            mass_balance_error: rev.mass_balance_error,
-            revolutions: steady.revolutions,
-            converged: steady.converged,
-            steps: stats.steps,
-            steps_per_revolution: stats.steps as f64 / steady.revolutions as f64,
-            rhs_evaluations: stats.rhs_evaluations,
-            rhs_per_step: stats.rhs_evaluations as f64 / stats.steps.max(1) as f64,
-            jacobian_evaluations: stats.jacobian_evaluations,
-            error_test_failures: stats.error_test_failures,
-            displacement_cm3: d * 1e6,
-            wall_time_s: wall,
-            rtol: parameters.rtol,
-            torque_terms_neglected: TORQUE_TERMS_NEGLECTED,
-        };
-        Ok(report)
+        let outputs = OutputValues::of_model(&PumpView {
+            model,
+            statistics_base: SolverStatistics::default(),
+            micromotion,
+        });
+        Ok(Self::from_outputs(
+            &outputs,
+            RunFacts {
+                p_inlet: inputs.p_inlet,
+                p_outlet: inputs.p_outlet,
+                omega: inputs.omega,
+                rtol: parameters.rtol,
+                micromotion: parameters.micromotion == MicromotionMode::Converged,
+                bearing_error: rev.loads.bearing_error.clone(),
+                revolutions: steady.revolutions,
+                converged: steady.converged,
+                wall,
+            },
+        ))
     }
 
     /// The summary of a co-simulation run of the FMU, from its outputs at the end (read
@@ -387,88 +355,115 @@ impl PointReport {
     /// means of its last two revolutions differ by less than `steady_tolerance`.
     pub fn from_fmu(run: &RunSummary, steady_tolerance: f64, wall: f64) -> Result<Self, String> {
         let e = &run.end;
-        if e.revolutions < 1 {
+        let o = &e.outputs;
+        let revolutions = o.integer("revolutions");
+        if revolutions < 1 {
             return Err(
                 "the FMU completed no revolution: run it longer (--duration-s) for the per-revolution summary"
                     .into(),
             );
         }
-        let rpm = as_given(e.omega * 60.0 / TAU);
-        let revs = e.revolutions as u64;
         let converged = match run.revolution_means.as_slice() {
             [.., a, b] => ((b - a) / b).abs() < steady_tolerance,
             _ => false,
         };
-        let [g, n] = &e.gears;
-        let film = |x: &GearEndValues, v: f64| x.carried.then_some(v);
         let mut bearing_error = None;
-        for (name, x) in [("G", g), ("N", n)] {
-            if !x.carried && bearing_error.is_none() {
+        for gear in ["G", "N"] {
+            if !o.boolean(&format!("{gear}.bearing.carried")) && bearing_error.is_none() {
                 bearing_error = Some(format!(
-                    "journal bearings of gear {name}: no film carries the mean load of {:.1} N per bearing (eccentricity ratio beyond 0.995)",
-                    x.bearing_load
+                    "journal bearings of gear {gear}: no film carries the mean load of {:.1} N per bearing (eccentricity ratio beyond 0.995)",
+                    o.real(&format!("{gear}.bearing.F"))
                 ));
             }
         }
-        let um = |c: [f64; 2]| [c[0] * 1e6, c[1] * 1e6];
-        Ok(PointReport {
+        Ok(Self::from_outputs(
+            o,
+            RunFacts {
+                p_inlet: e.p_inlet,
+                p_outlet: e.p_outlet,
+                omega: e.omega,
+                rtol: e.rtol,
+                micromotion: e.micromotion,
+                bearing_error,
+                revolutions: revolutions as u64,
+                converged,
+                wall,
+            },
+        ))
+    }
+
+    /// The one body of both summaries: the outputs by their names of the catalogue.
+    fn from_outputs(o: &OutputValues, run: RunFacts) -> Self {
+        let rpm = as_given(run.omega * 60.0 / TAU);
+        let revs = run.revolutions;
+        let (p_in, p_out) = (run.p_inlet, run.p_outlet);
+        // The bearing operating point of gear G or N where a film carries the load.
+        let film = |gear: &str, name: &str, scale: fn(f64) -> f64| {
+            o.boolean(&format!("{gear}.bearing.carried"))
+                .then(|| scale(o.real(&format!("{gear}.{name}"))))
+        };
+        let um = |gear: &str| {
+            [
+                o.real(&format!("{gear}.centre.x")) * 1e6,
+                o.real(&format!("{gear}.centre.y")) * 1e6,
+            ]
+        };
+        let count = |name: &str| o.integer(name).max(0) as u64;
+        let (steps, rhs) = (count("solver.steps"), count("solver.rhs_evaluations"));
+        PointReport {
             speed_rpm: rpm,
-            p_in_bar: as_given(e.p_inlet / 1e5),
-            p_out_bar: as_given(e.p_outlet / 1e5),
-            mean_delivery_flow_l_min: e.mean_delivery_flow * 6e4,
-            mean_suction_flow_l_min: e.mean_suction_flow * 6e4,
-            theoretical_flow_l_min: e.displacement * rpm * 1e3,
-            volumetric_efficiency: e.volumetric_efficiency,
-            flow_nonuniformity: e.flow_nonuniformity,
-            max_chamber_pressure_bar: e.max_chamber_pressure / 1e5,
-            min_chamber_pressure_bar: e.min_chamber_pressure / 1e5,
-            max_released_gas_fraction: e.max_released_gas_fraction,
-            released_gas_span_deg: e.released_gas_span.to_degrees(),
-            mean_torque_n_m: e.mean_torque,
-            mean_pressure_torque_n_m: e.mean_pressure_torque,
-            mean_friction_torque_n_m: e.mean_friction_torque,
-            mean_bearing_friction_torque_n_m: e.mean_bearing_friction_torque,
-            mean_mesh_friction_torque_n_m: e.mean_mesh_friction_torque,
+            p_in_bar: as_given(p_in / 1e5),
+            p_out_bar: as_given(p_out / 1e5),
+            mean_delivery_flow_l_min: o.real("Q_mean") * 6e4,
+            mean_suction_flow_l_min: o.real("Q_suction_mean") * 6e4,
+            theoretical_flow_l_min: o.real("displacement") * rpm * 1e3,
+            volumetric_efficiency: o.real("eta_v"),
+            flow_nonuniformity: o.real("flow_nonuniformity"),
+            max_chamber_pressure_bar: o.real("p_chamber_max") / 1e5,
+            min_chamber_pressure_bar: o.real("p_chamber_min") / 1e5,
+            max_released_gas_fraction: o.real("gas_fraction_max"),
+            released_gas_span_deg: o.real("gas_release_span").to_degrees(),
+            mean_torque_n_m: o.real("tau_mean"),
+            mean_pressure_torque_n_m: o.real("tau_pressure_mean"),
+            mean_friction_torque_n_m: o.real("tau_friction_mean"),
+            mean_bearing_friction_torque_n_m: o.real("tau_bearing_mean"),
+            mean_mesh_friction_torque_n_m: o.real("tau_mesh_mean"),
             mean_churning_torque_n_m: None,
-            hydromechanical_efficiency: pumping(
-                e.p_inlet,
-                e.p_outlet,
-                e.hydromechanical_efficiency,
-            ),
-            total_efficiency: pumping(e.p_inlet, e.p_outlet, e.total_efficiency),
-            mean_contact_force_n: e.mean_contact_force,
-            drive_bearing_load_n: g.bearing_load,
-            drive_bearing_load_angle_deg: g.bearing_angle.to_degrees(),
-            drive_eccentricity_ratio: film(g, g.eccentricity_ratio),
-            drive_attitude_angle_deg: film(g, g.attitude_angle.to_degrees()),
-            drive_min_film_thickness_um: film(g, g.min_film_thickness * 1e6),
-            drive_axial_force_n: g.axial_force,
-            driven_bearing_load_n: n.bearing_load,
-            driven_bearing_load_angle_deg: n.bearing_angle.to_degrees(),
-            driven_eccentricity_ratio: film(n, n.eccentricity_ratio),
-            driven_attitude_angle_deg: film(n, n.attitude_angle.to_degrees()),
-            driven_min_film_thickness_um: film(n, n.min_film_thickness * 1e6),
-            driven_axial_force_n: n.axial_force,
-            drive_centre_offset_um: um(g.centre_offset),
-            driven_centre_offset_um: um(n.centre_offset),
-            micromotion: micromotion_name(e.micromotion),
-            micromotion_iterations: e.micromotion_iterations.max(0) as u32,
-            micromotion_converged: e.micromotion.then_some(e.micromotion_converged),
-            bearing_error,
-            mass_balance_error: e.mass_balance_error,
+            hydromechanical_efficiency: pumping(p_in, p_out, o.real("eta_hm")),
+            total_efficiency: pumping(p_in, p_out, o.real("eta_total")),
+            mean_contact_force_n: o.real("contact.F_mean"),
+            drive_bearing_load_n: o.real("G.bearing.F"),
+            drive_bearing_load_angle_deg: o.real("G.bearing.angle").to_degrees(),
+            drive_eccentricity_ratio: film("G", "bearing.eccentricity", |x| x),
+            drive_attitude_angle_deg: film("G", "bearing.attitude", f64::to_degrees),
+            drive_min_film_thickness_um: film("G", "bearing.h_min", |x| x * 1e6),
+            drive_axial_force_n: o.real("G.F_z_mean"),
+            driven_bearing_load_n: o.real("N.bearing.F"),
+            driven_bearing_load_angle_deg: o.real("N.bearing.angle").to_degrees(),
+            driven_eccentricity_ratio: film("N", "bearing.eccentricity", |x| x),
+            driven_attitude_angle_deg: film("N", "bearing.attitude", f64::to_degrees),
+            driven_min_film_thickness_um: film("N", "bearing.h_min", |x| x * 1e6),
+            driven_axial_force_n: o.real("N.F_z_mean"),
+            drive_centre_offset_um: um("G"),
+            driven_centre_offset_um: um("N"),
+            micromotion: micromotion_name(run.micromotion),
+            micromotion_iterations: o.integer("micromotion.iterations").max(0) as u32,
+            micromotion_converged: run.micromotion.then(|| o.boolean("micromotion.converged")),
+            bearing_error: run.bearing_error,
+            mass_balance_error: o.real("mass_balance_error"),
             revolutions: revs,
-            converged,
-            steps: e.steps.max(0) as u64,
-            steps_per_revolution: e.steps as f64 / revs as f64,
-            rhs_evaluations: e.rhs_evaluations.max(0) as u64,
-            rhs_per_step: e.rhs_evaluations as f64 / e.steps.max(1) as f64,
-            jacobian_evaluations: e.jacobian_evaluations.max(0) as u64,
-            error_test_failures: e.error_test_failures.max(0) as u64,
-            displacement_cm3: e.displacement * 1e6,
-            wall_time_s: wall,
-            rtol: e.rtol,
+            converged: run.converged,
+            steps,
+            steps_per_revolution: steps as f64 / revs as f64,
+            rhs_evaluations: rhs,
+            rhs_per_step: rhs as f64 / steps.max(1) as f64,
+            jacobian_evaluations: count("solver.jacobian_evaluations"),
+            error_test_failures: count("solver.error_test_failures"),
+            displacement_cm3: o.real("displacement") * 1e6,
+            wall_time_s: run.wall,
+            rtol: run.rtol,
             torque_terms_neglected: TORQUE_TERMS_NEGLECTED,
-        })
+        }
     }
 }
 
