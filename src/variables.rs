@@ -538,12 +538,20 @@ pub struct PumpView<'a> {
     pub micromotion: Option<MicromotionReport>,
 }
 
+/// Reads a Real output from a view.
+type ModelRead = fn(&PumpView) -> f64;
+/// Reads a Real output of gear `g` (0 = G, 1 = N) from a view.
+type GearRead = fn(&PumpView, usize) -> f64;
+/// A row of a group of Real outputs: value reference, name, unit, display unit,
+/// description, reader.
+type Row<'a, D, R> = (u32, &'a str, &'a str, Option<&'a str>, D, R);
+
 /// How an output's value is read from a [`PumpView`].
 #[derive(Clone, Copy)]
 pub enum Read {
-    Real(fn(&PumpView) -> f64),
+    Real(ModelRead),
     /// A quantity of gear 0 (G) or 1 (N).
-    GearReal(usize, fn(&PumpView, usize) -> f64),
+    GearReal(usize, GearRead),
     /// The pressure of chamber `k` of the model's chamber vector (G's z chambers, then N's).
     Chamber(usize),
     /// A counter, saturated to the i32 range.
@@ -817,7 +825,7 @@ pub fn pump_outputs(z: usize) -> Vec<PumpOutput> {
         (1, "N", vr::N_FX, vr::N_FY, vr::N_FZ, "driven gear N"),
     ];
     for (g, gear, fx, fy, fz, long) in gears {
-        let components: [(u32, &str, fn(&PumpView, usize) -> f64); 2] = [
+        let components: [(u32, &str, GearRead); 2] = [
             (fx, "x", |v, g| gear_now(v, g).total_force()[0]),
             (fy, "y", |v, g| gear_now(v, g).total_force()[1]),
         ];
@@ -868,7 +876,7 @@ pub fn pump_outputs(z: usize) -> Vec<PumpOutput> {
         (0, "G", vr::G_CENTRE_X, vr::G_CENTRE_Y, "driving gear G"),
         (1, "N", vr::N_CENTRE_X, vr::N_CENTRE_Y, "driven gear N"),
     ] {
-        let components: [(u32, &str, fn(&PumpView, usize) -> f64); 2] = [
+        let components: [(u32, &str, GearRead); 2] = [
             (cx, "x", |v, g| v.model.centre_offsets()[g][0]),
             (cy, "y", |v, g| v.model.centre_offsets()[g][1]),
         ];
@@ -887,8 +895,7 @@ pub fn pump_outputs(z: usize) -> Vec<PumpOutput> {
         }
     }
     let per_revolution = "of the last completed revolution (0 before the first)";
-    type RevRead = fn(&PumpView) -> f64;
-    let revolution: [(u32, &str, &str, Option<&str>, &str, RevRead); 13] = [
+    let revolution: [Row<&str, ModelRead>; 13] = [
         (vr::TAU_MEAN, "tau_mean", "N.m", None, "Mean shaft torque (Eq. 12-13: pressure, gap, bearing and teeth-contact friction; neglected: churning, gear inertia)", |v| per_rev(v, |r| r.mean_torque)),
         (vr::TAU_PRESSURE_MEAN, "tau_pressure_mean", "N.m", None, "Mean pressure part of the shaft torque", |v| per_rev(v, |r| r.loads.mean_pressure_torque)),
         (vr::TAU_FRICTION_MEAN, "tau_friction_mean", "N.m", None, "Mean gap-friction part of the shaft torque (tip, side and radial gaps, Eq. 29-41)", |v| per_rev(v, |r| r.loads.mean_friction_torque)),
@@ -928,8 +935,7 @@ pub fn pump_outputs(z: usize) -> Vec<PumpOutput> {
         (1, "N", vr::N_BEARING, "driven gear N"),
     ] {
         let film = "under the mean load (steady Reynolds table); eccentricity 1 and film 0 when no film carries it (bearing.carried = false)";
-        type GearRead = fn(&PumpView, usize) -> f64;
-        let bearing: [(u32, &str, &str, Option<&str>, String, GearRead); 6] = [
+        let bearing: [Row<String, GearRead>; 6] = [
             (vr::BEARING_LOAD, "bearing.F", "N", None, format!("Mean load on each of the two journal bearings of the {long}"),
                 |v, g| per_rev_gear(v, g, |m| m.force[0].hypot(m.force[1]) / BEARINGS_PER_GEAR)),
             (vr::BEARING_ANGLE, "bearing.angle", "rad", Some("deg"), format!("Direction of the mean load on the bearings of the {long}, from +x towards +y ({frame})"),
