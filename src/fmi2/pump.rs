@@ -48,7 +48,7 @@ use std::collections::BTreeMap;
 use std::path::PathBuf;
 use std::sync::{Arc, Mutex};
 
-/// Builds the surface tables of a pump at a table step [rad].
+/// Builds the surface tables of a pump at a table step \[rad\].
 pub type TableBuilder = fn(&PumpDefinition, f64) -> Result<SurfaceTables, GeometryError>;
 
 /// The Surface Tool (`geometry::build_tables`), through the on-disk cache of

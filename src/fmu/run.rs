@@ -9,11 +9,11 @@ use std::path::Path;
 /// A run of a packaged FMU through the FMI interface (imported with the `fmi` crate).
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunSettings {
-    /// Inlet and outlet pressure [Pa], shaft speed [rad/s].
+    /// Inlet and outlet pressure \[Pa\], shaft speed \[rad/s\].
     pub p_inlet: f64,
     pub p_outlet: f64,
     pub omega: f64,
-    /// Simulated time [s] and communication step [s].
+    /// Simulated time \[s\] and communication step \[s\].
     pub duration: f64,
     pub step: f64,
     /// The FMU's Boolean parameter `micromotion`.
@@ -45,10 +45,10 @@ pub struct RunSummary {
     pub revolution_means: Vec<f64>,
     /// Mean of `outlet.Q_avg` (the exact step average) over the whole run [m3/s].
     pub run_mean_delivery_flow: f64,
-    /// `outlet.V` at the end [m3].
+    /// `outlet.V` at the end \[m3\].
     pub delivered_volume: f64,
     /// Wall time of instantiation and initialisation (surface tables, micromotion loop) and
-    /// of the steps [s].
+    /// of the steps \[s\].
     pub init_wall_time_s: f64,
     pub wall_time_s: f64,
     #[serde(skip)]
