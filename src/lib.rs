@@ -16,11 +16,17 @@
 //! * [`mechanics`]: pressure forces, torque, journal bearings.
 //! * [`line`](mod@line): a 1D delivery line (method of characteristics).
 //! * [`model`]: `PumpModel`, the FMI-agnostic seam driven by both the CLI and the FFI.
-//! * `fmi2` and `fmu`: the FMI 2.0 Co-Simulation layer and the `.fmu` packaging.
+//! * `fmi2`: the FMI 2.0 Co-Simulation layer (the exported C functions in `fmi2::ffi`).
+//! * `fmu` (features `package`, `importer`): the modelDescription.xml writer, the `.fmu`
+//!   packaging and the importer that runs packaged FMUs; not part of the FMU's library.
 //!
 //! The oracles the tests assert, the reference pump and the unit convention are stated in
 //! `docs/design.md` of the repository; the README's "Layout" section says where each
 //! concept lives.
+
+// Safe code everywhere: the one exception is the C boundary `fmi2::ffi`, which allows
+// unsafe code for itself (it is the only `allow(unsafe_code)` of the crate).
+#![deny(unsafe_code)]
 
 pub mod cache;
 pub mod config;
@@ -33,6 +39,7 @@ pub use config::PumpDefinition;
 pub use error::{ConfigError, GeometryError};
 pub mod fluid;
 pub mod fmi2;
+#[cfg(feature = "package")]
 pub mod fmu;
 pub mod hydraulics;
 pub mod model;

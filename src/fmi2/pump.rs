@@ -37,16 +37,18 @@
 use super::{FmuModel, StepOutcome};
 use crate::model::{
     GeometryError, Inputs, MicromotionMode, MicromotionReport, ModelParameters, OutletCoupling,
-    PumpDefinition, PumpModel, SolverStatistics, SurfaceTables, BEARINGS_PER_GEAR,
+    PumpDefinition, PumpModel, SolverStatistics, SurfaceTables,
 };
-use crate::variables::{vr, ModelInfo, Start, VarType, PUMP_PARAMETERS};
+use crate::variables::{
+    pump_outputs, vr, ModelInfo, PumpOutput, PumpView, Value, VarType, PUMP_PARAMETERS,
+};
 use serde::{Deserialize, Serialize};
 use std::any::Any;
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 use std::sync::{Arc, Mutex};
 
-/// Builds the surface tables of a pump at a table step [rad].
+/// Builds the surface tables of a pump at a table step \[rad\].
 pub type TableBuilder = fn(&PumpDefinition, f64) -> Result<SurfaceTables, GeometryError>;
 
 /// The Surface Tool (`geometry::build_tables`), through the on-disk cache of
@@ -96,17 +98,7 @@ pub const MICROMOTION_STEADY_TOLERANCE: f64 = 1e-4;
 /// to it and a fresh one given its bytes continue bit for bit. (An in-memory checkpoint kept
 /// the BDF history of the order and step in use, which the serialized form cannot carry:
 /// the original instance then continued differently from a fresh one.)
-struct Snapshot {
-    layer: Layer,
-    model: Option<Vec<u8>>,
-}
-
-#[derive(Serialize, Deserialize)]
-struct SerializedHeader {
-    guid: String,
-    layer: Layer,
-    has_model: bool,
-}
+type Snapshot = super::snapshot::Snapshot<Layer, Vec<u8>>;
 
 const MAGIC: &[u8; 8] = b"GPFMU01\0";
 
@@ -152,13 +144,8 @@ pub struct PumpFmu {
     /// Solver statistics when initialisation was left (the statistics outputs count from
     /// there).
     statistics_base: SolverStatistics,
-}
-
-fn start_real(info: &ModelInfo, vr: u32) -> f64 {
-    match info.find(VarType::Real, vr).and_then(|v| v.start.clone()) {
-        Some(Start::Real(x)) => x,
-        _ => unreachable!("the input {vr} has a Real start value in the table"),
-    }
+    /// The outputs of the table and how each is read from the model.
+    outputs: Vec<PumpOutput>,
 }
 
 impl PumpFmu {
@@ -173,16 +160,18 @@ impl PumpFmu {
         table_builder: TableBuilder,
     ) -> Self {
         let start_inputs = Inputs {
-            p_inlet: start_real(&info, vr::INLET_P),
-            p_outlet: start_real(&info, vr::OUTLET_P),
-            omega: start_real(&info, vr::SHAFT_W),
+            p_inlet: super::start_real(&info, vr::INLET_P),
+            p_outlet: super::start_real(&info, vr::OUTLET_P),
+            omega: super::start_real(&info, vr::SHAFT_W),
         };
         let start_wave = (
-            start_real(&info, vr::OUTLET_C),
-            start_real(&info, vr::OUTLET_ZC),
+            super::start_real(&info, vr::OUTLET_C),
+            super::start_real(&info, vr::OUTLET_ZC),
         );
+        let outputs = pump_outputs(packaged.gears.teeth as usize);
         Self {
             info,
+            outputs,
             packaged,
             table_builder,
             start_inputs,
@@ -310,10 +299,6 @@ impl PumpFmu {
         f(&mut temporary)
     }
 
-    fn model_ref(&mut self) -> Result<&mut PumpModel, String> {
-        self.ensure_model()
-    }
-
     fn set_input(&mut self, vr: u32, value: f64) -> Result<(), String> {
         let mut inputs = self.layer.inputs;
         match vr {
@@ -394,104 +379,21 @@ impl PumpFmu {
         Ok(Some(def))
     }
 
-    fn output(&mut self, vr: u32) -> Result<f64, String> {
-        let z = self.teeth();
-        let model = self.model_ref()?;
-        let out = *model.outputs();
-        let rev = model.last_revolution();
-        let per_rev = |f: fn(&crate::model::RevolutionStats) -> f64| rev.map(f).unwrap_or(0.0);
-        let loads = &out.loads;
-        let centres = model.centre_offsets();
-        let bearing = |base: u32, k: u32| -> Option<f64> {
-            let gear = match base {
-                vr::G_BEARING => &rev?.loads.drive,
-                _ => &rev?.loads.driven,
-            };
-            let f = gear.force;
-            let film = gear.bearing;
-            Some(match k {
-                vr::BEARING_LOAD => f[0].hypot(f[1]) / BEARINGS_PER_GEAR,
-                vr::BEARING_ANGLE => f[1].atan2(f[0]),
-                // No film carries the load: the journal touches its bearing.
-                vr::BEARING_ECCENTRICITY => film.map_or(1.0, |b| b.eccentricity_ratio),
-                vr::BEARING_ATTITUDE => film.map_or(0.0, |b| b.attitude_angle),
-                vr::BEARING_H_MIN => film.map_or(0.0, |b| b.min_film_thickness),
-                _ => gear.axial_force,
-            })
+    /// The output `vr` of type `ty`, read from the model as the catalogue says
+    /// ([`crate::variables::pump_outputs`]).
+    fn output(&mut self, ty: VarType, vr: u32) -> Result<Value, String> {
+        let k = self
+            .outputs
+            .iter()
+            .position(|o| o.variable.ty == ty && o.variable.vr == vr)
+            .ok_or_else(|| format!("no {} output with value reference {vr}", ty.xml_name()))?;
+        self.ensure_model()?;
+        let view = PumpView {
+            model: self.model.as_ref().expect("built above"),
+            statistics_base: self.statistics_base,
+            micromotion: self.layer.micromotion_report,
         };
-        Ok(match vr {
-            vr::G_FX => loads.drive.total_force()[0],
-            vr::G_FY => loads.drive.total_force()[1],
-            vr::N_FX => loads.driven.total_force()[0],
-            vr::N_FY => loads.driven.total_force()[1],
-            vr::G_FZ => loads.drive.total_axial(),
-            vr::N_FZ => loads.driven.total_axial(),
-            vr::CONTACT_F => loads.contact_force,
-            vr::SHAFT_TAU_PRESSURE => out.pressure_torque,
-            vr::G_CENTRE_X => centres[0][0],
-            vr::G_CENTRE_Y => centres[0][1],
-            vr::N_CENTRE_X => centres[1][0],
-            vr::N_CENTRE_Y => centres[1][1],
-            vr::TAU_MEAN => per_rev(|r| r.mean_torque),
-            vr::TAU_PRESSURE_MEAN => per_rev(|r| r.loads.mean_pressure_torque),
-            vr::TAU_FRICTION_MEAN => per_rev(|r| r.loads.mean_friction_torque),
-            vr::TAU_BEARING_MEAN => per_rev(|r| r.loads.mean_bearing_friction_torque),
-            vr::TAU_MESH_MEAN => per_rev(|r| r.loads.mean_mesh_friction_torque),
-            vr::ETA_HM => per_rev(|r| r.loads.hydromechanical_efficiency),
-            vr::ETA_TOTAL => per_rev(|r| r.loads.total_efficiency),
-            vr::CONTACT_F_MEAN => per_rev(|r| r.loads.mean_contact_force),
-            vr::Q_SUCTION_MEAN => per_rev(|r| r.mean_suction_flow),
-            vr::P_CHAMBER_MIN => per_rev(|r| r.min_chamber_pressure),
-            vr::MASS_BALANCE_ERROR => per_rev(|r| r.mass_balance_error),
-            vr::GAS_FRACTION_MAX => per_rev(|r| r.max_released_gas_fraction),
-            vr::GAS_RELEASE_SPAN => per_rev(|r| r.released_gas_span),
-            vr::DISPLACEMENT => model.displacement(),
-            v if (vr::G_BEARING..=vr::G_BEARING + vr::BEARING_AXIAL_MEAN).contains(&v) => {
-                bearing(vr::G_BEARING, v - vr::G_BEARING).unwrap_or(0.0)
-            }
-            v if (vr::N_BEARING..=vr::N_BEARING + vr::BEARING_AXIAL_MEAN).contains(&v) => {
-                bearing(vr::N_BEARING, v - vr::N_BEARING).unwrap_or(0.0)
-            }
-            vr::OUTLET_Q => out.delivery_flow,
-            vr::INLET_Q => out.suction_flow,
-            vr::OUTLET_Q_AVG => out.delivery_flow_avg,
-            vr::INLET_Q_AVG => out.suction_flow_avg,
-            vr::OUTLET_V => out.delivered_volume,
-            vr::SHAFT_TAU => out.torque,
-            vr::SHAFT_PHI => out.shaft_angle,
-            vr::Q_MEAN => per_rev(|r| r.mean_delivery_flow),
-            vr::ETA_V => per_rev(|r| r.volumetric_efficiency),
-            vr::FLOW_NONUNIFORMITY => per_rev(|r| r.flow_nonuniformity),
-            vr::P_CHAMBER_MAX => per_rev(|r| r.max_chamber_pressure),
-            v if (vr::PG0..vr::PG0 + z).contains(&v) => {
-                model.chamber_pressures()[(v - vr::PG0) as usize]
-            }
-            v if (vr::PN0..vr::PN0 + z).contains(&v) => {
-                model.chamber_pressures()[(z + v - vr::PN0) as usize]
-            }
-            _ => return Err(format!("value reference {vr} is not an output")),
-        })
-    }
-
-    /// Integer outputs: counters, saturated to the i32 range.
-    fn integer_output(&mut self, vr: u32) -> Result<i32, String> {
-        let iterations = self.layer.micromotion_report.map_or(0, |r| r.iterations);
-        let base = self.statistics_base;
-        let model = self.model_ref()?;
-        let stats = model.statistics();
-        let since = |now: u64, then: u64| now.saturating_sub(then);
-        let count = match vr {
-            vr::REVOLUTIONS => model.completed_revolutions(),
-            vr::MICROMOTION_ITERATIONS => u64::from(iterations),
-            vr::SOLVER_STEPS => since(stats.steps, base.steps),
-            vr::SOLVER_RHS => since(stats.rhs_evaluations, base.rhs_evaluations),
-            vr::SOLVER_JACOBIANS => since(stats.jacobian_evaluations, base.jacobian_evaluations),
-            vr::SOLVER_ERROR_TEST_FAILURES => {
-                since(stats.error_test_failures, base.error_test_failures)
-            }
-            _ => return self.unknown("Integer", vr),
-        };
-        Ok(i32::try_from(count).unwrap_or(i32::MAX))
+        Ok(self.outputs[k].value(&view))
     }
 
     fn unknown<T>(&self, ty: &str, vr: u32) -> Result<T, String> {
@@ -553,7 +455,10 @@ impl FmuModel for PumpFmu {
                     let (def, mp) = self.settings_of(&self.layer)?;
                     return Ok((p.get)(&def, &mp));
                 }
-                self.output(vr)
+                match self.output(VarType::Real, vr)? {
+                    Value::Real(x) => Ok(x),
+                    _ => unreachable!("a Real output reads a Real"),
+                }
             }
         }
     }
@@ -567,7 +472,10 @@ impl FmuModel for PumpFmu {
     }
 
     fn get_integer(&mut self, vr: u32) -> Result<i32, String> {
-        self.integer_output(vr)
+        match self.output(VarType::Integer, vr)? {
+            Value::Integer(x) => Ok(x),
+            _ => unreachable!("an Integer output reads an Integer"),
+        }
     }
 
     fn set_integer(&mut self, vr: u32, _: i32) -> Result<(), String> {
@@ -578,23 +486,11 @@ impl FmuModel for PumpFmu {
         match vr {
             vr::INPUTS_LINEAR => Ok(self.layer.linear),
             vr::MICROMOTION => Ok(self.layer.micromotion),
-            vr::MICROMOTION_CONVERGED => {
-                Ok(self.layer.micromotion_report.is_some_and(|r| r.converged))
-            }
-            vr::G_BEARING_CARRIED | vr::N_BEARING_CARRIED => {
-                let model = self.model_ref()?;
-                Ok(model.last_revolution().is_some_and(|r| {
-                    let gear = if vr == vr::G_BEARING_CARRIED {
-                        &r.loads.drive
-                    } else {
-                        &r.loads.driven
-                    };
-                    gear.bearing.is_some()
-                }))
-            }
             vr::OUTLET_TLM => Ok(self.layer.tlm),
-            vr::FLOWS_WINDOWED => Ok(self.model_ref()?.outputs().flows_windowed),
-            _ => self.unknown("Boolean", vr),
+            _ => match self.output(VarType::Boolean, vr)? {
+                Value::Boolean(x) => Ok(x),
+                _ => unreachable!("a Boolean output reads a Boolean"),
+            },
         }
     }
 
@@ -772,9 +668,7 @@ impl FmuModel for PumpFmu {
     }
 
     fn restore(&mut self, snapshot: &dyn Any) -> Result<(), String> {
-        let snap = snapshot
-            .downcast_ref::<Snapshot>()
-            .ok_or("the FMU state was not made by this model")?;
+        let snap = Snapshot::of(snapshot)?;
         self.layer = snap.layer.clone();
         match &snap.model {
             Some(state) => {
@@ -787,46 +681,19 @@ impl FmuModel for PumpFmu {
     }
 
     fn serialize(&mut self, snapshot: &dyn Any) -> Result<Vec<u8>, String> {
-        let snap = snapshot
-            .downcast_ref::<Snapshot>()
-            .ok_or("the FMU state was not made by this model")?;
-        let model_bytes = snap.model.clone().unwrap_or_default();
-        let header = serde_json::to_vec(&SerializedHeader {
-            guid: self.info.guid.clone(),
-            layer: snap.layer.clone(),
-            has_model: snap.model.is_some(),
-        })
-        .map_err(|e| e.to_string())?;
-        let mut bytes = MAGIC.to_vec();
-        bytes.extend_from_slice(&(header.len() as u64).to_le_bytes());
-        bytes.extend_from_slice(&header);
-        bytes.extend_from_slice(&model_bytes);
-        Ok(bytes)
+        let snap = Snapshot::of(snapshot)?;
+        super::snapshot::encode(MAGIC, &self.info.guid, &snap.layer, snap.model.as_deref())
     }
 
     fn deserialize(&mut self, bytes: &[u8]) -> Result<Box<dyn Any>, String> {
-        let bad = || "not a serialized state of GearPump (bad header)".to_string();
-        let rest = bytes.strip_prefix(MAGIC.as_slice()).ok_or_else(bad)?;
-        let (len, rest) = rest.split_first_chunk::<8>().ok_or_else(bad)?;
-        let len = usize::try_from(u64::from_le_bytes(*len)).map_err(|_| bad())?;
-        if rest.len() < len {
-            return Err(bad());
-        }
-        let (header, model_bytes) = rest.split_at(len);
-        let header: SerializedHeader =
-            serde_json::from_slice(header).map_err(|e| format!("{}: {e}", bad()))?;
-        if header.guid != self.info.guid {
-            return Err(format!(
-                "the serialized state belongs to the FMU {} , not to this one ({})",
-                header.guid, self.info.guid
-            ));
-        }
+        let (layer, model_bytes) =
+            super::snapshot::decode::<Layer>(MAGIC, "GearPump", &self.info.guid, bytes)?;
         let implausible = |e: String| format!("implausible serialized state: {e}");
-        self.check_layer(&header.layer).map_err(implausible)?;
-        let elapsed = header.layer.elapsed;
-        let model = if header.has_model {
-            Some(
-                self.with_model_for(&header.layer, |m| {
+        self.check_layer(&layer).map_err(implausible)?;
+        let elapsed = layer.elapsed;
+        let model = match model_bytes {
+            Some(model_bytes) => Some(
+                self.with_model_for(&layer, |m| {
                     m.deserialize_state(model_bytes)
                         .map_err(|e| e.to_string())?;
                     // The model's clock is the layer's, or ahead of it within the step
@@ -840,14 +707,10 @@ impl FmuModel for PumpFmu {
                     Ok(model_bytes.to_vec())
                 })
                 .map_err(implausible)?,
-            )
-        } else {
-            None
+            ),
+            None => None,
         };
-        Ok(Box::new(Snapshot {
-            layer: header.layer,
-            model,
-        }))
+        Ok(Box::new(Snapshot { layer, model }))
     }
 
     fn take_events(&mut self) -> Vec<String> {
