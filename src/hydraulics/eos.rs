@@ -62,6 +62,21 @@ pub fn release_shared_tables() {
     }
 }
 
+/// The parameters of `fluid`'s density law (what its table depends on), as bits.
+pub(crate) fn density_law_key(fluid: &Fluid) -> [u64; 8] {
+    [
+        fluid.rho_0,
+        fluid.beta_0,
+        fluid.k_l,
+        fluid.alpha_0,
+        fluid.vapour_pressure,
+        fluid.gas_mass_fraction,
+        fluid.gas_saturation_pressure,
+        fluid.temperature,
+    ]
+    .map(f64::to_bits)
+}
+
 /// p(u), u = ln rho, on a uniform grid of u with the slopes dp/du.
 #[derive(Debug, Clone)]
 struct Segment {
@@ -87,12 +102,7 @@ impl Segment {
     fn new(fluid: &Fluid, u_lo: f64, u_hi: f64, intervals: usize) -> Self {
         let du = (u_hi - u_lo) / intervals as f64;
         let nodes = (0..=intervals)
-            .map(|i| {
-                let rho = (u_lo + i as f64 * du).exp();
-                let (p, _) = fluid.pressure_at_density(rho);
-                let d = fluid.density(p);
-                [p, d.rho / d.drho_dp * du]
-            })
+            .map(|i| Self::node(fluid, u_lo, du, i))
             .collect();
         let mut segment = Self {
             u0: u_lo,
@@ -105,6 +115,15 @@ impl Segment {
             .map(|i| segment.midpoint_error(fluid, i) <= 1.0)
             .collect();
         segment
+    }
+
+    /// Node `i` of the segment starting at `u_lo` with spacing `du`: the exact pressure and
+    /// slope dp/du there (times du, the Hermite form).
+    fn node(fluid: &Fluid, u_lo: f64, du: f64, i: usize) -> [f64; 2] {
+        let rho = (u_lo + i as f64 * du).exp();
+        let (p, _) = fluid.pressure_at_density(rho);
+        let d = fluid.density(p);
+        [p, d.rho / d.drho_dp * du]
     }
 
     /// Error of the interpolant on interval `i`, in units of the required accuracy: of the
@@ -150,10 +169,18 @@ impl Segment {
     }
 }
 
-impl PressureTable {
-    /// Tabulate the inverse of `fluid`'s density law from the gas pressure
-    /// [`TABLE_MIN_GAS_PRESSURE`] to [`TABLE_MAX_PRESSURE`].
-    pub fn new(fluid: &Fluid) -> Self {
+/// Where the segments of a fluid's table lie in u = ln rho, and a gas-free liquid's boiling
+/// point: cheap to compute (a few evaluations of the density law), so a table read back
+/// from the disk cache (`eos_cache`) is placed by the same code that places a built one.
+struct Layout {
+    u_lo: f64,
+    u_knee: f64,
+    u_hi: f64,
+    boiling: Option<(f64, (f64, DensityState))>,
+}
+
+impl Layout {
+    fn of(fluid: &Fluid) -> Self {
         let p_v = fluid.vapour_pressure;
         // The segments meet where the gas is all dissolved (or at 100 Pa of gas pressure).
         let knee =
@@ -167,31 +194,80 @@ impl PressureTable {
             (fluid.density(p_v + TABLE_MIN_GAS_PRESSURE).rho.ln(), None)
         };
         Self {
-            low: Segment::new(fluid, u_lo, u_knee, LOW_INTERVALS),
-            high: Segment::new(fluid, u_knee, u_hi, INTERVALS),
+            u_lo,
+            u_knee,
+            u_hi,
             boiling,
         }
     }
+}
+
+/// The computed content of a table, as the disk cache stores it: per segment (released
+/// gas, then liquid-air) the nodes (p, dp/du du) and which intervals the interpolant
+/// answers.
+pub(crate) type TableContent = [(Vec<[f64; 2]>, Vec<bool>); 2];
+
+impl PressureTable {
+    /// Tabulate the inverse of `fluid`'s density law from the gas pressure
+    /// [`TABLE_MIN_GAS_PRESSURE`] to [`TABLE_MAX_PRESSURE`].
+    pub fn new(fluid: &Fluid) -> Self {
+        let l = Layout::of(fluid);
+        Self {
+            low: Segment::new(fluid, l.u_lo, l.u_knee, LOW_INTERVALS),
+            high: Segment::new(fluid, l.u_knee, l.u_hi, INTERVALS),
+            boiling: l.boiling,
+        }
+    }
+
+    /// The nodes and interval flags of both segments (what `eos_cache` stores).
+    pub(crate) fn content(&self) -> TableContent {
+        [&self.low, &self.high].map(|s| (s.nodes.clone(), s.accurate.clone()))
+    }
+
+    /// The table of `fluid` from stored content, or None when the content does not have
+    /// the layout of this code's table for that fluid, or when a node differs from the
+    /// density law: every 1024th node of each segment (and its last one) is recomputed
+    /// and must agree bit for bit.
+    pub(crate) fn from_content(fluid: &Fluid, content: TableContent) -> Option<Self> {
+        let l = Layout::of(fluid);
+        let [(low_nodes, low_flags), (high_nodes, high_flags)] = content;
+        let segment = |u_lo: f64, u_hi: f64, intervals: usize, nodes: Vec<[f64; 2]>, flags| {
+            if nodes.len() != intervals + 1 {
+                return None;
+            }
+            let du = (u_hi - u_lo) / intervals as f64;
+            let segment = Segment {
+                u0: u_lo,
+                du,
+                inv_du: 1.0 / du,
+                nodes,
+                accurate: flags,
+            };
+            let checked = (0..=intervals).step_by(1024).chain([intervals]);
+            for i in checked {
+                if segment.nodes[i] != Segment::node(fluid, u_lo, du, i) {
+                    return None;
+                }
+            }
+            (segment.accurate.len() == intervals).then_some(segment)
+        };
+        Some(Self {
+            low: segment(l.u_lo, l.u_knee, LOW_INTERVALS, low_nodes, low_flags)?,
+            high: segment(l.u_knee, l.u_hi, INTERVALS, high_nodes, high_flags)?,
+            boiling: l.boiling,
+        })
+    }
 
     /// The table of `fluid`, built on first use and shared by every network of the process
-    /// with the same density law (building it takes some 0.1 s).
+    /// with the same density law (building it takes some 0.2 s; later processes read it from
+    /// the disk cache, `eos_cache`).
     pub fn shared(fluid: &Fluid) -> Arc<Self> {
-        let key = [
-            fluid.rho_0,
-            fluid.beta_0,
-            fluid.k_l,
-            fluid.alpha_0,
-            fluid.vapour_pressure,
-            fluid.gas_mass_fraction,
-            fluid.gas_saturation_pressure,
-            fluid.temperature,
-        ]
-        .map(f64::to_bits);
+        let key = density_law_key(fluid);
         let mut cache = SHARED.lock().unwrap_or_else(|e| e.into_inner());
         if let Some((_, t)) = cache.iter().find(|(k, _)| *k == key) {
             return t.clone();
         }
-        let table = Arc::new(Self::new(fluid));
+        let table = Arc::new(super::eos_cache::load_or_build(fluid));
         // A handful of fluids per process at most; keep the newest few.
         if cache.len() >= 8 {
             cache.remove(0);

@@ -2,6 +2,7 @@
 //! space of each gear, the port boundaries, and the orifice and leakage connections.
 
 pub mod eos;
+mod eos_cache;
 pub mod leakage;
 pub mod network;
 pub mod orifice;

@@ -1,0 +1,127 @@
+//! The inverse equation of state kept on disk between processes (`crate::cache`).
+//!
+//! A [`PressureTable`] holds ~98 000 nodes, each an exact Newton inversion of the density
+//! law (`fluid.rs`), and checks the interpolant on every interval: 0.2 s of CPU, measured
+//! as a quarter of a whole `gearpump simulate` process to periodic steady state, and the
+//! same again in every process that loads GearPump.fmu. It depends only on the density
+//! law's parameters, so it is computed once per fluid and machine and read back later
+//! (1.5 MB, a few milliseconds). The key hashes those parameters and the source text of
+//! `eos.rs` and `fluid.rs`, so a change of the law or of the table's layout is never
+//! answered from a table of the old code; a table read back is spot-checked against the
+//! density law ([`PressureTable::from_content`]) and rebuilt if anything disagrees.
+//!
+//! Format: little-endian, the magic `GPEOS1\0\0`, then per segment the node count n (u64),
+//! 2n f64 (p and dp/du du of each node) and n - 1 bytes (1 where the interpolant answers).
+
+use super::eos::{density_law_key, PressureTable, TableContent};
+use crate::cache;
+use crate::fluid::Fluid;
+
+/// The code that computes the table: any edit of it changes the key.
+const SOURCES: [&str; 2] = [include_str!("eos.rs"), include_str!("../fluid.rs")];
+const PREFIX: &str = "eos-table-";
+/// Entries kept (one per fluid in use).
+const KEEP: usize = 16;
+const MAGIC: &[u8; 8] = b"GPEOS1\0\0";
+
+fn file_name(fluid: &Fluid) -> String {
+    let law: Vec<u8> = density_law_key(fluid)
+        .iter()
+        .flat_map(|b| b.to_le_bytes())
+        .collect();
+    let key = cache::key(&[SOURCES[0].as_bytes(), SOURCES[1].as_bytes(), &law]);
+    format!("{PREFIX}{key:016x}.bin")
+}
+
+/// The table of `fluid`, from the cache or built (and stored).
+pub fn load_or_build(fluid: &Fluid) -> PressureTable {
+    let name = file_name(fluid);
+    if let Some(table) = cache::read(&name)
+        .and_then(|bytes| decode(&bytes))
+        .and_then(|content| PressureTable::from_content(fluid, content))
+    {
+        return table;
+    }
+    let table = PressureTable::new(fluid);
+    cache::store(&name, &encode(&table.content()), PREFIX, KEEP);
+    table
+}
+
+fn encode(content: &TableContent) -> Vec<u8> {
+    let mut out = MAGIC.to_vec();
+    for (nodes, flags) in content {
+        out.extend((nodes.len() as u64).to_le_bytes());
+        for v in nodes.iter().flatten() {
+            out.extend(v.to_le_bytes());
+        }
+        out.extend(flags.iter().map(|&a| u8::from(a)));
+    }
+    out
+}
+
+fn decode(bytes: &[u8]) -> Option<TableContent> {
+    let mut rest = bytes.strip_prefix(MAGIC.as_slice())?;
+    let mut take = |n: usize| -> Option<&[u8]> {
+        let (head, tail) = (rest.get(..n)?, rest.get(n..)?);
+        rest = tail;
+        Some(head)
+    };
+    let mut segment = || -> Option<(Vec<[f64; 2]>, Vec<bool>)> {
+        let n = usize::try_from(u64::from_le_bytes(take(8)?.try_into().ok()?)).ok()?;
+        if n < 2 {
+            return None;
+        }
+        let raw = take(n.checked_mul(16)?)?;
+        let value = |k: usize| f64::from_le_bytes(raw[8 * k..8 * k + 8].try_into().unwrap());
+        let nodes = (0..n).map(|i| [value(2 * i), value(2 * i + 1)]).collect();
+        let flags = take(n - 1)?.iter().map(|&b| b == 1).collect();
+        Some((nodes, flags))
+    };
+    let content = [segment()?, segment()?];
+    rest.is_empty().then_some(content)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config;
+
+    fn fluid(air: f64) -> Fluid {
+        Fluid::from_config(&config::Fluid {
+            air_volume_fraction: air,
+            ..Default::default()
+        })
+    }
+
+    #[test]
+    fn a_table_read_back_from_its_bytes_is_the_table() {
+        let fluid = fluid(0.01);
+        let built = PressureTable::new(&fluid);
+        let bytes = encode(&built.content());
+        let read = PressureTable::from_content(&fluid, decode(&bytes).unwrap()).unwrap();
+        assert_eq!(read.content(), built.content());
+        for rho in [700.0, 840.0, 851.0, 880.0, 950.0] {
+            let (a, b) = (
+                read.pressure_at_density(&fluid, rho),
+                built.pressure_at_density(&fluid, rho),
+            );
+            assert_eq!((a.0, a.1.rho, a.1.drho_dp), (b.0, b.1.rho, b.1.drho_dp));
+        }
+        // Truncated or trailing bytes are refused.
+        assert!(decode(&bytes[..bytes.len() - 1]).is_none());
+        let mut longer = bytes.clone();
+        longer.push(0);
+        assert!(decode(&longer).is_none());
+    }
+
+    #[test]
+    fn a_table_of_another_fluid_or_a_corrupted_node_is_refused() {
+        let (fluid, other) = (fluid(0.01), fluid(0.02));
+        let content = PressureTable::new(&fluid).content();
+        assert!(PressureTable::from_content(&other, content.clone()).is_none());
+        let mut corrupted = content;
+        corrupted[1].0[2048][0] *= 1.0 + 1e-12;
+        assert!(PressureTable::from_content(&fluid, corrupted).is_none());
+        assert_ne!(file_name(&fluid), file_name(&other));
+    }
+}
