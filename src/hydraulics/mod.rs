@@ -6,6 +6,7 @@ mod eos_cache;
 pub mod leakage;
 pub mod network;
 pub mod orifice;
+pub mod outlet_tlm;
 pub mod release;
 
 pub use network::*;
