@@ -180,6 +180,9 @@ pub struct Network {
     tips: Arc<[SmoothTip; 2]>,
     /// (cos, sin) of k pitches, k in 0..z, for the eccentric tip gaps.
     pitch_rotations: Vec<[f64; 2]>,
+    /// For each sample interval of the shaft angle, the connections that can carry flow
+    /// there, in connection order (see [`Network::flow_candidates`]).
+    candidates: Arc<Vec<Vec<u32>>>,
 }
 
 /// A table of the right-hand side, interpolated by the monotone C1 cubic through its
@@ -392,7 +395,7 @@ impl Network {
             Node::Outlet => 2 * z as u32 + 1,
             Node::Drain => 2 * z as u32 + 2,
         };
-        let compiled = connections
+        let compiled: Vec<Compiled> = connections
             .iter()
             .map(|c| Compiled {
                 a: node(c.a),
@@ -413,7 +416,7 @@ impl Network {
                 },
             })
             .collect();
-        let orifices = sources
+        let orifices: Vec<SmoothOrifice> = sources
             .iter()
             .map(|&source| {
                 let t = Self::orifice_table_of(&tables, source);
@@ -435,8 +438,10 @@ impl Network {
                 [c, s]
             })
             .collect();
+        let candidates = Arc::new(Self::flow_candidates(&compiled, &orifices, &tips, &tables));
         Self {
             pitch_rotations,
+            candidates,
             orifices: Arc::new(orifices),
             compiled,
             tips,
@@ -457,6 +462,49 @@ impl Network {
                 .map(|(i, g)| format!("groove{i}_{:?}_{:?}", g.plate, g.port).to_lowercase())
                 .collect(),
         }
+    }
+
+    /// The connections that can carry flow while the shaft angle is in each sample interval:
+    /// the leakage paths across the side faces and to the drain always; an orifice or a tip
+    /// whose table (area, sealing length) is non-zero at one of the nodes of its own
+    /// interval or of the two intervals beside it. Every chamber's phase is the shaft angle
+    /// minus a whole number of pitches and a pitch is a whole number of samples, so a
+    /// connection's interval follows from the shaft angle's; the neighbours cover a phase
+    /// that rounding puts across a node. Most orifices are closed at any angle (a chamber
+    /// faces one port at a time): the right-hand side visits only these candidates, in the
+    /// connection order, so that its sums are the same as over all connections.
+    fn flow_candidates(
+        compiled: &[Compiled],
+        orifices: &[SmoothOrifice],
+        tips: &[SmoothTip; 2],
+        tables: &SurfaceTables,
+    ) -> Vec<Vec<u32>> {
+        let n = tables.samples();
+        let z = tables.summary.teeth;
+        let per_pitch = n / z;
+        let window_open = |table: &SmoothTable, interval: usize| {
+            (0..4).any(|d| {
+                let [y, m] = table.nodes[(interval + n + d - 1) % n];
+                y != 0.0 || m != 0.0
+            })
+        };
+        (0..n)
+            .map(|shaft| {
+                compiled
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, c)| {
+                        let interval = (shaft + n - (c.phase as usize * per_pitch) % n) % n;
+                        match c.kind {
+                            Kind::Orifice(t) => window_open(&orifices[t as usize].area, interval),
+                            Kind::Tip(g) => window_open(&tips[g as usize].sealing_length, interval),
+                            Kind::Side(_) | Kind::Radial(_) => true,
+                        }
+                    })
+                    .map(|(index, _)| index as u32)
+                    .collect()
+            })
+            .collect()
     }
 
     /// Local radial clearance at the tip of tooth k of `gear` [m]: the table's (centred)
@@ -652,7 +700,11 @@ impl Network {
         let tip_speed = op.omega * s.tip_radius_m;
         let constant_viscosity = self.fluid.viscosity_pressure_coefficient == 0.0;
         let (ext_p, ext_rho) = (&scratch.ext_p, &scratch.ext_rho);
-        for (index, c) in self.compiled.iter().enumerate() {
+        let t = &self.tables;
+        let shaft = PeriodicTable::locate(t.samples(), t.dphi, scratch.phi).0;
+        for &index in &self.candidates[shaft] {
+            let index = index as usize;
+            let c = &self.compiled[index];
             let loc = scratch.loc[c.phase as usize];
             // Closed orifices (most of them at any angle) are skipped before anything else.
             let orifice = match c.kind {
