@@ -596,6 +596,9 @@ pub struct RevolutionTrace {
     pub torque: Vec<f64>,
     /// Pressure of chamber G0 [Pa].
     pub chamber_pressure: Vec<f64>,
+    /// Pressure of chamber N0 [Pa].
+    #[serde(default)]
+    pub driven_chamber_pressure: Vec<f64>,
     /// Pressure at the outlet interface [Pa].
     pub outlet_pressure: Vec<f64>,
     /// Pressure part of the torque [N m].
@@ -1280,6 +1283,8 @@ impl PumpModel {
             tr.bearing_friction_torque.push(l.bearing_friction_torque);
             tr.mesh_friction_torque.push(l.mesh_friction_torque);
             tr.chamber_pressure.push(pressures[0]);
+            tr.driven_chamber_pressure
+                .push(pressures[self.network.teeth]);
             self.tracker
                 .release
                 .observe(&self.network.fluid, &pressures);

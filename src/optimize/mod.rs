@@ -1,4 +1,5 @@
-//! Relief-groove optimisation, geometric stage (thesis V.1, Table 7, Eq. 92-93).
+//! Relief-groove optimisation (thesis V): the geometric stage (V.1, Table 7, Eq. 92-93) and
+//! a simulation-verified refinement (beyond the thesis, which could not afford it).
 //!
 //! * [`parametrisation`]: the thesis's rectangular delivery and suction grooves in module
 //!   units (W, h, d1, d2), on the front and the rear wear plate independently (8
@@ -9,7 +10,11 @@
 //! * [`search`]: the exhaustive search of the thesis (minimum of the weighted TF1 + TF2 over
 //!   the grid), without an outlet -> groove -> chamber -> groove -> inlet path.
 //!
-//! The simulation stage of issue 11 (a `PumpModel`-verified refinement) is not here yet.
+//! * [`constraints`]: no outlet -> inlet path through chambers and backlash pockets at any
+//!   table angle; grooves inside the plate and clear of the shaft bores.
+//! * [`simulation`]: one design simulated (`PumpModel` to periodic steady state at each
+//!   operating point) and the simulation stage's objective.
+//! * [`refine`]: the simulation stage, argmin's particle swarm from the geometric optimum.
 
 use crate::error::GeometryError;
 
@@ -29,12 +34,21 @@ pub enum OptimizeError {
     NoDesign(String),
 }
 
+pub mod constraints;
 pub mod objectives;
 pub mod parametrisation;
+pub mod refine;
 pub mod search;
+pub mod simulation;
 
 pub use objectives::{
     ChamberWindow, GrooveObjectives, MeshWindow, ObjectiveWeights, PlateObjectives, WindowOptions,
 };
 pub use parametrisation::{Design, ParameterRange, ParameterSpace, PlateDesign};
+pub use constraints::{short_circuit, PlateLimits, ShortCircuit};
+pub use refine::{refine, Evaluated, Refinement, SwarmSettings, PENALTY};
 pub use search::{exhaustive_search, groove_evaluations, SearchResult};
+pub use simulation::{
+    parse_points, Evaluator, OperatingPoint, Outcome, PointMetrics, SimulationSettings,
+    SimulationWeights,
+};

@@ -44,6 +44,13 @@ use crate::geometry::poly::{self, P2};
 use crate::geometry::{layout, surface_tables, PeriodicTable};
 use rayon::prelude::*;
 
+/// Overlap area [m_n^2] below which a groove (port, mesh link) is not a connection: the
+/// decomposition leaves films of 1e-8 to 2e-7 mm2 where a chamber's outline runs along a
+/// closed contact (measured on the reference pump), and 1e-6 m_n^2 (1e-5 mm2 there) at
+/// 250 bar passes 0.6 A sqrt(2 dp / rho) = 1.5e-9 m3/s, 4e-6 of the pump's flow at
+/// 1500 rev/min.
+pub const CONNECTION_AREA: f64 = 1e-6;
+
 /// Sampling of the geometric objectives.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WindowOptions {
@@ -264,11 +271,7 @@ impl MeshWindow {
     ) -> GrooveObjectives {
         let chamber = &self.chambers[gear];
         let samples = &chamber.plates[plate_index(plate)];
-        // Below 1e-6 m_n^2 an overlap is not a connection: the decomposition leaves films of
-        // 1e-8 to 2e-7 mm2 where a chamber's outline runs along a closed contact (measured on
-        // the reference pump), and 1e-6 m_n^2 (1e-5 mm2 there) at 250 bar passes
-        // 0.6 A sqrt(2 dp / rho) = 1.5e-9 m3/s, 4e-6 of the pump's flow at 1500 rev/min.
-        let tiny = 1e-6 * self.module * self.module;
+        let tiny = CONNECTION_AREA * self.module * self.module;
         let rect = groove_rectangle(self.center_distance, self.module, rect_modules, port);
         let jj = self.half_samples as isize;
         let angle = |j: isize| (j - jj) as f64 * self.step; // relative to phi_min
