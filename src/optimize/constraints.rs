@@ -98,7 +98,10 @@ pub fn paths(pump: &PumpDefinition, tables: &SurfaceTables, area: f64, grooves: 
         for (gi, t) in gears.iter().enumerate() {
             for k in 0..z {
                 let s = at(k);
-                let mut port = [t.outlet.area.values[s] > tiny, t.inlet.area.values[s] > tiny];
+                let mut port = [
+                    t.outlet.area.values[s] > tiny,
+                    t.inlet.area.values[s] > tiny,
+                ];
                 for (g, groove) in pump.grooves.iter().zip(&t.grooves) {
                     if grooves && groove.area.values[s] > tiny {
                         port[usize::from(g.port == PortSide::Inlet)] = true;
@@ -120,10 +123,10 @@ pub fn paths(pump: &PumpDefinition, tables: &SurfaceTables, area: f64, grooves: 
             }
         }
         let mut set = vec![[false; 2]; 2 * z];
-        for c in 0..2 * z {
+        for (c, t) in touches.iter().enumerate() {
             let r = root(&mut parent, c);
-            set[r][0] |= touches[c][0];
-            set[r][1] |= touches[c][1];
+            set[r][0] |= t[0];
+            set[r][1] |= t[1];
         }
         *is_open = set.iter().any(|s| s[0] && s[1]);
     }

@@ -41,11 +41,11 @@ pub mod refine;
 pub mod search;
 pub mod simulation;
 
+pub use constraints::{short_circuit, PlateLimits, ShortCircuit};
 pub use objectives::{
     ChamberWindow, GrooveObjectives, MeshWindow, ObjectiveWeights, PlateObjectives, WindowOptions,
 };
 pub use parametrisation::{Design, ParameterRange, ParameterSpace, PlateDesign};
-pub use constraints::{short_circuit, PlateLimits, ShortCircuit};
 pub use refine::{refine, Evaluated, Refinement, SwarmSettings, PENALTY};
 pub use search::{exhaustive_search, groove_evaluations, SearchResult};
 pub use simulation::{

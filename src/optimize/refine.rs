@@ -17,9 +17,12 @@
 //! simulated design (those score about the sum of the weights), and grows with the
 //! violation so that the swarm is pulled back towards admissible designs.
 //!
-//! Start: the swarm's first particle is the geometric optimum, the second the pump's own
+//! Start: the swarm's first particle is the geometric optimum (moved to the constraint's
+//! edge when it has a short circuit, see `admissible_start`), the second the pump's own
 //! grooves (so the result is never worse than either on the objective), the others drawn
-//! uniformly in a box of +-25 % of each range about the geometric optimum. Parameters are
+//! uniformly, alternately in a box of +-25 % of each range about the geometric optimum and
+//! in the whole box (on the backlash pump no design near the geometric optimum is
+//! admissible: the swarm must also look far from it). Parameters are
 //! rounded to 0.001 m_n before evaluation (a machinable figure in the pump file).
 
 use super::parametrisation::{Design, ParameterSpace, PlateDesign};
@@ -129,6 +132,54 @@ impl CostFunction for Problem<'_> {
     }
 }
 
+/// `start`, or when it opens a short circuit the design on the line from it to the same
+/// grooves at the lowest height pulled as far from the line of centres as range and plate
+/// allow that is the
+/// nearest to it without one (bisection, 6 steps; tables only, nothing simulated). If even
+/// the far end has a path, `start` itself.
+fn admissible_start(evaluator: &Evaluator, space: &ParameterSpace, start: &Design) -> Design {
+    if evaluator.admissible(start) {
+        return *start;
+    }
+    let room = evaluator.limits.cusp_height / evaluator.limits.module;
+    let far = |p: &PlateDesign| {
+        let height = space.height.min.min(p.height);
+        let reach = |d: f64, range: &super::ParameterRange| range.max.min(room - height).max(d);
+        PlateDesign {
+            height,
+            delivery_distance: reach(p.delivery_distance, &space.delivery_distance),
+            suction_distance: reach(p.suction_distance, &space.suction_distance),
+            ..*p
+        }
+    };
+    let end = Design {
+        front: far(&start.front),
+        rear: far(&start.rear),
+    };
+    let (a, b) = (to_vec(start), to_vec(&end));
+    let at = |t: f64| {
+        from_vec(
+            &a.iter()
+                .zip(&b)
+                .map(|(x, y)| x + t * (y - x))
+                .collect::<Vec<_>>(),
+        )
+    };
+    if !evaluator.admissible(&at(1.0)) {
+        return *start;
+    }
+    let (mut lo, mut hi) = (0.0, 1.0);
+    for _ in 0..6 {
+        let mid = 0.5 * (lo + hi);
+        if evaluator.admissible(&at(mid)) {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    at(hi)
+}
+
 /// Refine from `start` (the geometric optimum) and `reference` (the pump's grooves) over
 /// the box of `space` with the particle swarm. `reference_points` are the reference
 /// design's simulated figures (the objective's scales). `progress(evaluations, best cost)`
@@ -175,25 +226,28 @@ pub fn refine(
             .map(|(i, v)| v.clamp(lower[i], upper[i]))
             .collect()
     };
+    let start = &admissible_start(evaluator, space, &from_vec(&clamp(to_vec(start))));
     let mut positions = vec![clamp(to_vec(start)), clamp(to_vec(reference))];
+    let s = to_vec(start);
     while positions.len() < particles {
-        let s = to_vec(start);
-        positions.push(clamp(
-            (0..8)
-                .map(|i| {
-                    s[i] + draw(0.25 * (upper[i] - lower[i]))
-                })
-                .collect(),
-        ));
+        // alternately about the start and anywhere in the box
+        let local = positions.len() % 2 == 0;
+        let x = (0..8)
+            .map(|i| {
+                let width = upper[i] - lower[i];
+                if local {
+                    s[i] + draw(0.25 * width)
+                } else {
+                    0.5 * (lower[i] + upper[i]) + draw(0.5 * width)
+                }
+            })
+            .collect();
+        positions.push(clamp(x));
     }
     positions.truncate(particles);
     let velocities: Vec<Vec<f64>> = positions
         .iter()
-        .map(|_| {
-            (0..8)
-                .map(|i| draw(0.1 * (upper[i] - lower[i])))
-                .collect()
-        })
+        .map(|_| (0..8).map(|i| draw(0.1 * (upper[i] - lower[i]))).collect())
         .collect();
     use rayon::prelude::*;
     let costs: Vec<f64> = positions

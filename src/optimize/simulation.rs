@@ -196,6 +196,18 @@ impl Evaluator {
         self.simulate_if(design, true)
     }
 
+    /// Whether `design` meets the constraints (tables built, nothing simulated).
+    pub fn admissible(&self, design: &Design) -> bool {
+        if self.limits.violation(design) > 0.0 {
+            return false;
+        }
+        let pump = design.apply(&self.pump);
+        match build_tables(&pump, self.settings.parameters.table_step) {
+            Ok(t) => short_circuit(&pump, &t).longest <= self.settings.max_overlap + 0.5 * t.dphi,
+            Err(_) => false,
+        }
+    }
+
     /// Simulate `design` whatever its constraints (the reference of a comparison); its
     /// short circuit is reported in the outcome.
     pub fn simulate(&self, design: &Design) -> Outcome {

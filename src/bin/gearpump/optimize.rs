@@ -242,7 +242,9 @@ pub fn run(args: OptimizeArgs) -> Result<(), String> {
     let geometric = if args.stage == Stage::Simulation {
         None
     } else {
-        Some(geometric_stage(&args, &window, &space, &weights, &reference)?)
+        Some(geometric_stage(
+            &args, &window, &space, &weights, &reference,
+        )?)
     };
     if args.stage == Stage::Geometric {
         let (design, report) = geometric.expect("run above");
@@ -343,7 +345,11 @@ fn print_designs(designs: &[(&str, &Design)]) {
 }
 
 /// `pump` with `design`'s grooves, checked by the geometry, as DIR/optimized_pump.toml.
-fn write_pump(args: &OptimizeArgs, pump: &PumpDefinition, design: &Design) -> Result<PathBuf, String> {
+fn write_pump(
+    args: &OptimizeArgs,
+    pump: &PumpDefinition,
+    design: &Design,
+) -> Result<PathBuf, String> {
     let optimized = design.apply(pump);
     gearpump::geometry::layout(&optimized).map_err(|e| e.to_string())?;
     let path = args.out.join("optimized_pump.toml");
@@ -523,7 +529,11 @@ fn simulation_stage(
     let w = &evaluator.settings.weights;
     let report = SimulationReport {
         pump: pump_name(args),
-        stage: if geometric.is_some() { "both" } else { "simulation" },
+        stage: if geometric.is_some() {
+            "both"
+        } else {
+            "simulation"
+        },
         solver: "argmin particle swarm",
         seed: args.seed,
         particles: args.particles,
@@ -547,7 +557,13 @@ fn simulation_stage(
     let (ref0, opt0) = (first(&rows[0]), first(rows.last().expect("optimized row")));
     written.extend(plot_pressures(args, window, &ref0, &opt0)?);
     written.push(plot_ripple(args, pump, &ref0, &opt0)?);
-    written.push(plot_plates(args, pump, window, reference, &result.best.design)?);
+    written.push(plot_plates(
+        args,
+        pump,
+        window,
+        reference,
+        &result.best.design,
+    )?);
     for p in written {
         println!("wrote {}", p.display());
     }
@@ -585,7 +601,10 @@ fn print_table8(table: &[Table8Design]) {
             );
         }
     }
-    println!("{:<10} {:>9} {:>12} {:>12} {:>12} {:>12}", "design", "plate", "TF1 G deg", "TF1 N deg", "TF2 G mm2", "TF2 N mm2");
+    println!(
+        "{:<10} {:>9} {:>12} {:>12} {:>12} {:>12}",
+        "design", "plate", "TF1 G deg", "TF1 N deg", "TF2 G mm2", "TF2 N mm2"
+    );
     for d in table {
         for (plate, p) in [("front", &d.geometric.front), ("rear", &d.geometric.rear)] {
             // TF1, TF2 of the plate: sum of its delivery and suction grooves, per gear.
@@ -633,7 +652,9 @@ fn plot_pressures(
                 points,
             }
         };
-        let path = args.out.join(format!("chamber_pressure_{}.png", gear.to_lowercase()));
+        let path = args
+            .out
+            .join(format!("chamber_pressure_{}.png", gear.to_lowercase()));
         crate::plot::line_chart(
             &path,
             &format!(
@@ -642,7 +663,10 @@ fn plot_pressures(
             ),
             "shaft angle from the chamber's minimum volume [deg]",
             "chamber pressure [bar]",
-            &[series("reference grooves", reference), series("optimized grooves", optimized)],
+            &[
+                series("reference grooves", reference),
+                series("optimized grooves", optimized),
+            ],
         )?;
         out.push(path);
     }
@@ -680,7 +704,10 @@ fn plot_ripple(
         ),
         "shaft angle within the pitch [deg]",
         "delivery flow [L/min]",
-        &[series("reference grooves", reference), series("optimized grooves", optimized)],
+        &[
+            series("reference grooves", reference),
+            series("optimized grooves", optimized),
+        ],
     )?;
     Ok(path)
 }
@@ -742,7 +769,10 @@ fn plot_plates(
                 .collect();
             pts.push(pts[0]);
             chart
-                .draw_series(std::iter::once(PathElement::new(pts, BLACK.stroke_width(1))))
+                .draw_series(std::iter::once(PathElement::new(
+                    pts,
+                    BLACK.stroke_width(1),
+                )))
                 .map_err(|e| err(&e))?;
         }
         for (design, colour, width) in [
