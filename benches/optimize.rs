@@ -2,11 +2,14 @@
 //! the 2-core machine). `exhaustive_search` is the whole Table 7 grid at 0.25 m_n (3276
 //! groove evaluations, 1.13e8 8-parameter designs with the cross-plate constraint);
 //! `plate_design` is one plate design evaluated from scratch (4 grooves, both gears), the
-//! cost of a design without the search's separability.
+//! cost of a design without the search's separability. `simulated_evaluation` is one
+//! evaluation of the simulation stage (tables of the design, short-circuit check, one run to
+//! periodic steady state at 1500 rev/min, 200 bar).
 use criterion::{criterion_group, criterion_main, Criterion};
 use gearpump::config::Plate;
 use gearpump::optimize::{
-    exhaustive_search, Design, MeshWindow, ObjectiveWeights, ParameterSpace, WindowOptions,
+    exhaustive_search, Design, Evaluator, MeshWindow, ObjectiveWeights, ParameterSpace,
+    SimulationSettings, WindowOptions,
 };
 use gearpump::PumpDefinition;
 
@@ -28,6 +31,13 @@ fn bench(c: &mut Criterion) {
     let reference = Design::from_pump(&pump).unwrap();
     g.bench_function("plate_design", |b| {
         b.iter(|| window.plate(Plate::Front, &reference.front))
+    });
+    g.finish();
+    let mut g = c.benchmark_group("optimize_simulation");
+    g.sample_size(10);
+    let evaluator = Evaluator::new(&pump, SimulationSettings::default()).unwrap();
+    g.bench_function("simulated_evaluation", |b| {
+        b.iter(|| evaluator.evaluate(&reference))
     });
     g.finish();
 }

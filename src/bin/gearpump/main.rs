@@ -62,10 +62,12 @@ enum Command {
     // Negative numbers are values (then refused with the allowed range), not flags.
     #[command(allow_negative_numbers = true)]
     Line(line::LineArgs),
-    /// Relief-groove optimisation (thesis V.1): the geometric stage searches the Table 7
+    /// Relief-groove optimisation (thesis V): the geometric stage searches the Table 7
     /// grid of rectangular grooves, front and rear plates independent, for the minimum of
-    /// TF1 + TF2 (Eq. 92-93) without an outlet-inlet path through a chamber; writes
-    /// DIR/optimized_pump.toml and DIR/report.json.
+    /// TF1 + TF2 (Eq. 92-93) without an outlet-inlet path through a chamber; the
+    /// simulation stage (`--stage simulation|both`) refines the grooves with a particle
+    /// swarm over `PumpModel` runs at `--points`; writes DIR/optimized_pump.toml,
+    /// DIR/report.json and, with the simulation stage, the PNG plots of Figures 38-41.
     Optimize(optimize::OptimizeArgs),
     /// Simulate one operating point to periodic steady state and print the summary
     /// (mean delivery flow, volumetric efficiency, flow non-uniformity, chamber pressure
