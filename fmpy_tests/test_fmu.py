@@ -176,3 +176,36 @@ def test_mechanics_outputs_through_fmpy(fmpy_run, gearpump):
     assert steps[-1] > 0 and np.all(np.diff(steps) >= 0)
     assert np.all(fmpy_run["G.F_x"] < 0) and np.all(fmpy_run["G.F_y"] < 0)
     assert np.all(fmpy_run["contact.F"] > 0)
+
+
+def test_an_optimized_pump_file_packages_into_a_valid_fmu(gearpump, tmp_path):
+    """`gearpump optimize` writes a pump file that `check` accepts and that packages into an
+    FMU which fmpy validates and runs to the volumetric efficiency `simulate` gives for the
+    same file (the geometric stage: seconds, the pump file is the same kind as the
+    simulation stage's)."""
+    from fmpy import simulate_fmu
+    from fmpy.validation import validate_fmu
+
+    opt = tmp_path / "opt"
+    subprocess.run([str(gearpump), "optimize", "--stage", "geometric", "--out", str(opt)],
+                   check=True, capture_output=True)
+    pump = opt / "optimized_pump.toml"
+    subprocess.run([str(gearpump), "check", "--pump", str(pump)], check=True,
+                   capture_output=True)
+    out = tmp_path / "fmu"
+    subprocess.run([str(gearpump), "fmu", "--pump", str(pump), "--out", str(out)], check=True,
+                   capture_output=True)
+    fmu = out / "GearPump.fmu"
+    assert validate_fmu(str(fmu)) == []
+    import zipfile
+
+    with zipfile.ZipFile(fmu) as z:
+        assert z.read("resources/pump.toml").decode() == pump.read_text()
+    result = simulate_fmu(str(fmu), fmi_type="CoSimulation", start_values=start_values(),
+                          stop_time=0.12, output_interval=1e-3, output=["eta_v"])
+    sim = subprocess.run([str(gearpump), "simulate", "--pump", str(pump), "--speed",
+                          str(SPEED_RPM), "--p-out", str(P_OUT / 1e5), "--json"],
+                         check=True, capture_output=True, text=True)
+    eta_sim = json.loads(sim.stdout)["volumetric_efficiency"]
+    eta_fmu = float(result["eta_v"][-1])
+    assert abs(eta_fmu / eta_sim - 1.0) < 1e-3, (eta_fmu, eta_sim)
