@@ -8,7 +8,7 @@
 #![allow(non_snake_case)]
 #![allow(clippy::missing_safety_doc)]
 
-use super::{registry, FmuState, Function, Instance, Status};
+use super::{registry, FmiError, FmuState, Function, Instance, Status};
 use fmi_sys::fmi2::*;
 use std::ffi::{c_char, CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -262,19 +262,21 @@ pub unsafe extern "C" fn fmi2Instantiate(
         environment: functions.componentEnvironment,
         name: c_string(if name.is_empty() { "GearPump" } else { &name }),
     };
-    let result = catch_unwind(AssertUnwindSafe(|| -> Result<Box<Component>, String> {
+    let result = catch_unwind(AssertUnwindSafe(|| -> Result<Box<Component>, FmiError> {
         if name.is_empty() {
-            return Err("instanceName is NULL or empty".into());
+            return Err(FmiError::Argument("instanceName is NULL or empty".into()));
         }
         if fmuType != fmi2Type_fmi2CoSimulation {
-            return Err(if fmuType == fmi2Type_fmi2ModelExchange {
-                "fmuType = fmi2ModelExchange: this FMU supports Co-Simulation only".into()
-            } else {
-                format!("fmuType = {fmuType} is not an FMI 2.0 type (this FMU supports Co-Simulation only)")
-            });
+            return Err(FmiError::Argument(
+                if fmuType == fmi2Type_fmi2ModelExchange {
+                    "fmuType = fmi2ModelExchange: this FMU supports Co-Simulation only".into()
+                } else {
+                    format!("fmuType = {fmuType} is not an FMI 2.0 type (this FMU supports Co-Simulation only)")
+                },
+            ));
         }
         if fmuGUID.is_null() {
-            return Err("fmuGUID is NULL".into());
+            return Err(FmiError::Argument("fmuGUID is NULL".into()));
         }
         let guid = unsafe { CStr::from_ptr(fmuGUID) }
             .to_string_lossy()

@@ -53,7 +53,7 @@
 //!   back to the last communication point, where the outputs stay.
 #![forbid(unsafe_code)]
 
-use super::{FmuModel, StepOutcome};
+use super::{FmiError, FmuModel, StepOutcome};
 use crate::line::{DeliveryLine, FarEnd, LineError, LineParams};
 use crate::variables::{line_vr, ModelInfo, LINE_PARAMETERS};
 use serde::{Deserialize, Serialize};
@@ -129,21 +129,20 @@ impl LineFmu {
     }
 
     /// A line of the layer's parameters in the steady state of its inputs.
-    fn steady_line(layer: &Layer) -> Result<DeliveryLine, String> {
-        let mut line = DeliveryLine::new(layer.params.clone()).map_err(|e| e.to_string())?;
-        line.set_steady_state(layer.q_in, layer.p_tank)
-            .map_err(|e| e.to_string())?;
+    fn steady_line(layer: &Layer) -> Result<DeliveryLine, FmiError> {
+        let mut line = DeliveryLine::new(layer.params.clone())?;
+        line.set_steady_state(layer.q_in, layer.p_tank)?;
         Ok(line)
     }
 
-    fn ensure_line(&mut self) -> Result<&mut DeliveryLine, String> {
+    fn ensure_line(&mut self) -> Result<&mut DeliveryLine, FmiError> {
         if self.line.is_none() {
             self.line = Some(Self::steady_line(&self.layer)?);
         }
         Ok(self.line.as_mut().expect("built above"))
     }
 
-    fn set_input(&mut self, vr: u32, value: f64) -> Result<(), String> {
+    fn set_input(&mut self, vr: u32, value: f64) -> Result<(), FmiError> {
         let (name, ok, allowed) = match vr {
             line_vr::PUMP_Q => (
                 "pump.Q",
@@ -157,9 +156,12 @@ impl LineFmu {
             ),
         };
         if !ok {
-            return Err(format!(
-                "input `{name}` = {value} is refused: allowed is {allowed}"
-            ));
+            return Err(FmiError::Refused {
+                what: "input",
+                name,
+                value,
+                allowed,
+            });
         }
         let slot = if vr == line_vr::PUMP_Q {
             &mut self.layer.q_in
@@ -183,18 +185,20 @@ impl LineFmu {
         }
     }
 
-    fn set_parameter(&mut self, vr: u32, value: f64) -> Result<(), String> {
+    fn set_parameter(&mut self, vr: u32, value: f64) -> Result<(), FmiError> {
         let p = LINE_PARAMETERS
             .iter()
             .find(|p| p.vr == vr)
-            .ok_or_else(|| format!("value reference {vr} is not a Real parameter"))?;
+            .ok_or(FmiError::NotA {
+                vr,
+                kind: "a Real parameter",
+            })?;
         let mut params = self.layer.params.clone();
         (p.set)(&mut params, value);
-        Self::check_parameter(&params, p.field).map_err(|e| {
-            format!(
-                "parameter `{}` = {value} [{}] is refused: {e}",
-                p.name, p.unit
-            )
+        Self::check_parameter(&params, p.field).map_err(|e| FmiError::Parameter {
+            name: p.name,
+            value: format!("{value} [{}]", p.unit),
+            reason: Box::new(e.into()),
         })?;
         self.layer.params = params;
         self.line = None;
@@ -225,7 +229,7 @@ impl LineFmu {
     /// Within L / a of the line's clock the pump-end pressure is c_j + Zc Q exactly (c_j
     /// the characteristics already in the line), so then Z = Zc (up to the friction terms)
     /// and c is the mean of the c_j; beyond, Z and c include the far end's reflection.
-    fn tlm_pair(&mut self) -> Result<(f64, f64), String> {
+    fn tlm_pair(&mut self) -> Result<(f64, f64), FmiError> {
         let (q_in, p_tank, horizon) = (self.layer.q_in, self.layer.p_tank, self.layer.horizon);
         let layer = self.layer.clone();
         let line = self.ensure_line()?;
@@ -238,14 +242,14 @@ impl LineFmu {
         }
         let mut ahead = line.clone();
         for _ in 0..catch_up {
-            ahead.step(q_in, p_tank).map_err(|e| e.to_string())?;
+            ahead.step(q_in, p_tank)?;
         }
         let m = m.max(1);
-        let mean_pressure = |q: f64| -> Result<f64, String> {
+        let mean_pressure = |q: f64| -> Result<f64, FmiError> {
             let mut l = ahead.clone();
             let mut sum = 0.0;
             for _ in 0..m {
-                l.step(q, p_tank).map_err(|e| e.to_string())?;
+                l.step(q, p_tank)?;
                 sum += l.pump_end_pressure();
             }
             Ok(sum / m as f64)
@@ -256,14 +260,12 @@ impl LineFmu {
         let (p_a, p_b) = (mean_pressure(q_in)?, mean_pressure(q_in + dq)?);
         let z = (p_b - p_a) / dq;
         if !(z.is_finite() && z > 0.0) {
-            return Err(format!(
-                "the line's predicted impedance over tlm.horizon = {horizon} s is {z} Pa.s/m3 (must be > 0)"
-            ));
+            return Err(FmiError::Impedance { horizon, z });
         }
         Ok((p_a - z * q_in, z))
     }
 
-    fn output(&mut self, vr: u32) -> Result<f64, String> {
+    fn output(&mut self, vr: u32) -> Result<f64, FmiError> {
         if vr == line_vr::PUMP_C {
             return Ok(self.tlm_pair()?.0);
         }
@@ -275,7 +277,12 @@ impl LineFmu {
             line_vr::PUMP_P => line.pump_end_pressure(),
             line_vr::TAP_P => line.tap_pressure(),
             line_vr::ORIFICE_Q => line.orifice_flow(),
-            _ => return Err(format!("value reference {vr} is not an output")),
+            _ => {
+                return Err(FmiError::NotA {
+                    vr,
+                    kind: "an output",
+                })
+            }
         })
     }
 
@@ -292,27 +299,29 @@ impl LineFmu {
         .all(|v| v.is_finite())
     }
 
-    fn unknown<T>(&self, ty: &str, vr: u32) -> Result<T, String> {
-        Err(format!("no {ty} variable with value reference {vr}"))
+    fn unknown<T>(&self, ty: &'static str, vr: u32) -> Result<T, FmiError> {
+        Err(FmiError::Unknown { ty, vr })
     }
 
     /// Plausibility of the layer of a deserialized state: parameters that pass their
     /// checks, inputs within the ranges of their setters, a grid clock that matches the
     /// communication time.
-    fn check_layer(layer: &Layer) -> Result<(), String> {
-        layer.params.validate().map_err(|e| e.to_string())?;
+    fn check_layer(layer: &Layer) -> Result<(), FmiError> {
+        layer.params.validate()?;
         let (t0, t) = (layer.start_time, layer.elapsed);
         if !(t0.is_finite() && t.is_finite() && (0.0..=1e9).contains(&t)) {
-            return Err(format!(
+            return Err(FmiError::Invalid(format!(
                 "start time {t0} s, time since start {t} s (need finite, 0 <= t <= 1e9 s)"
-            ));
+            )));
         }
         let in_range = layer.q_in.is_finite()
             && layer.q_in.abs() <= Q_MAX
             && (0.0..=P_MAX).contains(&layer.p_tank)
             && (0.0..=1.0).contains(&layer.horizon);
         if !in_range {
-            return Err("pump.Q, tank.p or tlm.horizon out of range".into());
+            return Err(FmiError::Invalid(
+                "pump.Q, tank.p or tlm.horizon out of range".into(),
+            ));
         }
         let p = &layer.params;
         let dt = p.length_m / (p.reaches as f64 * p.wave_speed_m_s());
@@ -321,10 +330,10 @@ impl LineFmu {
         let clock = layer.steps as f64 * dt;
         let slack = dt + 1e-9 * t;
         if !(clock <= t + slack && (layer.jacobi || clock >= t - slack)) {
-            return Err(format!(
+            return Err(FmiError::Invalid(format!(
                 "{} grid steps of {dt:e} s ({clock} s) do not match the time since start {t} s",
                 layer.steps
-            ));
+            )));
         }
         Ok(())
     }
@@ -342,7 +351,7 @@ impl FmuModel for LineFmu {
         &self.info
     }
 
-    fn get_real(&mut self, vr: u32) -> Result<f64, String> {
+    fn get_real(&mut self, vr: u32) -> Result<f64, FmiError> {
         let params = &self.layer.params;
         match vr {
             line_vr::PUMP_Q => Ok(self.layer.q_in),
@@ -359,14 +368,16 @@ impl FmuModel for LineFmu {
         }
     }
 
-    fn set_real(&mut self, vr: u32, value: f64) -> Result<(), String> {
+    fn set_real(&mut self, vr: u32, value: f64) -> Result<(), FmiError> {
         match vr {
             line_vr::PUMP_Q | line_vr::TANK_P => self.set_input(vr, value),
             line_vr::TLM_HORIZON => {
                 if !(value.is_finite() && (0.0..=1.0).contains(&value)) {
-                    return Err(format!(
-                        "parameter `tlm.horizon` = {value} [s] is refused: allowed range is [0, 1]"
-                    ));
+                    return Err(FmiError::OutOfRange {
+                        name: "tlm.horizon",
+                        value: format!("{value} [s]"),
+                        range: "[0, 1]",
+                    });
                 }
                 self.layer.horizon = value;
                 Ok(())
@@ -375,19 +386,21 @@ impl FmuModel for LineFmu {
         }
     }
 
-    fn get_integer(&mut self, vr: u32) -> Result<i32, String> {
+    fn get_integer(&mut self, vr: u32) -> Result<i32, FmiError> {
         match vr {
             line_vr::REACHES => Ok(self.layer.params.reaches as i32),
             _ => self.unknown("Integer", vr),
         }
     }
 
-    fn set_integer(&mut self, vr: u32, value: i32) -> Result<(), String> {
+    fn set_integer(&mut self, vr: u32, value: i32) -> Result<(), FmiError> {
         if vr != line_vr::REACHES {
             return self.unknown("Integer", vr);
         }
-        let refused = || {
-            format!("parameter `line.reaches` = {value} is refused: allowed range is [1, 100000]")
+        let refused = || FmiError::OutOfRange {
+            name: "line.reaches",
+            value: value.to_string(),
+            range: "[1, 100000]",
         };
         let reaches = usize::try_from(value).map_err(|_| refused())?;
         let mut params = self.layer.params.clone();
@@ -398,14 +411,14 @@ impl FmuModel for LineFmu {
         Ok(())
     }
 
-    fn get_boolean(&mut self, vr: u32) -> Result<bool, String> {
+    fn get_boolean(&mut self, vr: u32) -> Result<bool, FmiError> {
         match vr {
             line_vr::TLM_JACOBI => Ok(self.layer.jacobi),
             _ => self.unknown("Boolean", vr),
         }
     }
 
-    fn set_boolean(&mut self, vr: u32, value: bool) -> Result<(), String> {
+    fn set_boolean(&mut self, vr: u32, value: bool) -> Result<(), FmiError> {
         match vr {
             line_vr::TLM_JACOBI => {
                 self.layer.jacobi = value;
@@ -415,11 +428,11 @@ impl FmuModel for LineFmu {
         }
     }
 
-    fn get_string(&mut self, vr: u32) -> Result<String, String> {
+    fn get_string(&mut self, vr: u32) -> Result<String, FmiError> {
         self.unknown("String", vr)
     }
 
-    fn set_string(&mut self, vr: u32, _: &str) -> Result<(), String> {
+    fn set_string(&mut self, vr: u32, _: &str) -> Result<(), FmiError> {
         self.unknown("String", vr)
     }
 
@@ -428,19 +441,19 @@ impl FmuModel for LineFmu {
         _tolerance: Option<f64>,
         start: f64,
         _stop: Option<f64>,
-    ) -> Result<Option<String>, String> {
+    ) -> Result<Option<String>, FmiError> {
         self.layer.start_time = start;
         self.layer.elapsed = 0.0;
         Ok(None)
     }
 
-    fn exit_initialization(&mut self) -> Result<(), String> {
+    fn exit_initialization(&mut self) -> Result<(), FmiError> {
         if let Err(e) = self.layer.params.validate() {
             // Name the FMU variable of the field (a limit between two parameters).
             let name = error_field(&e)
                 .and_then(|f| LINE_PARAMETERS.iter().find(|p| p.field == f))
                 .map_or("line.reaches", |p| p.name);
-            return Err(format!("parameter `{name}` is refused: {e}"));
+            return Err(FmiError::ParameterLimit { name, reason: e });
         }
         let line = Self::steady_line(&self.layer)?;
         self.events.push(format!(
@@ -467,7 +480,7 @@ impl FmuModel for LineFmu {
         self.layer.start_time + self.layer.elapsed
     }
 
-    fn do_step(&mut self, h: f64) -> Result<StepOutcome, String> {
+    fn do_step(&mut self, h: f64) -> Result<StepOutcome, FmiError> {
         let t_end = self.layer.elapsed + h;
         // With tlm.jacobi, pump.Q is the flow of the previous step: the grid catches up to
         // the start of this step.
@@ -481,7 +494,7 @@ impl FmuModel for LineFmu {
         let dt = self
             .line
             .as_ref()
-            .ok_or("the line was not built")?
+            .ok_or(FmiError::NotBuilt("line"))?
             .time_step();
         let m = Self::grid_steps_to(&self.layer, dt, target);
         if m > MAX_GRID_STEPS {
@@ -493,7 +506,7 @@ impl FmuModel for LineFmu {
                 ),
             });
         }
-        let line = self.line.as_mut().ok_or("the line was not built")?;
+        let line = self.line.as_mut().ok_or(FmiError::NotBuilt("line"))?;
         let backup = line.clone();
         let mut result = Ok(());
         for _ in 0..m {
@@ -522,13 +535,13 @@ impl FmuModel for LineFmu {
         Ok(StepOutcome::Completed)
     }
 
-    fn reset(&mut self) -> Result<(), String> {
+    fn reset(&mut self) -> Result<(), FmiError> {
         self.layer = self.start.clone();
         self.line = None;
         Ok(())
     }
 
-    fn snapshot(&mut self) -> Result<Box<dyn Any>, String> {
+    fn snapshot(&mut self) -> Result<Box<dyn Any>, FmiError> {
         let line = if self.layer.initialized {
             self.line.clone()
         } else {
@@ -540,30 +553,31 @@ impl FmuModel for LineFmu {
         }))
     }
 
-    fn restore(&mut self, snapshot: &dyn Any) -> Result<(), String> {
+    fn restore(&mut self, snapshot: &dyn Any) -> Result<(), FmiError> {
         let snap = Snapshot::of(snapshot)?;
         self.layer = snap.layer.clone();
         self.line = snap.model.clone();
         Ok(())
     }
 
-    fn serialize(&mut self, snapshot: &dyn Any) -> Result<Vec<u8>, String> {
+    fn serialize(&mut self, snapshot: &dyn Any) -> Result<Vec<u8>, FmiError> {
         let snap = Snapshot::of(snapshot)?;
         let line = snap.model.as_ref().map(|l| l.save_state());
         super::snapshot::encode(MAGIC, &self.info.guid, &snap.layer, line.as_deref())
     }
 
-    fn deserialize(&mut self, bytes: &[u8]) -> Result<Box<dyn Any>, String> {
+    fn deserialize(&mut self, bytes: &[u8]) -> Result<Box<dyn Any>, FmiError> {
         let (layer, line_bytes) =
             super::snapshot::decode::<Layer>(MAGIC, "DeliveryLine", &self.info.guid, bytes)?;
-        Self::check_layer(&layer).map_err(|e| format!("implausible serialized state: {e}"))?;
+        Self::check_layer(&layer).map_err(|e| FmiError::Implausible(Box::new(e)))?;
         let line = if let Some(line_bytes) = line_bytes {
-            let mut line = DeliveryLine::new(layer.params.clone())
-                .map_err(|e| format!("serialized state: {e}"))?;
+            let mut line = DeliveryLine::new(layer.params.clone()).map_err(FmiError::LineState)?;
             line.restore_state(line_bytes)
-                .map_err(|e| format!("serialized state: {e}"))?;
+                .map_err(FmiError::LineState)?;
             if !Self::outputs_finite(&line) {
-                return Err("implausible serialized state: non-finite line pressures".into());
+                return Err(FmiError::Implausible(Box::new(FmiError::Invalid(
+                    "non-finite line pressures".into(),
+                ))));
             }
             Some(line)
         } else {

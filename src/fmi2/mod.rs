@@ -23,6 +23,7 @@
 //!   (categories logStatus*); `loggingOn` / fmi2SetDebugLogging switch logEvents.
 #![deny(unsafe_code)]
 
+mod error;
 pub mod ffi;
 pub mod line;
 pub mod pump;
@@ -30,6 +31,7 @@ pub mod registry;
 mod snapshot;
 
 use crate::variables::{Causality, ModelInfo, VarType, Variability, LOG_CATEGORIES};
+pub use error::FmiError;
 use std::any::Any;
 use std::collections::BTreeSet;
 
@@ -246,17 +248,18 @@ pub enum StepOutcome {
 /// What a model provides to the FMI layer. The layer has already checked, against
 /// [`FmuModel::info`], that every value reference exists with the right type and that the
 /// variable may be set in the present state; the model checks the values themselves.
-/// Errors are messages that name the variable, the value and what is allowed.
+/// Errors are [`FmiError`]s, whose messages name the variable, the value and what is
+/// allowed.
 pub trait FmuModel {
     fn info(&self) -> &ModelInfo;
-    fn get_real(&mut self, vr: u32) -> Result<f64, String>;
-    fn set_real(&mut self, vr: u32, value: f64) -> Result<(), String>;
-    fn get_integer(&mut self, vr: u32) -> Result<i32, String>;
-    fn set_integer(&mut self, vr: u32, value: i32) -> Result<(), String>;
-    fn get_boolean(&mut self, vr: u32) -> Result<bool, String>;
-    fn set_boolean(&mut self, vr: u32, value: bool) -> Result<(), String>;
-    fn get_string(&mut self, vr: u32) -> Result<String, String>;
-    fn set_string(&mut self, vr: u32, value: &str) -> Result<(), String>;
+    fn get_real(&mut self, vr: u32) -> Result<f64, FmiError>;
+    fn set_real(&mut self, vr: u32, value: f64) -> Result<(), FmiError>;
+    fn get_integer(&mut self, vr: u32) -> Result<i32, FmiError>;
+    fn set_integer(&mut self, vr: u32, value: i32) -> Result<(), FmiError>;
+    fn get_boolean(&mut self, vr: u32) -> Result<bool, FmiError>;
+    fn set_boolean(&mut self, vr: u32, value: bool) -> Result<(), FmiError>;
+    fn get_string(&mut self, vr: u32) -> Result<String, FmiError>;
+    fn set_string(&mut self, vr: u32, value: &str) -> Result<(), FmiError>;
     /// fmi2SetupExperiment: tolerance (if defined), start time, stop time (if defined).
     /// `Ok(Some(w))`: accepted with a warning (fmi2Warning, logged), e.g. a tolerance the
     /// solver cannot use.
@@ -265,23 +268,23 @@ pub trait FmuModel {
         tolerance: Option<f64>,
         start: f64,
         stop: Option<f64>,
-    ) -> Result<Option<String>, String>;
+    ) -> Result<Option<String>, FmiError>;
     /// Leave initialisation: apply the parameters, build what the model needs.
-    fn exit_initialization(&mut self) -> Result<(), String>;
+    fn exit_initialization(&mut self) -> Result<(), FmiError>;
     /// Current communication time [s].
     fn time(&self) -> f64;
     /// Advance from `time()` by `h` > 0. `Err` = the model is unusable.
-    fn do_step(&mut self, h: f64) -> Result<StepOutcome, String>;
+    fn do_step(&mut self, h: f64) -> Result<StepOutcome, FmiError>;
     /// Back to the state after instantiation (start values, no experiment).
-    fn reset(&mut self) -> Result<(), String>;
+    fn reset(&mut self) -> Result<(), FmiError>;
     /// An exact snapshot of everything that evolves (for fmi2GetFMUstate).
-    fn snapshot(&mut self) -> Result<Box<dyn Any>, String>;
-    fn restore(&mut self, snapshot: &dyn Any) -> Result<(), String>;
-    fn serialize(&mut self, snapshot: &dyn Any) -> Result<Vec<u8>, String>;
+    fn snapshot(&mut self) -> Result<Box<dyn Any>, FmiError>;
+    fn restore(&mut self, snapshot: &dyn Any) -> Result<(), FmiError>;
+    fn serialize(&mut self, snapshot: &dyn Any) -> Result<Vec<u8>, FmiError>;
     /// Rebuild a snapshot from [`FmuModel::serialize`]'s bytes (the layer has checked their
     /// length and checksum). The model checks plausibility: finite values within the
     /// variables' ranges, sizes that fit this model; an error names what is wrong.
-    fn deserialize(&mut self, bytes: &[u8]) -> Result<Box<dyn Any>, String>;
+    fn deserialize(&mut self, bytes: &[u8]) -> Result<Box<dyn Any>, FmiError>;
     /// What the setters change, saved before an fmi2Set* call and put back by
     /// [`FmuModel::restore_settings`] when one of its values is refused: a refused call has
     /// no effect.
@@ -382,9 +385,9 @@ impl Instance {
     }
 
     /// Log and return `status` (Error unless said otherwise) for a refused call.
-    pub fn refuse(&self, function: impl AsRef<str>, message: impl AsRef<str>) -> Status {
+    pub fn refuse(&self, function: impl AsRef<str>, message: impl std::fmt::Display) -> Status {
         let function = function.as_ref();
-        self.log(Status::Error, &format!("{function}: {}", message.as_ref()));
+        self.log(Status::Error, &format!("{function}: {message}"));
         Status::Error
     }
 
@@ -412,7 +415,7 @@ impl Instance {
         );
     }
 
-    fn fail(&mut self, function: Function, message: String) -> Status {
+    fn fail(&mut self, function: Function, message: FmiError) -> Status {
         self.state = State::Error;
         self.refuse(function, message)
     }
@@ -587,7 +590,7 @@ impl Instance {
         ty: VarType,
         vrs: &[u32],
         out: &mut [T],
-        get: impl Fn(&mut dyn FmuModel, u32) -> Result<T, String>,
+        get: impl Fn(&mut dyn FmuModel, u32) -> Result<T, FmiError>,
     ) -> Status {
         if let Err(s) = self.allowed(function) {
             return s;
@@ -612,7 +615,7 @@ impl Instance {
         ty: VarType,
         vrs: &[u32],
         values: &[T],
-        set: impl Fn(&mut dyn FmuModel, u32, T) -> Result<(), String>,
+        set: impl Fn(&mut dyn FmuModel, u32, T) -> Result<(), FmiError>,
     ) -> Status {
         if let Err(s) = self.allowed(function) {
             return s;
@@ -862,33 +865,26 @@ fn frame(payload: &[u8]) -> Vec<u8> {
 }
 
 /// The payload of a framed state, or why the bytes are not one.
-fn unframe(bytes: &[u8]) -> Result<&[u8], String> {
+fn unframe(bytes: &[u8]) -> Result<&[u8], FmiError> {
     if bytes.len() < FRAME_HEADER || &bytes[..4] != FRAME_MAGIC {
-        return Err(format!(
-            "the {} bytes are not a serialized state of this FMU (no GPST header)",
-            bytes.len()
-        ));
+        return Err(FmiError::NotFramed { len: bytes.len() });
     }
     let word = |i: usize| u32::from_le_bytes(bytes[i..i + 4].try_into().expect("4 bytes"));
     let version = word(4);
     if version != STATE_FORMAT_VERSION {
-        return Err(format!(
-            "serialized state of format version {version}; this FMU reads version {STATE_FORMAT_VERSION}"
-        ));
+        return Err(FmiError::FormatVersion { version });
     }
     let length = u64::from_le_bytes(bytes[8..16].try_into().expect("8 bytes"));
     let payload = &bytes[FRAME_HEADER..];
     if length != payload.len() as u64 {
-        return Err(format!(
-            "serialized state announces {length} bytes of data but {} follow (truncated or padded)",
-            payload.len()
-        ));
+        return Err(FmiError::Truncated {
+            announced: length,
+            actual: payload.len(),
+        });
     }
     let (stored, actual) = (word(16), crc32fast::hash(payload));
     if stored != actual {
-        return Err(format!(
-            "serialized state is corrupted: CRC-32 {actual:08x} of its data, {stored:08x} stored"
-        ));
+        return Err(FmiError::Corrupted { actual, stored });
     }
     Ok(payload)
 }
@@ -1009,15 +1005,15 @@ pub(crate) mod mock {
         fn info(&self) -> &ModelInfo {
             &self.info
         }
-        fn get_real(&mut self, vr: u32) -> Result<f64, String> {
+        fn get_real(&mut self, vr: u32) -> Result<f64, FmiError> {
             Ok([self.x, self.y, self.k][vr as usize - 1])
         }
-        fn set_real(&mut self, vr: u32, value: f64) -> Result<(), String> {
+        fn set_real(&mut self, vr: u32, value: f64) -> Result<(), FmiError> {
             if !value.is_finite() {
-                return Err(format!(
+                return Err(FmiError::Invalid(format!(
                     "`{}` = {value} must be finite",
                     ["x", "y", "k"][vr as usize - 1]
-                ));
+                )));
             }
             match vr {
                 1 => self.x = value,
@@ -1025,22 +1021,22 @@ pub(crate) mod mock {
             }
             Ok(())
         }
-        fn get_integer(&mut self, _: u32) -> Result<i32, String> {
+        fn get_integer(&mut self, _: u32) -> Result<i32, FmiError> {
             unreachable!("no Integer variables")
         }
-        fn set_integer(&mut self, _: u32, _: i32) -> Result<(), String> {
+        fn set_integer(&mut self, _: u32, _: i32) -> Result<(), FmiError> {
             unreachable!("no Integer variables")
         }
-        fn get_boolean(&mut self, _: u32) -> Result<bool, String> {
+        fn get_boolean(&mut self, _: u32) -> Result<bool, FmiError> {
             unreachable!("no Boolean variables")
         }
-        fn set_boolean(&mut self, _: u32, _: bool) -> Result<(), String> {
+        fn set_boolean(&mut self, _: u32, _: bool) -> Result<(), FmiError> {
             unreachable!("no Boolean variables")
         }
-        fn get_string(&mut self, _: u32) -> Result<String, String> {
+        fn get_string(&mut self, _: u32) -> Result<String, FmiError> {
             unreachable!("no String variables")
         }
-        fn set_string(&mut self, _: u32, _: &str) -> Result<(), String> {
+        fn set_string(&mut self, _: u32, _: &str) -> Result<(), FmiError> {
             unreachable!("no String variables")
         }
         fn setup_experiment(
@@ -1048,18 +1044,18 @@ pub(crate) mod mock {
             _: Option<f64>,
             start: f64,
             _: Option<f64>,
-        ) -> Result<Option<String>, String> {
+        ) -> Result<Option<String>, FmiError> {
             self.t = start;
             Ok(None)
         }
-        fn exit_initialization(&mut self) -> Result<(), String> {
+        fn exit_initialization(&mut self) -> Result<(), FmiError> {
             self.events.push("mock initialised".into());
             Ok(())
         }
         fn time(&self) -> f64 {
             self.t
         }
-        fn do_step(&mut self, h: f64) -> Result<StepOutcome, String> {
+        fn do_step(&mut self, h: f64) -> Result<StepOutcome, FmiError> {
             if h == 13.0 {
                 panic!("mock panics on a step of 13");
             }
@@ -1076,28 +1072,28 @@ pub(crate) mod mock {
                 }
             })
         }
-        fn reset(&mut self) -> Result<(), String> {
+        fn reset(&mut self) -> Result<(), FmiError> {
             *self = Mock::new();
             Ok(())
         }
-        fn snapshot(&mut self) -> Result<Box<dyn Any>, String> {
+        fn snapshot(&mut self) -> Result<Box<dyn Any>, FmiError> {
             Ok(Box::new(Snap(self.y, self.t, self.x)))
         }
-        fn restore(&mut self, s: &dyn Any) -> Result<(), String> {
-            let s = s.downcast_ref::<Snap>().ok_or("foreign state")?;
+        fn restore(&mut self, s: &dyn Any) -> Result<(), FmiError> {
+            let s = s.downcast_ref::<Snap>().ok_or(FmiError::ForeignState)?;
             (self.y, self.t, self.x) = (s.0, s.1, s.2);
             Ok(())
         }
-        fn serialize(&mut self, s: &dyn Any) -> Result<Vec<u8>, String> {
-            let s = s.downcast_ref::<Snap>().ok_or("foreign state")?;
+        fn serialize(&mut self, s: &dyn Any) -> Result<Vec<u8>, FmiError> {
+            let s = s.downcast_ref::<Snap>().ok_or(FmiError::ForeignState)?;
             Ok([s.0, s.1, s.2]
                 .iter()
                 .flat_map(|v| v.to_le_bytes())
                 .collect())
         }
-        fn deserialize(&mut self, b: &[u8]) -> Result<Box<dyn Any>, String> {
+        fn deserialize(&mut self, b: &[u8]) -> Result<Box<dyn Any>, FmiError> {
             if b.len() != 24 {
-                return Err("bad length".into());
+                return Err(FmiError::Invalid("bad length".into()));
             }
             let f = |i: usize| f64::from_le_bytes(b[8 * i..8 * i + 8].try_into().unwrap());
             Ok(Box::new(Snap(f(0), f(1), f(2))))

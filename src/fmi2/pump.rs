@@ -34,7 +34,7 @@
 //!   efficiencies and bearing operating points (see `variables::mechanics_outputs`).
 #![forbid(unsafe_code)]
 
-use super::{FmuModel, StepOutcome};
+use super::{FmiError, FmuModel, StepOutcome};
 use crate::model::{
     GeometryError, Inputs, MicromotionMode, MicromotionReport, ModelParameters, OutletCoupling,
     PumpDefinition, PumpModel, SolverStatistics, SurfaceTables,
@@ -207,7 +207,7 @@ impl PumpFmu {
     }
 
     /// Definition and model parameters that the layer state `layer` gives.
-    fn settings_of(&self, layer: &Layer) -> Result<Settings, String> {
+    fn settings_of(&self, layer: &Layer) -> Result<Settings, FmiError> {
         let mut def = layer
             .file_definition
             .clone()
@@ -237,12 +237,12 @@ impl PumpFmu {
                 (p.set)(&mut def, &mut mp, v);
             }
         }
-        def.validate().map_err(|e| e.to_string())?;
-        mp.validate().map_err(|e| e.to_string())?;
+        def.validate()?;
+        mp.validate()?;
         Ok((def, mp))
     }
 
-    fn tables_for(&mut self, s: &Settings) -> Result<Arc<SurfaceTables>, String> {
+    fn tables_for(&mut self, s: &Settings) -> Result<Arc<SurfaceTables>, FmiError> {
         // Fluid and orifice law do not enter the geometry.
         let mut geometry = s.0.clone();
         geometry.fluid = Default::default();
@@ -257,10 +257,8 @@ impl PumpFmu {
             return Ok(t);
         }
         let start = std::time::Instant::now();
-        let tables = Arc::new(
-            (self.table_builder)(&s.0, s.1.table_step)
-                .map_err(|e| format!("cannot build the surface tables: {e}"))?,
-        );
+        let tables =
+            Arc::new((self.table_builder)(&s.0, s.1.table_step).map_err(FmiError::Tables)?);
         self.events.push(format!(
             "surface tables built: {} samples per revolution, displacement {:.4} cm3/rev, in {:.0} ms",
             tables.samples(),
@@ -271,13 +269,13 @@ impl PumpFmu {
         Ok(tables)
     }
 
-    fn build_model(&mut self, s: &Settings, inputs: Inputs) -> Result<PumpModel, String> {
+    fn build_model(&mut self, s: &Settings, inputs: Inputs) -> Result<PumpModel, FmiError> {
         let tables = self.tables_for(s)?;
-        PumpModel::with_tables(&s.0, tables, s.1.clone(), inputs).map_err(|e| e.to_string())
+        Ok(PumpModel::with_tables(&s.0, tables, s.1.clone(), inputs)?)
     }
 
     /// Build the live model for the present settings, unless it already is.
-    fn ensure_model(&mut self) -> Result<&mut PumpModel, String> {
+    fn ensure_model(&mut self) -> Result<&mut PumpModel, FmiError> {
         let s = self.settings_of(&self.layer)?;
         if self.model.is_none() || self.built.as_ref() != Some(&s) {
             let model = self.build_model(&s, self.layer.inputs)?;
@@ -292,21 +290,21 @@ impl PumpFmu {
     fn with_model_for<T>(
         &mut self,
         layer: &Layer,
-        f: impl FnOnce(&mut PumpModel) -> Result<T, String>,
-    ) -> Result<T, String> {
+        f: impl FnOnce(&mut PumpModel) -> Result<T, FmiError>,
+    ) -> Result<T, FmiError> {
         let s = self.settings_of(layer)?;
         let mut temporary = self.build_model(&s, layer.inputs)?;
         f(&mut temporary)
     }
 
-    fn set_input(&mut self, vr: u32, value: f64) -> Result<(), String> {
+    fn set_input(&mut self, vr: u32, value: f64) -> Result<(), FmiError> {
         let mut inputs = self.layer.inputs;
         match vr {
             vr::INLET_P => inputs.p_inlet = value,
             vr::OUTLET_P => inputs.p_outlet = value,
             _ => inputs.omega = value,
         }
-        inputs.validate().map_err(|e| e.to_string())?;
+        inputs.validate()?;
         let changed = inputs != self.layer.inputs;
         self.layer.inputs = inputs;
         if changed && !self.layer.initialized {
@@ -317,7 +315,7 @@ impl PumpFmu {
     }
 
     /// `outlet.c` / `outlet.Zc`: the same checks as `PumpModel::set_outlet_wave`.
-    fn set_wave(&mut self, vr: u32, value: f64) -> Result<(), String> {
+    fn set_wave(&mut self, vr: u32, value: f64) -> Result<(), FmiError> {
         let (name, ok, allowed) = if vr == vr::OUTLET_C {
             (
                 "outlet.c",
@@ -328,9 +326,12 @@ impl PumpFmu {
             ("outlet.Zc", value.is_finite() && value > 0.0, "> 0 Pa.s/m3")
         };
         if !ok {
-            return Err(format!(
-                "input `{name}` = {value} is refused: allowed is {allowed}"
-            ));
+            return Err(FmiError::Refused {
+                what: "input",
+                name,
+                value,
+                allowed: allowed.to_string(),
+            });
         }
         if vr == vr::OUTLET_C {
             self.layer.wave.0 = value;
@@ -340,26 +341,23 @@ impl PumpFmu {
         Ok(())
     }
 
-    fn set_parameter(&mut self, vr: u32, value: f64) -> Result<(), String> {
+    fn set_parameter(&mut self, vr: u32, value: f64) -> Result<(), FmiError> {
         let p = PUMP_PARAMETERS
             .iter()
             .find(|p| p.vr == vr)
             .expect("checked against the table");
         let mut layer = self.layer.clone();
         layer.overrides.insert(vr, value);
-        self.settings_of(&layer).map_err(|e| {
-            format!(
-                "parameter `{}` = {} [{}] is refused: {e}",
-                p.name,
-                crate::model::number(value),
-                p.unit
-            )
+        self.settings_of(&layer).map_err(|e| FmiError::Parameter {
+            name: p.name,
+            value: format!("{} [{}]", crate::model::number(value), p.unit),
+            reason: Box::new(e),
         })?;
         self.layer = layer;
         Ok(())
     }
 
-    fn load_pump_file(&self, value: &str) -> Result<Option<PumpDefinition>, String> {
+    fn load_pump_file(&self, value: &str) -> Result<Option<PumpDefinition>, FmiError> {
         if value.is_empty() {
             return Ok(None);
         }
@@ -368,25 +366,28 @@ impl PumpFmu {
         } else {
             PathBuf::from(value)
         };
-        let def = PumpDefinition::from_file(&path).map_err(|e| format!("pumpFile: {e}"))?;
+        let def = PumpDefinition::from_file(&path).map_err(FmiError::PumpFile)?;
         if def.gears.teeth != self.teeth() {
-            return Err(format!(
-                "pumpFile `{value}` defines z = {} teeth; this FMU's chamber arrays are sized for z = {} (package that pump with `gearpump fmu --pump FILE` instead)",
-                def.gears.teeth,
-                self.teeth()
-            ));
+            return Err(FmiError::PumpFileTeeth {
+                file: value.to_string(),
+                teeth: def.gears.teeth,
+                expected: self.teeth(),
+            });
         }
         Ok(Some(def))
     }
 
     /// The output `vr` of type `ty`, read from the model as the catalogue says
     /// ([`crate::variables::pump_outputs`]).
-    fn output(&mut self, ty: VarType, vr: u32) -> Result<Value, String> {
+    fn output(&mut self, ty: VarType, vr: u32) -> Result<Value, FmiError> {
         let k = self
             .outputs
             .iter()
             .position(|o| o.variable.ty == ty && o.variable.vr == vr)
-            .ok_or_else(|| format!("no {} output with value reference {vr}", ty.xml_name()))?;
+            .ok_or(FmiError::NoOutput {
+                ty: ty.xml_name(),
+                vr,
+            })?;
         self.ensure_model()?;
         let view = PumpView {
             model: self.model.as_ref().expect("built above"),
@@ -396,39 +397,39 @@ impl PumpFmu {
         Ok(self.outputs[k].value(&view))
     }
 
-    fn unknown<T>(&self, ty: &str, vr: u32) -> Result<T, String> {
-        Err(format!("no {ty} variable with value reference {vr}"))
+    fn unknown<T>(&self, ty: &'static str, vr: u32) -> Result<T, FmiError> {
+        Err(FmiError::Unknown { ty, vr })
     }
 
     /// Plausibility of the layer of a deserialized state: finite times, inputs and wave
     /// variables within the ranges their setters allow, a pump of this FMU's tooth count,
     /// parameters that pass their checks.
-    fn check_layer(&self, layer: &Layer) -> Result<(), String> {
+    fn check_layer(&self, layer: &Layer) -> Result<(), FmiError> {
         let t = (layer.start_time, layer.elapsed);
         if !(t.0.is_finite() && t.1.is_finite() && t.1 >= 0.0 && t.1 <= MAX_ELAPSED) {
-            return Err(format!(
+            return Err(FmiError::Invalid(format!(
                 "start time {} s and time since start {} s: need finite times, 0 <= time since start <= {MAX_ELAPSED:e} s",
                 t.0, t.1
-            ));
+            )));
         }
-        layer.inputs.validate().map_err(|e| e.to_string())?;
+        layer.inputs.validate()?;
         let (c, zc) = layer.wave;
         if !(c.is_finite() && c.abs() < 1e9 && zc.is_finite() && zc > 0.0) {
-            return Err(format!(
+            return Err(FmiError::Invalid(format!(
                 "outlet.c = {c} Pa, outlet.Zc = {zc} Pa.s/m3: need |c| < 1e9, Zc > 0"
-            ));
+            )));
         }
         if let Some(def) = &layer.file_definition {
             if def.gears.teeth != self.teeth() {
-                return Err(format!(
+                return Err(FmiError::Invalid(format!(
                     "the state's pump has z = {} teeth, this FMU z = {}",
                     def.gears.teeth,
                     self.teeth()
-                ));
+                )));
             }
         }
         if layer.tolerance.is_some_and(|t| !(t.is_finite() && t > 0.0)) {
-            return Err("tolerance must be finite and > 0".into());
+            return Err(FmiError::Invalid("tolerance must be finite and > 0".into()));
         }
         self.settings_of(layer).map(|_| ())
     }
@@ -443,7 +444,7 @@ impl FmuModel for PumpFmu {
         &self.info
     }
 
-    fn get_real(&mut self, vr: u32) -> Result<f64, String> {
+    fn get_real(&mut self, vr: u32) -> Result<f64, FmiError> {
         match vr {
             vr::INLET_P => Ok(self.layer.inputs.p_inlet),
             vr::OUTLET_P => Ok(self.layer.inputs.p_outlet),
@@ -463,7 +464,7 @@ impl FmuModel for PumpFmu {
         }
     }
 
-    fn set_real(&mut self, vr: u32, value: f64) -> Result<(), String> {
+    fn set_real(&mut self, vr: u32, value: f64) -> Result<(), FmiError> {
         match vr {
             vr::INLET_P | vr::OUTLET_P | vr::SHAFT_W => self.set_input(vr, value),
             vr::OUTLET_C | vr::OUTLET_ZC => self.set_wave(vr, value),
@@ -471,18 +472,18 @@ impl FmuModel for PumpFmu {
         }
     }
 
-    fn get_integer(&mut self, vr: u32) -> Result<i32, String> {
+    fn get_integer(&mut self, vr: u32) -> Result<i32, FmiError> {
         match self.output(VarType::Integer, vr)? {
             Value::Integer(x) => Ok(x),
             _ => unreachable!("an Integer output reads an Integer"),
         }
     }
 
-    fn set_integer(&mut self, vr: u32, _: i32) -> Result<(), String> {
+    fn set_integer(&mut self, vr: u32, _: i32) -> Result<(), FmiError> {
         self.unknown("Integer", vr)
     }
 
-    fn get_boolean(&mut self, vr: u32) -> Result<bool, String> {
+    fn get_boolean(&mut self, vr: u32) -> Result<bool, FmiError> {
         match vr {
             vr::INPUTS_LINEAR => Ok(self.layer.linear),
             vr::MICROMOTION => Ok(self.layer.micromotion),
@@ -494,7 +495,7 @@ impl FmuModel for PumpFmu {
         }
     }
 
-    fn set_boolean(&mut self, vr: u32, value: bool) -> Result<(), String> {
+    fn set_boolean(&mut self, vr: u32, value: bool) -> Result<(), FmiError> {
         match vr {
             vr::INPUTS_LINEAR => {
                 self.layer.linear = value;
@@ -513,14 +514,14 @@ impl FmuModel for PumpFmu {
         }
     }
 
-    fn get_string(&mut self, vr: u32) -> Result<String, String> {
+    fn get_string(&mut self, vr: u32) -> Result<String, FmiError> {
         match vr {
             vr::PUMP_FILE => Ok(self.layer.pump_file.clone()),
             _ => self.unknown("String", vr),
         }
     }
 
-    fn set_string(&mut self, vr: u32, value: &str) -> Result<(), String> {
+    fn set_string(&mut self, vr: u32, value: &str) -> Result<(), FmiError> {
         if vr != vr::PUMP_FILE {
             return self.unknown("String", vr);
         }
@@ -528,10 +529,10 @@ impl FmuModel for PumpFmu {
         // echoed whole into the log (issue 15: a 200 kB value was).
         if value.len() > 4096 {
             let head: String = value.chars().take(60).collect();
-            return Err(format!(
-                "pumpFile = \"{head}...\" ({} bytes) is refused: a file path has at most 4096 bytes",
-                value.len()
-            ));
+            return Err(FmiError::PathTooLong {
+                head,
+                bytes: value.len(),
+            });
         }
         let def = self.load_pump_file(value)?;
         let mut layer = self.layer.clone();
@@ -539,7 +540,10 @@ impl FmuModel for PumpFmu {
         layer.file_definition = def;
         // The parameters already set must still be valid for the new definition.
         self.settings_of(&layer)
-            .map_err(|e| format!("pumpFile `{value}`: {e}"))?;
+            .map_err(|e| FmiError::PumpFileSettings {
+                file: value.to_string(),
+                reason: Box::new(e),
+            })?;
         self.layer = layer;
         Ok(())
     }
@@ -549,7 +553,7 @@ impl FmuModel for PumpFmu {
         tolerance: Option<f64>,
         start: f64,
         _stop: Option<f64>,
-    ) -> Result<Option<String>, String> {
+    ) -> Result<Option<String>, FmiError> {
         let mut warning = None;
         if let Some(t) = tolerance {
             let ok = ModelParameters {
@@ -571,7 +575,7 @@ impl FmuModel for PumpFmu {
         Ok(warning)
     }
 
-    fn exit_initialization(&mut self) -> Result<(), String> {
+    fn exit_initialization(&mut self) -> Result<(), FmiError> {
         let inputs = self.layer.inputs;
         let micromotion = self.layer.micromotion;
         let model = self.ensure_model()?;
@@ -581,7 +585,7 @@ impl FmuModel for PumpFmu {
             let start = std::time::Instant::now();
             let report = model
                 .initialise_micromotion(MICROMOTION_REVOLUTIONS, MICROMOTION_STEADY_TOLERANCE)
-                .map_err(|e| format!("micromotion loop at the initial inputs: {e}"))?;
+                .map_err(FmiError::Micromotion)?;
             let um = |e: [f64; 2]| format!("({:.3}, {:.3}) um", e[0] * 1e6, e[1] * 1e6);
             self.events.push(format!(
                 "micromotion loop at the initial inputs: {} centre updates, {}, last move {:.3} um, centres G {} and N {}, in {:.1} s",
@@ -617,14 +621,14 @@ impl FmuModel for PumpFmu {
         self.layer.start_time + self.layer.elapsed
     }
 
-    fn do_step(&mut self, h: f64) -> Result<StepOutcome, String> {
+    fn do_step(&mut self, h: f64) -> Result<StepOutcome, FmiError> {
         let start_time = self.layer.start_time;
         let target = self.layer.elapsed + h;
         let (inputs, linear) = (self.layer.inputs, self.layer.linear);
         let (tlm, (c, zc)) = (self.layer.tlm, self.layer.wave);
-        let model = self.model.as_mut().ok_or("the model was not built")?;
+        let model = self.model.as_mut().ok_or(FmiError::NotBuilt("model"))?;
         if tlm {
-            model.set_outlet_wave(c, zc).map_err(|e| e.to_string())?;
+            model.set_outlet_wave(c, zc)?;
         }
         let applied = if linear {
             model.ramp_inputs(inputs, target)
@@ -648,7 +652,7 @@ impl FmuModel for PumpFmu {
         }
     }
 
-    fn reset(&mut self) -> Result<(), String> {
+    fn reset(&mut self) -> Result<(), FmiError> {
         self.layer = Self::initial_layer(self.start_inputs, self.start_wave);
         self.model = None;
         self.built = None;
@@ -656,7 +660,7 @@ impl FmuModel for PumpFmu {
         Ok(())
     }
 
-    fn snapshot(&mut self) -> Result<Box<dyn Any>, String> {
+    fn snapshot(&mut self) -> Result<Box<dyn Any>, FmiError> {
         let model = match (&mut self.model, self.layer.initialized) {
             (Some(m), true) => Some(m.serialize_state()),
             _ => None,
@@ -667,42 +671,41 @@ impl FmuModel for PumpFmu {
         }))
     }
 
-    fn restore(&mut self, snapshot: &dyn Any) -> Result<(), String> {
+    fn restore(&mut self, snapshot: &dyn Any) -> Result<(), FmiError> {
         let snap = Snapshot::of(snapshot)?;
         self.layer = snap.layer.clone();
         match &snap.model {
             Some(state) => {
                 let model = self.ensure_model()?;
-                model.deserialize_state(state).map_err(|e| e.to_string())?;
+                model.deserialize_state(state)?;
             }
             None => self.model = None,
         }
         Ok(())
     }
 
-    fn serialize(&mut self, snapshot: &dyn Any) -> Result<Vec<u8>, String> {
+    fn serialize(&mut self, snapshot: &dyn Any) -> Result<Vec<u8>, FmiError> {
         let snap = Snapshot::of(snapshot)?;
         super::snapshot::encode(MAGIC, &self.info.guid, &snap.layer, snap.model.as_deref())
     }
 
-    fn deserialize(&mut self, bytes: &[u8]) -> Result<Box<dyn Any>, String> {
+    fn deserialize(&mut self, bytes: &[u8]) -> Result<Box<dyn Any>, FmiError> {
         let (layer, model_bytes) =
             super::snapshot::decode::<Layer>(MAGIC, "GearPump", &self.info.guid, bytes)?;
-        let implausible = |e: String| format!("implausible serialized state: {e}");
+        let implausible = |e: FmiError| FmiError::Implausible(Box::new(e));
         self.check_layer(&layer).map_err(implausible)?;
         let elapsed = layer.elapsed;
         let model = match model_bytes {
             Some(model_bytes) => Some(
                 self.with_model_for(&layer, |m| {
-                    m.deserialize_state(model_bytes)
-                        .map_err(|e| e.to_string())?;
+                    m.deserialize_state(model_bytes)?;
                     // The model's clock is the layer's, or ahead of it within the step
                     // that was discarded.
                     let t = m.time();
                     if !(t >= elapsed - 1e-9 * elapsed.max(1e-3) && t <= MAX_ELAPSED) {
-                        return Err(format!(
+                        return Err(FmiError::Invalid(format!(
                             "the model's time {t} s does not match the time since start {elapsed} s"
-                        ));
+                        )));
                     }
                     Ok(model_bytes.to_vec())
                 })

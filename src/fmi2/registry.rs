@@ -10,7 +10,7 @@
 
 use super::line::LineFmu;
 use super::pump::PumpFmu;
-use super::FmuModel;
+use super::{FmiError, FmuModel};
 use crate::config::PumpDefinition;
 use std::path::{Path, PathBuf};
 
@@ -19,28 +19,30 @@ pub const PUMP_RESOURCE: &str = "pump.toml";
 
 /// Turn `fmuResourceLocation` (a file URI, FMI 2.0 section 2.1.5) into a directory path.
 /// Accepts `file:///abs`, `file://localhost/abs`, `file:/abs` and, leniently, a plain path.
-pub fn resource_dir(location: &str) -> Result<PathBuf, String> {
+pub fn resource_dir(location: &str) -> Result<PathBuf, FmiError> {
     let rest = if let Some(r) = location.strip_prefix("file://") {
         let r = r.strip_prefix("localhost").unwrap_or(r);
         if !r.starts_with('/') {
-            return Err(format!(
-                "fmuResourceLocation `{location}`: only local file URIs are supported"
-            ));
+            return Err(FmiError::ResourceUri {
+                location: location.to_string(),
+                supported: "local file URIs",
+            });
         }
         r
     } else if let Some(r) = location.strip_prefix("file:") {
         r
     } else if location.contains("://") {
-        return Err(format!(
-            "fmuResourceLocation `{location}`: only file URIs are supported"
-        ));
+        return Err(FmiError::ResourceUri {
+            location: location.to_string(),
+            supported: "file URIs",
+        });
     } else {
         location
     };
     Ok(PathBuf::from(percent_decode(rest)?))
 }
 
-fn percent_decode(s: &str) -> Result<String, String> {
+fn percent_decode(s: &str) -> Result<String, FmiError> {
     let bytes = s.as_bytes();
     let mut out = Vec::with_capacity(bytes.len());
     let mut i = 0;
@@ -49,7 +51,7 @@ fn percent_decode(s: &str) -> Result<String, String> {
             let hex = s
                 .get(i + 1..i + 3)
                 .and_then(|h| u8::from_str_radix(h, 16).ok())
-                .ok_or_else(|| format!("bad percent escape in `{s}`"))?;
+                .ok_or_else(|| FmiError::PercentEscape(s.to_string()))?;
             out.push(hex);
             i += 3;
         } else {
@@ -57,40 +59,40 @@ fn percent_decode(s: &str) -> Result<String, String> {
             i += 1;
         }
     }
-    String::from_utf8(out).map_err(|_| format!("`{s}` is not UTF-8 once decoded"))
+    String::from_utf8(out).map_err(|_| FmiError::NotUtf8(s.to_string()))
 }
 
 /// Build the model whose GUID is `guid` from the resources in `resources` (None: the
 /// importer passed no fmuResourceLocation, which only DeliveryLine can do without).
-pub fn instantiate(guid: &str, resources: Option<&Path>) -> Result<Box<dyn FmuModel>, String> {
+pub fn instantiate(guid: &str, resources: Option<&Path>) -> Result<Box<dyn FmuModel>, FmiError> {
     let line = crate::variables::line_model_info();
     if line.guid == guid {
         return Ok(Box::new(LineFmu::new(line)));
     }
     let Some(resources) = resources else {
-        return Err(format!(
-            "fmuResourceLocation is NULL: fmuGUID {guid} is not DeliveryLine's ({}), and GearPump needs its resources (the pump definition)",
-            line.guid
-        ));
+        return Err(FmiError::NoResources {
+            guid: guid.to_string(),
+            line_guid: line.guid,
+        });
     };
     let pump_file = resources.join(PUMP_RESOURCE);
     if pump_file.is_file() {
-        let pump = PumpDefinition::from_file(&pump_file).map_err(|e| e.to_string())?;
+        let pump = PumpDefinition::from_file(&pump_file)?;
         let info = crate::variables::pump_model_info(&pump);
         if info.guid == guid {
             return Ok(Box::new(PumpFmu::new(pump, info)));
         }
-        return Err(format!(
-            "fmuGUID {guid} does not match this FMU: the pump packaged in {} gives {}",
-            pump_file.display(),
-            info.guid
-        ));
+        return Err(FmiError::GuidMismatch {
+            guid: guid.to_string(),
+            file: pump_file,
+            actual: info.guid,
+        });
     }
-    Err(format!(
-        "no model of this library matches fmuGUID {guid}: it is not DeliveryLine's ({}) and {} is not found (is fmuResourceLocation the FMU's resources directory?)",
-        line.guid,
-        pump_file.display()
-    ))
+    Err(FmiError::NoModel {
+        guid: guid.to_string(),
+        line_guid: line.guid,
+        pump_file,
+    })
 }
 
 #[cfg(test)]

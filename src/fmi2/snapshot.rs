@@ -5,6 +5,7 @@
 //! a JSON header `{guid, layer, has_model}`, the header, then the model's bytes.
 #![forbid(unsafe_code)]
 
+use super::FmiError;
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 use std::any::Any;
@@ -18,10 +19,10 @@ pub(crate) struct Snapshot<L, M> {
 
 impl<L: 'static, M: 'static> Snapshot<L, M> {
     /// The snapshot behind an FMU state handed to this adapter.
-    pub fn of(snapshot: &dyn Any) -> Result<&Self, String> {
+    pub fn of(snapshot: &dyn Any) -> Result<&Self, FmiError> {
         snapshot
             .downcast_ref::<Self>()
-            .ok_or_else(|| "the FMU state was not made by this model".to_string())
+            .ok_or(FmiError::ForeignState)
     }
 }
 
@@ -41,13 +42,13 @@ pub(crate) fn encode<L: Serialize>(
     guid: &str,
     layer: &L,
     model: Option<&[u8]>,
-) -> Result<Vec<u8>, String> {
+) -> Result<Vec<u8>, FmiError> {
     let header = serde_json::to_vec(&Header {
         guid: guid.to_string(),
         layer,
         has_model: model.is_some(),
     })
-    .map_err(|e| e.to_string())?;
+    .map_err(FmiError::Encode)?;
     let mut bytes = magic.to_vec();
     bytes.extend_from_slice(&(header.len() as u64).to_le_bytes());
     bytes.extend_from_slice(&header);
@@ -59,11 +60,11 @@ pub(crate) fn encode<L: Serialize>(
 /// by [`encode`] for the model `model_name` with this `magic` and `guid`.
 pub(crate) fn decode<'a, L: DeserializeOwned>(
     magic: &[u8; 8],
-    model_name: &str,
+    model_name: &'static str,
     guid: &str,
     bytes: &'a [u8],
-) -> Result<(L, Option<&'a [u8]>), String> {
-    let bad = || format!("not a serialized state of {model_name} (bad header)");
+) -> Result<(L, Option<&'a [u8]>), FmiError> {
+    let bad = || FmiError::BadHeader { model: model_name };
     let rest = bytes.strip_prefix(magic.as_slice()).ok_or_else(bad)?;
     let (len, rest) = rest.split_first_chunk::<8>().ok_or_else(bad)?;
     let len = usize::try_from(u64::from_le_bytes(*len)).map_err(|_| bad())?;
@@ -72,12 +73,15 @@ pub(crate) fn decode<'a, L: DeserializeOwned>(
     }
     let (header, model) = rest.split_at(len);
     let header: Header<L> =
-        serde_json::from_slice(header).map_err(|e| format!("{}: {e}", bad()))?;
+        serde_json::from_slice(header).map_err(|json| FmiError::HeaderJson {
+            model: model_name,
+            json,
+        })?;
     if header.guid != guid {
-        return Err(format!(
-            "the serialized state belongs to the FMU {}, not to this one ({guid})",
-            header.guid
-        ));
+        return Err(FmiError::OtherFmu {
+            theirs: header.guid,
+            ours: guid.to_string(),
+        });
     }
     Ok((header.layer, header.has_model.then_some(model)))
 }
