@@ -20,6 +20,6 @@ pub use description::{
 pub use package::{default_library, package_line_fmu, package_pump_fmu, FmuError};
 #[cfg(feature = "importer")]
 pub use run::{
-    run_coupled, run_fmu, CoupledResult, CoupledSettings, Coupling, EndValues, RunSettings,
-    RunSummary,
+    run_coupled, run_fmu, CoupledResult, CoupledSettings, Coupling, EndValues, RunError,
+    RunSettings, RunSummary,
 };

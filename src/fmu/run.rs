@@ -4,7 +4,25 @@
 #![forbid(unsafe_code)]
 
 use crate::variables::{OutputValues, Value, VarType};
-use std::path::Path;
+use std::path::{Path, PathBuf};
+
+/// Why a run through the FMI interface stopped: the FMU could not be imported or
+/// instantiated, or an FMI call was refused (`call` names it, with the time for a step).
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    #[error("cannot import {}: {error}", path.display())]
+    Import { path: PathBuf, error: fmi::Error },
+    #[error("{call}: {error}")]
+    Instantiate {
+        call: &'static str,
+        error: fmi::Error,
+    },
+    #[error("{call}: {error}")]
+    Call {
+        call: String,
+        error: fmi::fmi2::Fmi2Error,
+    },
+}
 
 /// A run of a packaged FMU through the FMI interface (imported with the `fmi` crate).
 #[derive(Debug, Clone, PartialEq)]
@@ -60,17 +78,26 @@ pub struct RunSummary {
 }
 
 /// Import `fmu_path` with the `fmi` crate and run it once in Co-Simulation.
-pub fn run_fmu(fmu_path: &Path, s: &RunSettings) -> Result<RunSummary, String> {
+pub fn run_fmu(fmu_path: &Path, s: &RunSettings) -> Result<RunSummary, RunError> {
     use crate::variables::vr;
     use fmi::fmi2::import::Fmi2Import;
     use fmi::fmi2::instance::{CoSimulation, Common};
     let started = std::time::Instant::now();
-    let import: Fmi2Import = fmi::import::from_path(fmu_path)
-        .map_err(|e| format!("cannot import {}: {e}", fmu_path.display()))?;
+    let import: Fmi2Import =
+        fmi::import::from_path(fmu_path).map_err(|error| RunError::Import {
+            path: fmu_path.to_path_buf(),
+            error,
+        })?;
     let mut inst = import
         .instantiate_cs("gearpump-run", false, false)
-        .map_err(|e| format!("fmi2Instantiate failed: {e}"))?;
-    let fail = |what: &str, e: fmi::fmi2::Fmi2Error| format!("{what}: {e}");
+        .map_err(|error| RunError::Instantiate {
+            call: "fmi2Instantiate failed",
+            error,
+        })?;
+    let fail = |what: &str, error: fmi::fmi2::Fmi2Error| RunError::Call {
+        call: what.to_string(),
+        error,
+    };
     let n = (s.duration / s.step).round().max(1.0) as usize;
     // Whole steps: the stop time is where they end (FMI 2.0: no step past stopTime).
     inst.setup_experiment(None, 0.0, Some(n as f64 * s.step))
@@ -238,21 +265,28 @@ pub fn run_coupled(
     pump_fmu: &Path,
     line_fmu: &Path,
     s: &CoupledSettings,
-) -> Result<CoupledResult, String> {
+) -> Result<CoupledResult, RunError> {
     use crate::variables::{line_vr, vr, LINE_PARAMETERS};
     use fmi::fmi2::import::Fmi2Import;
     use fmi::fmi2::instance::{CoSimulation, Common};
-    let import = |p: &Path| -> Result<Fmi2Import, String> {
-        fmi::import::from_path(p).map_err(|e| format!("cannot import {}: {e}", p.display()))
+    let import = |p: &Path| -> Result<Fmi2Import, RunError> {
+        fmi::import::from_path(p).map_err(|error| RunError::Import {
+            path: p.to_path_buf(),
+            error,
+        })
     };
     let (pump_import, line_import) = (import(pump_fmu)?, import(line_fmu)?);
-    let fail = |what: &str, e: fmi::fmi2::Fmi2Error| format!("{what}: {e}");
+    let fail = |what: &str, error: fmi::fmi2::Fmi2Error| RunError::Call {
+        call: what.to_string(),
+        error,
+    };
+    let instantiate = |call: &'static str| move |error| RunError::Instantiate { call, error };
     let mut line = line_import
         .instantiate_cs("line", false, false)
-        .map_err(|e| format!("fmi2Instantiate (line): {e}"))?;
+        .map_err(instantiate("fmi2Instantiate (line)"))?;
     let mut pump = pump_import
         .instantiate_cs("pump", false, false)
-        .map_err(|e| format!("fmi2Instantiate (pump): {e}"))?;
+        .map_err(instantiate("fmi2Instantiate (pump)"))?;
     let n_settle = (s.settle / s.step).round() as usize;
     let n = n_settle + (s.record / s.step).round() as usize;
     // The stop time is where the steps end (whole steps: rounding may pass settle + record,
@@ -317,8 +351,11 @@ pub fn run_coupled(
     let mut q = [0.0];
     for k in 0..n {
         let t = k as f64 * s.step;
-        let at = |what: &str, e: fmi::fmi2::Fmi2Error| format!("{what} at t = {t:.6} s: {e}");
-        let outcome = (|| -> Result<(), String> {
+        let at = |what: &str, error: fmi::fmi2::Fmi2Error| RunError::Call {
+            call: format!("{what} at t = {t:.6} s"),
+            error,
+        };
+        let outcome = (|| -> Result<(), RunError> {
             if tlm {
                 pump.set_real(&[vr::OUTLET_C, vr::OUTLET_ZC], &[lo[2], lo[3]])
                     .map_err(|e| at("pump fmi2SetReal", e))?;
@@ -340,7 +377,7 @@ pub fn run_coupled(
         })();
         r.steps = k + 1;
         if let Err(e) = outcome {
-            r.failure = Some(e);
+            r.failure = Some(e.to_string());
             break;
         }
         if k >= n_settle {

@@ -106,7 +106,7 @@ pub fn run(args: FmuArgs) -> Result<(), String> {
         step: args.step_s,
         micromotion: args.micromotion,
     };
-    let s = run_fmu(&fmu, &settings)?;
+    let s = run_fmu(&fmu, &settings).map_err(|e| e.to_string())?;
     let wall = s.init_wall_time_s + s.wall_time_s;
     // The same summary as `gearpump simulate`, filled from the FMU's outputs.
     let report = PointReport::from_fmu(&s, DEFAULT_STEADY_TOLERANCE, wall)?;
