@@ -15,13 +15,13 @@
 //! when their GUIDs do.
 #![forbid(unsafe_code)]
 
+use crate::config::units::{BAR, CM3, DEG, L_PER_MIN, PER_BAR, REV_PER_MIN, UM};
 use crate::config::PumpDefinition;
 use crate::line::LineParams;
 use crate::mechanics::micromotion::{MicromotionReport, BEARINGS_PER_GEAR};
 use crate::model::{GearMeanLoads, ModelParameters, PumpModel, RevolutionStats};
 use crate::solver::SolverStatistics;
 use std::collections::BTreeMap;
-use std::f64::consts::TAU;
 use std::fmt::Write as _;
 
 /// FMI 2.0 base types of a variable.
@@ -166,19 +166,34 @@ const fn unit(
     }
 }
 
-/// Every unit the tables use. Display-unit factors: 1 bar = 1e5 Pa, 1 L/min = 1/60000 m3/s,
-/// 1 rev/min = 2 pi / 60 rad/s.
+/// Every unit the tables use. The display units and their factors are those of
+/// [`crate::config::units`] (the same definitions convert the parameters below and the
+/// CLI's figures).
 pub const UNITS: &[UnitDefinition] = &[
-    unit("Pa", 1, -1, -2, 0, &[("bar", 1e-5, 0.0)]),
-    unit("m3/s", 0, 3, -1, 0, &[("l/min", 60000.0, 0.0)]),
-    unit("m3", 0, 3, 0, 0, &[("cm3", 1e6, 0.0)]),
-    unit("rad/s", 0, 0, -1, 1, &[("rev/min", 60.0 / TAU, 0.0)]),
-    unit("rad", 0, 0, 0, 1, &[("deg", 360.0 / TAU, 0.0)]),
+    unit("Pa", 1, -1, -2, 0, &[(BAR.name, BAR.factor, 0.0)]),
+    unit(
+        "m3/s",
+        0,
+        3,
+        -1,
+        0,
+        &[(L_PER_MIN.name, L_PER_MIN.factor, 0.0)],
+    ),
+    unit("m3", 0, 3, 0, 0, &[(CM3.name, CM3.factor, 0.0)]),
+    unit(
+        "rad/s",
+        0,
+        0,
+        -1,
+        1,
+        &[(REV_PER_MIN.name, REV_PER_MIN.factor, 0.0)],
+    ),
+    unit("rad", 0, 0, 0, 1, &[(DEG.name, DEG.factor, 0.0)]),
     unit("N.m", 1, 2, -2, 0, &[]),
     unit("kg/m3", 1, -3, 0, 0, &[]),
     unit("Pa.s", 1, -1, -1, 0, &[]),
-    unit("m", 0, 1, 0, 0, &[("um", 1e6, 0.0)]),
-    unit("1/Pa", -1, 1, 2, 0, &[("1/bar", 1e5, 0.0)]),
+    unit("m", 0, 1, 0, 0, &[(UM.name, UM.factor, 0.0)]),
+    unit("1/Pa", -1, 1, 2, 0, &[(PER_BAR.name, PER_BAR.factor, 0.0)]),
     unit("1", 0, 0, 0, 0, &[]),
     unit("N", 1, 1, -2, 0, &[]),
     unit("Pa.s/m3", 1, -4, -1, 0, &[]),
@@ -350,9 +365,9 @@ pub struct PumpParameter {
     pub unit: &'static str,
     pub display_unit: Option<&'static str>,
     pub description: &'static str,
-    /// The value [SI] in a definition and model parameters.
+    /// The value \[SI\] in a definition and model parameters.
     pub get: fn(&PumpDefinition, &ModelParameters) -> f64,
-    /// Write the value [SI] into them.
+    /// Write the value \[SI\] into them.
     pub set: fn(&mut PumpDefinition, &mut ModelParameters, f64),
 }
 
@@ -381,10 +396,10 @@ pub const PUMP_PARAMETERS: &[PumpParameter] = &[
         vr: 102,
         name: "fluid.beta0",
         unit: "Pa",
-        display_unit: Some("bar"),
+        display_unit: Some(BAR.name),
         description: "Liquid bulk modulus at zero gauge pressure",
-        get: |d, _| d.fluid.bulk_modulus_bar * 1e5,
-        set: |d, _, v| d.fluid.bulk_modulus_bar = v * 1e-5,
+        get: |d, _| BAR.to_si(d.fluid.bulk_modulus_bar),
+        set: |d, _, v| d.fluid.bulk_modulus_bar = BAR.from_si(v),
     },
     PumpParameter {
         vr: 103,
@@ -408,19 +423,19 @@ pub const PUMP_PARAMETERS: &[PumpParameter] = &[
         vr: 105,
         name: "fluid.p_vapour",
         unit: "Pa",
-        display_unit: Some("bar"),
+        display_unit: Some(BAR.name),
         description: "Vapour (saturation) pressure, absolute",
-        get: |d, _| d.fluid.vapour_pressure_bar * 1e5,
-        set: |d, _, v| d.fluid.vapour_pressure_bar = v * 1e-5,
+        get: |d, _| BAR.to_si(d.fluid.vapour_pressure_bar),
+        set: |d, _, v| d.fluid.vapour_pressure_bar = BAR.from_si(v),
     },
     PumpParameter {
         vr: 106,
         name: "fluid.alpha_mu",
         unit: "1/Pa",
-        display_unit: Some("1/bar"),
+        display_unit: Some(PER_BAR.name),
         description: "Viscosity-pressure coefficient of the Barus law mu = mu0 exp(alpha p)",
-        get: |d, _| d.fluid.viscosity_pressure_coefficient_per_bar * 1e-5,
-        set: |d, _, v| d.fluid.viscosity_pressure_coefficient_per_bar = v * 1e5,
+        get: |d, _| PER_BAR.to_si(d.fluid.viscosity_pressure_coefficient_per_bar),
+        set: |d, _, v| d.fluid.viscosity_pressure_coefficient_per_bar = PER_BAR.from_si(v),
     },
     PumpParameter {
         vr: 107,
@@ -435,28 +450,28 @@ pub const PUMP_PARAMETERS: &[PumpParameter] = &[
         vr: 108,
         name: "fluid.p_gas_sat",
         unit: "Pa",
-        display_unit: Some("bar"),
+        display_unit: Some(BAR.name),
         description: "Gas saturation pressure (dissolved-gas reference pressure), absolute",
-        get: |d, _| d.fluid.dissolved_gas_reference_pressure_bar * 1e5,
-        set: |d, _, v| d.fluid.dissolved_gas_reference_pressure_bar = v * 1e-5,
+        get: |d, _| BAR.to_si(d.fluid.dissolved_gas_reference_pressure_bar),
+        set: |d, _, v| d.fluid.dissolved_gas_reference_pressure_bar = BAR.from_si(v),
     },
     PumpParameter {
         vr: 110,
         name: "gap.tip",
         unit: "m",
-        display_unit: Some("um"),
+        display_unit: Some(UM.name),
         description: "Radial gap between tooth tips and housing bore, gears centred",
-        get: |d, _| d.housing.tip_gap_um * 1e-6,
-        set: |d, _, v| d.housing.tip_gap_um = v * 1e6,
+        get: |d, _| UM.to_si(d.housing.tip_gap_um),
+        set: |d, _, v| d.housing.tip_gap_um = UM.from_si(v),
     },
     PumpParameter {
         vr: 111,
         name: "gap.lateral",
         unit: "m",
-        display_unit: Some("um"),
+        display_unit: Some(UM.name),
         description: "Axial gap between gear side faces and each wear plate",
-        get: |d, _| d.housing.lateral_gap_um * 1e-6,
-        set: |d, _, v| d.housing.lateral_gap_um = v * 1e6,
+        get: |d, _| UM.to_si(d.housing.lateral_gap_um),
+        set: |d, _, v| d.housing.lateral_gap_um = UM.from_si(v),
     },
     PumpParameter {
         vr: 120,
@@ -489,7 +504,7 @@ pub const PUMP_PARAMETERS: &[PumpParameter] = &[
         vr: 131,
         name: "solver.table_step",
         unit: "rad",
-        display_unit: Some("deg"),
+        display_unit: Some(DEG.name),
         description: "Shaft-angle spacing of the surface tables",
         get: |_, p| p.table_step,
         set: |_, p, v| p.table_step = v,
@@ -705,7 +720,7 @@ pub fn pump_outputs(z: usize) -> Vec<PumpOutput> {
         "outlet.Q",
         Continuous,
         "m3/s",
-        Some("l/min"),
+        Some(L_PER_MIN.name),
         "Delivery flow into the outlet port at the communication point: volume delivered since the latest table sample at least one table step (solver.table_step of rotation) back, over that time (robust to the solver tolerance; the orifice flow itself with the shaft stopped)".into(),
         Read::Real(|v| v.model.outputs().delivery_flow),
     ));
@@ -714,7 +729,7 @@ pub fn pump_outputs(z: usize) -> Vec<PumpOutput> {
         "inlet.Q",
         Continuous,
         "m3/s",
-        Some("l/min"),
+        Some(L_PER_MIN.name),
         "Suction flow from the inlet port at the communication point: volume sucked since the latest table sample at least one table step back, over that time".into(),
         Read::Real(|v| v.model.outputs().suction_flow),
     ));
@@ -723,7 +738,7 @@ pub fn pump_outputs(z: usize) -> Vec<PumpOutput> {
         "outlet.Q_avg",
         Continuous,
         "m3/s",
-        Some("l/min"),
+        Some(L_PER_MIN.name),
         "Delivery flow averaged over the last communication step".into(),
         Read::Real(|v| v.model.outputs().delivery_flow_avg),
     ));
@@ -732,7 +747,7 @@ pub fn pump_outputs(z: usize) -> Vec<PumpOutput> {
         "inlet.Q_avg",
         Continuous,
         "m3/s",
-        Some("l/min"),
+        Some(L_PER_MIN.name),
         "Suction flow averaged over the last communication step".into(),
         Read::Real(|v| v.model.outputs().suction_flow_avg),
     ));
@@ -741,7 +756,7 @@ pub fn pump_outputs(z: usize) -> Vec<PumpOutput> {
         "outlet.V",
         Continuous,
         "m3",
-        Some("cm3"),
+        Some(CM3.name),
         "Volume delivered since the start".into(),
         Read::Real(|v| v.model.outputs().delivered_volume),
     ));
@@ -759,7 +774,7 @@ pub fn pump_outputs(z: usize) -> Vec<PumpOutput> {
         "shaft.phi",
         Continuous,
         "rad",
-        Some("deg"),
+        Some(DEG.name),
         "Driving-shaft angle, accumulated since the start".into(),
         Read::Real(|v| v.model.outputs().shaft_angle),
     ));
@@ -768,7 +783,7 @@ pub fn pump_outputs(z: usize) -> Vec<PumpOutput> {
         "Q_mean",
         Discrete,
         "m3/s",
-        Some("l/min"),
+        Some(L_PER_MIN.name),
         "Mean delivery flow of the last completed revolution (0 before the first)".into(),
         Read::Real(|v| per_rev(v, |r| r.mean_delivery_flow)),
     ));
@@ -796,7 +811,7 @@ pub fn pump_outputs(z: usize) -> Vec<PumpOutput> {
         "p_chamber_max",
         Discrete,
         "Pa",
-        Some("bar"),
+        Some(BAR.name),
         "Highest chamber pressure over the last completed revolution (0 before the first)".into(),
         Read::Real(|v| per_rev(v, |r| r.max_chamber_pressure)),
     ));
@@ -810,7 +825,7 @@ pub fn pump_outputs(z: usize) -> Vec<PumpOutput> {
                 &format!("{array}[{}]", k + 1),
                 Continuous,
                 "Pa",
-                Some("bar"),
+                Some(BAR.name),
                 format!(
                     "Pressure of tooth-space volume {} of the {long} gear",
                     k + 1
@@ -886,7 +901,7 @@ pub fn pump_outputs(z: usize) -> Vec<PumpOutput> {
                 &format!("{gear}.centre.{axis}"),
                 Continuous,
                 "m",
-                Some("um"),
+                Some(UM.name),
                 format!(
                     "Offset of the {long}'s centre from its bore centre, {axis} component ({frame}); 0 with fixed centres (micromotion = false)"
                 ),
@@ -904,11 +919,11 @@ pub fn pump_outputs(z: usize) -> Vec<PumpOutput> {
         (vr::ETA_HM, "eta_hm", "1", None, "Hydromechanical efficiency (p_out - p_in) D / (2 pi tau_mean)", |v| per_rev(v, |r| r.loads.hydromechanical_efficiency)),
         (vr::ETA_TOTAL, "eta_total", "1", None, "Total efficiency (p_out - p_in) Q_mean / (tau_mean omega)", |v| per_rev(v, |r| r.loads.total_efficiency)),
         (vr::CONTACT_F_MEAN, "contact.F_mean", "N", None, "Mean teeth contact force along the line of action (Eq. 63)", |v| per_rev(v, |r| r.loads.mean_contact_force)),
-        (vr::Q_SUCTION_MEAN, "Q_suction_mean", "m3/s", Some("l/min"), "Mean suction flow", |v| per_rev(v, |r| r.mean_suction_flow)),
-        (vr::P_CHAMBER_MIN, "p_chamber_min", "Pa", Some("bar"), "Lowest chamber pressure", |v| per_rev(v, |r| r.min_chamber_pressure)),
+        (vr::Q_SUCTION_MEAN, "Q_suction_mean", "m3/s", Some(L_PER_MIN.name), "Mean suction flow", |v| per_rev(v, |r| r.mean_suction_flow)),
+        (vr::P_CHAMBER_MIN, "p_chamber_min", "Pa", Some(BAR.name), "Lowest chamber pressure", |v| per_rev(v, |r| r.min_chamber_pressure)),
         (vr::MASS_BALANCE_ERROR, "mass_balance_error", "1", None, "Mass balance (m_in - m_out - m_drain - change of stored mass) / m_out", |v| per_rev(v, |r| r.mass_balance_error)),
         (vr::GAS_FRACTION_MAX, "gas_fraction_max", "1", None, "Largest volume fraction of released gas (dissolved gas out of solution below its saturation pressure, with the vapour in its bubbles) of any chamber", |v| per_rev(v, |r| r.max_released_gas_fraction)),
-        (vr::GAS_RELEASE_SPAN, "gas_release_span", "rad", Some("deg"), "Longest shaft-angle span over which one chamber holds released gas", |v| per_rev(v, |r| r.released_gas_span)),
+        (vr::GAS_RELEASE_SPAN, "gas_release_span", "rad", Some(DEG.name), "Longest shaft-angle span over which one chamber holds released gas", |v| per_rev(v, |r| r.released_gas_span)),
     ];
     for (vr, name, unit, display, what, read) in revolution {
         v.push(out(
@@ -926,7 +941,7 @@ pub fn pump_outputs(z: usize) -> Vec<PumpOutput> {
         "displacement",
         Discrete,
         "m3",
-        Some("cm3"),
+        Some(CM3.name),
         "Geometric displacement per revolution of the surface tables (theoretical flow = displacement * shaft.w / (2 pi))".into(),
         Read::Real(|v| v.model.displacement()),
     ));
@@ -938,14 +953,14 @@ pub fn pump_outputs(z: usize) -> Vec<PumpOutput> {
         let bearing: [Row<String, GearRead>; 6] = [
             (vr::BEARING_LOAD, "bearing.F", "N", None, format!("Mean load on each of the two journal bearings of the {long}"),
                 |v, g| per_rev_gear(v, g, |m| m.force[0].hypot(m.force[1]) / BEARINGS_PER_GEAR)),
-            (vr::BEARING_ANGLE, "bearing.angle", "rad", Some("deg"), format!("Direction of the mean load on the bearings of the {long}, from +x towards +y ({frame})"),
+            (vr::BEARING_ANGLE, "bearing.angle", "rad", Some(DEG.name), format!("Direction of the mean load on the bearings of the {long}, from +x towards +y ({frame})"),
                 |v, g| per_rev_gear(v, g, |m| m.force[1].atan2(m.force[0]))),
             // No film carries the load: the journal touches its bearing.
             (vr::BEARING_ECCENTRICITY, "bearing.eccentricity", "1", None, format!("Eccentricity ratio of the bearings of the {long} {film}"),
                 |v, g| per_rev_gear(v, g, |m| m.bearing.map_or(1.0, |b| b.eccentricity_ratio))),
-            (vr::BEARING_ATTITUDE, "bearing.attitude", "rad", Some("deg"), format!("Attitude angle of the bearings of the {long} {film}"),
+            (vr::BEARING_ATTITUDE, "bearing.attitude", "rad", Some(DEG.name), format!("Attitude angle of the bearings of the {long} {film}"),
                 |v, g| per_rev_gear(v, g, |m| m.bearing.map_or(0.0, |b| b.attitude_angle))),
-            (vr::BEARING_H_MIN, "bearing.h_min", "m", Some("um"), format!("Minimum film thickness of the bearings of the {long} {film}"),
+            (vr::BEARING_H_MIN, "bearing.h_min", "m", Some(UM.name), format!("Minimum film thickness of the bearings of the {long} {film}"),
                 |v, g| per_rev_gear(v, g, |m| m.bearing.map_or(0.0, |b| b.min_film_thickness))),
             (vr::BEARING_AXIAL_MEAN, "F_z_mean", "N", None, format!("Mean axial force on the {long} (Eq. 69), + towards the rear plate"),
                 |v, g| per_rev_gear(v, g, |m| m.axial_force)),
@@ -1051,7 +1066,7 @@ pub fn pump_model_info(pump: &PumpDefinition) -> ModelInfo {
         vr::INLET_P,
         "inlet.p",
         "Pa",
-        Some("bar"),
+        Some(BAR.name),
         1.12e5,
         "Inlet port pressure, absolute",
     ));
@@ -1059,7 +1074,7 @@ pub fn pump_model_info(pump: &PumpDefinition) -> ModelInfo {
         vr::OUTLET_P,
         "outlet.p",
         "Pa",
-        Some("bar"),
+        Some(BAR.name),
         2.0e7,
         "Outlet port pressure, absolute",
     ));
@@ -1067,7 +1082,7 @@ pub fn pump_model_info(pump: &PumpDefinition) -> ModelInfo {
         vr::SHAFT_W,
         "shaft.w",
         "rad/s",
-        Some("rev/min"),
+        Some(REV_PER_MIN.name),
         157.08,
         "Driving-shaft speed, >= 0 (reverse rotation is not modelled)",
     ));
@@ -1075,7 +1090,7 @@ pub fn pump_model_info(pump: &PumpDefinition) -> ModelInfo {
         vr::OUTLET_C,
         "outlet.c",
         "Pa",
-        Some("bar"),
+        Some(BAR.name),
         2.0e7,
         "TLM wave variable of the line at the outlet (used when outlet.tlm): p_port = c + Zc Q",
     ));
@@ -1319,7 +1334,7 @@ pub const LINE_PARAMETERS: &[LineParameter] = &[
         vr: 106,
         name: "fluid.beta",
         unit: "Pa",
-        display_unit: Some("bar"),
+        display_unit: Some(BAR.name),
         description: "Effective bulk modulus of the fluid, [1e7, 1e11] Pa",
         field: "bulk_modulus_pa",
         get: |l| l.bulk_modulus_pa,
@@ -1359,7 +1374,7 @@ pub const LINE_PARAMETERS: &[LineParameter] = &[
         vr: 110,
         name: "pumpEnd.V",
         unit: "m3",
-        display_unit: Some("cm3"),
+        display_unit: Some(CM3.name),
         description: "Lumped volume at the pump end, [0, 1] m3: 0 for TLM coupling (the pump's outlet port is the volume), the pump's outlet-port volume for plain pressure coupling",
         field: "pump_end_volume_m3",
         get: |l| l.pump_end_volume_m3,
@@ -1385,7 +1400,7 @@ pub fn line_model_info() -> ModelInfo {
         line_vr::PUMP_Q,
         "pump.Q",
         "m3/s",
-        Some("l/min"),
+        Some(L_PER_MIN.name),
         0.0,
         "Flow delivered by the pump into the line (held over a step); its value at initialisation sets the initial steady state",
     ));
@@ -1393,7 +1408,7 @@ pub fn line_model_info() -> ModelInfo {
         line_vr::TANK_P,
         "tank.p",
         "Pa",
-        Some("bar"),
+        Some(BAR.name),
         1.0e5,
         "Pressure downstream of the orifice, absolute",
     ));
@@ -1405,28 +1420,28 @@ pub fn line_model_info() -> ModelInfo {
         line_vr::PUMP_P,
         "pump.p",
         "Pa",
-        Some("bar"),
+        Some(BAR.name),
         "Pressure at the pump end, absolute",
     ));
     v.push(output(
         line_vr::TAP_P,
         "tap.p",
         "Pa",
-        Some("bar"),
+        Some(BAR.name),
         "Pressure at the tap (tap.x from the pump end), absolute",
     ));
     v.push(output(
         line_vr::ORIFICE_Q,
         "orifice.Q",
         "m3/s",
-        Some("l/min"),
+        Some(L_PER_MIN.name),
         "Flow through the far-end orifice",
     ));
     v.push(output(
         line_vr::PUMP_C,
         "pump.c",
         "Pa",
-        Some("bar"),
+        Some(BAR.name),
         "TLM wave variable of the pump end over the next communication step (tlm.horizon): pump.p = pump.c + pump.Zc pump.Q",
     ));
     v.push(output(

@@ -12,6 +12,7 @@
 
 mod sections;
 mod si;
+pub mod units;
 
 pub use sections::*;
 pub use si::*;

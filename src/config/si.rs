@@ -1,5 +1,6 @@
-//! The pump definition in SI units: the one place where the engineering units of the pump
-//! file (mm, um, deg, bar, cm3, 1/bar) are converted (`docs/design.md`, "Units"). Every
+//! The pump definition in SI units: the one place where the keys of the pump file in
+//! engineering units (mm, um, deg, bar, cm3, 1/bar) are converted (`docs/design.md`,
+//! "Units"), each with its unit's conversion of [`super::units`]. Every
 //! module reads its dimensions, angles and pressures through these views, never from the
 //! `*_mm`, `*_um`, `*_deg`, `*_bar` keys directly.
 //!
@@ -7,18 +8,8 @@
 //! it never goes stale when a parameter of the definition is changed (the FMU's parameters
 //! are written into the definition in its own units).
 
+use super::units::{BAR, CM3, DEG, MM, PER_BAR, UM};
 use super::{Bearings, Fluid, Gears, Groove, Housing, Leakage, Ports, PumpDefinition};
-
-/// Metres per millimetre.
-const MM: f64 = 1e-3;
-/// Metres per micrometre.
-const UM: f64 = 1e-6;
-/// Cubic metres per cubic centimetre.
-const CM3: f64 = 1e-6;
-/// Pascals per bar.
-const BAR: f64 = 1e5;
-/// Bars per pascal (a coefficient per bar times this is per pascal).
-const PER_BAR: f64 = 1e-5;
 
 /// `[gears]` in SI units.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -117,23 +108,23 @@ pub struct PumpSi {
 impl Gears {
     pub fn si(&self) -> GearsSi {
         GearsSi {
-            normal_module: self.normal_module_mm * MM,
-            normal_pressure_angle: self.normal_pressure_angle_deg.to_radians(),
-            helix_angle: self.helix_angle_deg.to_radians(),
-            face_width: self.face_width_mm * MM,
-            backlash: self.backlash_mm * MM,
-            center_distance: self.center_distance_mm.map(|a| a * MM),
-            tip_diameter: self.tip_diameter_mm.map(|d| d * MM),
+            normal_module: MM.to_si(self.normal_module_mm),
+            normal_pressure_angle: DEG.to_si(self.normal_pressure_angle_deg),
+            helix_angle: DEG.to_si(self.helix_angle_deg),
+            face_width: MM.to_si(self.face_width_mm),
+            backlash: MM.to_si(self.backlash_mm),
+            center_distance: self.center_distance_mm.map(|a| MM.to_si(a)),
+            tip_diameter: self.tip_diameter_mm.map(|d| MM.to_si(d)),
         }
     }
 }
 
 impl Housing {
     pub fn si(&self) -> HousingSi {
-        let shaft_diameter = self.shaft_diameter_mm * MM;
+        let shaft_diameter = MM.to_si(self.shaft_diameter_mm);
         HousingSi {
-            tip_gap: self.tip_gap_um * UM,
-            lateral_gap: self.lateral_gap_um * UM,
+            tip_gap: UM.to_si(self.tip_gap_um),
+            lateral_gap: UM.to_si(self.lateral_gap_um),
             shaft_diameter,
             shaft_radius: 0.5 * shaft_diameter,
         }
@@ -143,10 +134,10 @@ impl Housing {
 impl Ports {
     pub fn si(&self) -> PortsSi {
         PortsSi {
-            inlet_opening: self.inlet_opening_deg.to_radians(),
-            outlet_opening: self.outlet_opening_deg.to_radians(),
-            inlet_volume: self.inlet_volume_cm3 * CM3,
-            outlet_volume: self.outlet_volume_cm3 * CM3,
+            inlet_opening: DEG.to_si(self.inlet_opening_deg),
+            outlet_opening: DEG.to_si(self.outlet_opening_deg),
+            inlet_volume: CM3.to_si(self.inlet_volume_cm3),
+            outlet_volume: CM3.to_si(self.outlet_volume_cm3),
         }
     }
 }
@@ -154,7 +145,7 @@ impl Ports {
 impl Groove {
     pub fn si(&self) -> GrooveSi {
         GrooveSi {
-            depth: self.depth_mm * MM,
+            depth: MM.to_si(self.depth_mm),
         }
     }
 }
@@ -162,9 +153,9 @@ impl Groove {
 impl Bearings {
     pub fn si(&self) -> BearingsSi {
         BearingsSi {
-            diameter: self.diameter_mm * MM,
-            length: self.length_mm * MM,
-            radial_clearance: self.radial_clearance_um * UM,
+            diameter: MM.to_si(self.diameter_mm),
+            length: MM.to_si(self.length_mm),
+            radial_clearance: UM.to_si(self.radial_clearance_um),
         }
     }
 }
@@ -172,10 +163,11 @@ impl Bearings {
 impl Fluid {
     pub fn si(&self) -> FluidSi {
         FluidSi {
-            bulk_modulus: self.bulk_modulus_bar * BAR,
-            vapour_pressure: self.vapour_pressure_bar * BAR,
-            dissolved_gas_reference_pressure: self.dissolved_gas_reference_pressure_bar * BAR,
-            viscosity_pressure_coefficient: self.viscosity_pressure_coefficient_per_bar * PER_BAR,
+            bulk_modulus: BAR.to_si(self.bulk_modulus_bar),
+            vapour_pressure: BAR.to_si(self.vapour_pressure_bar),
+            dissolved_gas_reference_pressure: BAR.to_si(self.dissolved_gas_reference_pressure_bar),
+            viscosity_pressure_coefficient: PER_BAR
+                .to_si(self.viscosity_pressure_coefficient_per_bar),
         }
     }
 }
@@ -183,7 +175,7 @@ impl Fluid {
 impl Leakage {
     pub fn si(&self) -> LeakageSi {
         LeakageSi {
-            drain_pressure: self.drain_pressure_bar * BAR,
+            drain_pressure: BAR.to_si(self.drain_pressure_bar),
         }
     }
 }

@@ -29,6 +29,7 @@ const SOURCES: &[&str] = &[
     include_str!("../config/mod.rs"),
     include_str!("../config/sections.rs"),
     include_str!("../config/si.rs"),
+    include_str!("../config/units.rs"),
     include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/Cargo.lock")),
 ];
 /// File-name prefix of the entries.

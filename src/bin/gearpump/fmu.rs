@@ -5,8 +5,8 @@
 
 use crate::simulate::{print_human, PointReport, DEFAULT_STEADY_TOLERANCE};
 use clap::Args;
+use gearpump::config::units::{BAR, CM3, L_PER_MIN, REV_PER_MIN};
 use gearpump::fmu::{default_library, package_line_fmu, package_pump_fmu, run_fmu, RunSettings};
-use std::f64::consts::TAU;
 use std::path::PathBuf;
 
 #[derive(Args)]
@@ -99,9 +99,9 @@ pub fn run(args: FmuArgs) -> Result<(), String> {
     positive("duration-s", args.duration_s)?;
     positive("step-s", args.step_s)?;
     let settings = RunSettings {
-        p_inlet: args.inlet_bar * 1e5,
-        p_outlet: args.outlet_bar * 1e5,
-        omega: args.speed_rpm * TAU / 60.0,
+        p_inlet: BAR.to_si(args.inlet_bar),
+        p_outlet: BAR.to_si(args.outlet_bar),
+        omega: REV_PER_MIN.to_si(args.speed_rpm),
         duration: args.duration_s,
         step: args.step_s,
         micromotion: args.micromotion,
@@ -117,8 +117,8 @@ pub fn run(args: FmuArgs) -> Result<(), String> {
             "fmu": fmu.display().to_string(),
             "duration_s": args.duration_s,
             "step_s": args.step_s,
-            "run_mean_delivery_flow_l_min": s.run_mean_delivery_flow * 6e4,
-            "delivered_volume_cm3": s.delivered_volume * 1e6,
+            "run_mean_delivery_flow_l_min": L_PER_MIN.from_si(s.run_mean_delivery_flow),
+            "delivered_volume_cm3": CM3.from_si(s.delivered_volume),
             "init_wall_time_s": s.init_wall_time_s,
             "step_wall_time_s": s.wall_time_s,
             "real_time_factor": rtf,
@@ -139,8 +139,8 @@ pub fn run(args: FmuArgs) -> Result<(), String> {
         print_human(&report);
         println!(
             "  whole run: mean delivery flow {:.4} L/min, delivered volume {:.3} cm3",
-            s.run_mean_delivery_flow * 6e4,
-            s.delivered_volume * 1e6
+            L_PER_MIN.from_si(s.run_mean_delivery_flow),
+            CM3.from_si(s.delivered_volume)
         );
         println!(
             "  wall time: initialisation {:.3} s, steps {:.3} s: real-time factor (simulated / wall time of the steps) {:.3}",

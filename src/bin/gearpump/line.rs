@@ -3,6 +3,7 @@
 //! pressure, beside the ideal values n a / (2 L) or (2n - 1) a / (4 L).
 
 use clap::{Args, ValueEnum};
+use gearpump::config::units::{BAR, MM};
 use gearpump::line::{spectral_peaks, DeliveryLine, FarEnd, LineParams};
 
 /// End conditions for the natural-frequency run. The pump end is a flow boundary (no lumped
@@ -76,15 +77,15 @@ pub fn run(args: LineArgs) -> Result<(), String> {
             args.flow_step_l_min
         ));
     }
-    let p0 = args.pressure_bar * 1e5;
+    let p0 = BAR.to_si(args.pressure_bar);
     let params = LineParams {
         length_m: args.length_m,
-        inner_diameter_m: args.diameter_mm * 1e-3,
-        wall_thickness_m: args.wall_mm * 1e-3,
+        inner_diameter_m: MM.to_si(args.diameter_mm),
+        wall_thickness_m: MM.to_si(args.wall_mm),
         young_modulus_pa: args.young_modulus_gpa * 1e9,
         density_kg_m3: args.density_kg_m3,
         viscosity_pa_s: args.viscosity_pa_s,
-        bulk_modulus_pa: args.bulk_modulus_bar * 1e5,
+        bulk_modulus_pa: BAR.to_si(args.bulk_modulus_bar),
         reaches: args.reaches,
         far_end: match args.ends {
             Ends::ClosedClosed => FarEnd::Closed,
@@ -94,7 +95,7 @@ pub fn run(args: LineArgs) -> Result<(), String> {
         initial_pressure_pa: p0,
         tap_position_m: 0.0,
         // The orifice is not used by these ends; keep it valid for any bore.
-        orifice_diameter_m: (args.diameter_mm * 1e-3).min(1.72e-3),
+        orifice_diameter_m: (MM.to_si(args.diameter_mm)).min(1.72e-3),
         ..LineParams::default()
     };
     let mut line = DeliveryLine::new(params.clone()).map_err(|e| {

@@ -4,6 +4,7 @@
 //! Table 8 comparison and the plots of Figures 38-41.
 
 use crate::plot::Series;
+use gearpump::config::units::{BAR, L_PER_MIN, MM};
 use gearpump::config::{Plate, PortSide};
 use gearpump::optimize::{
     exhaustive_search, groove_evaluations, parse_points, refine, Design, Evaluator, MeshWindow,
@@ -253,7 +254,7 @@ pub fn run(args: OptimizeArgs) -> Result<(), String> {
     let settings = SimulationSettings {
         points,
         p_in_bar: args.p_in,
-        cavitation_pressure: args.cavitation_bar.map(|b| b * 1e5),
+        cavitation_pressure: args.cavitation_bar.map(|b| BAR.to_si(b)),
         weights: SimulationWeights {
             peak: args.weight_peak,
             nonuniformity: args.weight_ripple,
@@ -426,12 +427,12 @@ fn point_rows(points: &[PointMetrics]) -> Vec<PointRow> {
         .map(|m| PointRow {
             speed_rpm: m.point.speed_rpm,
             p_out_bar: m.point.p_out_bar,
-            mean_flow_l_min: m.mean_flow * 6e4,
+            mean_flow_l_min: L_PER_MIN.from_si(m.mean_flow),
             volumetric_efficiency: m.volumetric_efficiency,
             flow_nonuniformity: m.flow_nonuniformity,
-            peak_pressure_g_bar: m.peak_pressure[0] / 1e5,
-            peak_pressure_n_bar: m.peak_pressure[1] / 1e5,
-            min_pressure_bar: m.min_pressure / 1e5,
+            peak_pressure_g_bar: BAR.from_si(m.peak_pressure[0]),
+            peak_pressure_n_bar: BAR.from_si(m.peak_pressure[1]),
+            min_pressure_bar: BAR.from_si(m.min_pressure),
             revolutions: m.revolutions,
             periodic_steady_state: m.converged,
         })
@@ -543,7 +544,7 @@ fn simulation_stage(
         rejected_by_constraints: result.rejected,
         failed: result.failed,
         max_overlap_deg: args.max_overlap_deg,
-        cavitation_threshold_bar: evaluator.cavitation_pressure / 1e5,
+        cavitation_threshold_bar: BAR.from_si(evaluator.cavitation_pressure),
         weights: [w.peak, w.nonuniformity, w.cavitation, w.leakage],
         seconds,
         designs: table,
@@ -641,7 +642,7 @@ fn plot_pressures(
                 .map(|(a, p)| {
                     // angle relative to the chamber's minimum volume, in (-180, 180]
                     let d = (a.to_degrees() - centre + 540.0).rem_euclid(360.0) - 180.0;
-                    (d, p / 1e5)
+                    (d, BAR.from_si(*p))
                 })
                 .filter(|(d, _)| d.abs() <= 45.0)
                 .collect::<Vec<_>>();
@@ -690,7 +691,7 @@ fn plot_ripple(
                 .angle
                 .iter()
                 .zip(&m.delivery_flow)
-                .map(|(a, q)| (a.to_degrees() - (end - pitch), q * 6e4))
+                .map(|(a, q)| (a.to_degrees() - (end - pitch), L_PER_MIN.from_si(*q)))
                 .filter(|(a, _)| *a >= 0.0)
                 .collect(),
         }
@@ -730,7 +731,10 @@ fn plot_plates(
         .map_err(|e| e.to_string())?;
     let delta = tables.summary.helix_shift_rad;
     let phi = window.chambers[0].phi_min;
-    let (a, m) = (pair.center_distance * 1e3, pair.normal_module * 1e3);
+    let (a, m) = (
+        MM.from_si(pair.center_distance),
+        MM.from_si(pair.normal_module),
+    );
     let path = &args.out.join("grooves.png");
     let err = |e: &dyn std::fmt::Display| format!("cannot draw {}: {e}", path.display());
     let root = BitMapBackend::new(path, (1400, 700)).into_drawing_area();
@@ -765,7 +769,7 @@ fn plot_plates(
             let mut pts: Vec<(f64, f64)> = pair
                 .placed_outline(gear, section, 0.0)
                 .iter()
-                .map(|p| (p[0] * 1e3, p[1] * 1e3))
+                .map(|p| (MM.from_si(p[0]), MM.from_si(p[1])))
                 .collect();
             pts.push(pts[0]);
             chart
@@ -786,7 +790,7 @@ fn plot_plates(
                     design.plate(plate).rectangle(port),
                     port,
                 );
-                let [x0, x1, y0, y1] = r.map(|v| v * 1e3);
+                let [x0, x1, y0, y1] = r.map(|v| MM.from_si(v));
                 let pts = vec![(x0, y0), (x1, y0), (x1, y1), (x0, y1), (x0, y0)];
                 chart
                     .draw_series(std::iter::once(PathElement::new(

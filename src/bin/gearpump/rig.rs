@@ -3,12 +3,12 @@
 use crate::plot::{line_chart, Series};
 use crate::simulate::check_flag;
 use clap::Args;
+use gearpump::config::units::{BAR, L_PER_MIN, MM, REV_PER_MIN};
 use gearpump::geometry::surface_tables;
 use gearpump::line::LineParams;
 use gearpump::model::ModelParameters;
 use gearpump::rig::{run_rig, RigSettings};
 use serde::Serialize;
-use std::f64::consts::TAU;
 use std::path::PathBuf;
 use std::sync::Arc;
 
@@ -88,8 +88,8 @@ pub fn run(args: RigArgs) -> Result<(), String> {
     )?;
     let line = LineParams {
         length_m: args.length_m,
-        inner_diameter_m: args.diameter_mm * 1e-3,
-        orifice_diameter_m: args.orifice_mm * 1e-3,
+        inner_diameter_m: MM.to_si(args.diameter_mm),
+        orifice_diameter_m: MM.to_si(args.orifice_mm),
         tap_position_m: args.tap_m,
         reaches: args.reaches,
         ..LineParams::default()
@@ -98,9 +98,9 @@ pub fn run(args: RigArgs) -> Result<(), String> {
     let model = ModelParameters::default();
     let tables = Arc::new(surface_tables(&pump, model.table_step).map_err(|e| e.to_string())?);
     let settings = RigSettings {
-        omega: args.speed_rpm * TAU / 60.0,
-        p_inlet: args.p_in_bar * 1e5,
-        p_tank: args.p_tank_bar * 1e5,
+        omega: REV_PER_MIN.to_si(args.speed_rpm),
+        p_inlet: BAR.to_si(args.p_in_bar),
+        p_tank: BAR.to_si(args.p_tank_bar),
         line,
         settle_revolutions: args.settle_revs,
         record_revolutions: args.record_revs,
@@ -110,13 +110,13 @@ pub fn run(args: RigArgs) -> Result<(), String> {
     let report = RigReport {
         speed_rpm: args.speed_rpm,
         orifice_mm: args.orifice_mm,
-        mean_delivery_pressure_bar: r.mean_delivery_pressure / 1e5,
-        mean_flow_l_min: r.mean_flow * 6e4,
-        mean_tap_pressure_bar: r.mean_tap_pressure / 1e5,
-        tap_ripple_peak_to_peak_bar: r.tap_ripple_peak_to_peak / 1e5,
+        mean_delivery_pressure_bar: BAR.from_si(r.mean_delivery_pressure),
+        mean_flow_l_min: L_PER_MIN.from_si(r.mean_flow),
+        mean_tap_pressure_bar: BAR.from_si(r.mean_tap_pressure),
+        tap_ripple_peak_to_peak_bar: BAR.from_si(r.tap_ripple_peak_to_peak),
         ripple_fundamental_hz: r.ripple_fundamental,
         tooth_passing_frequency_hz: r.tooth_passing_frequency,
-        harmonics_bar: r.harmonics.map(|h| h / 1e5),
+        harmonics_bar: r.harmonics.map(|h| BAR.from_si(h)),
         coupling_step_s: r.coupling_step,
         simulated_time_s: r.simulated_time,
         wall_time_s: r.wall_time_s,
@@ -164,7 +164,7 @@ pub fn run(args: RigArgs) -> Result<(), String> {
                         .iter()
                         .zip(&r.tap_pressure)
                         .filter(|(t, _)| **t >= from)
-                        .map(|(t, p)| ((t - t0) * 1e3, p / 1e5))
+                        .map(|(t, p)| ((t - t0) * 1e3, BAR.from_si(*p)))
                         .collect(),
                 }],
             )?;

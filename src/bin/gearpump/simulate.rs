@@ -3,6 +3,7 @@
 
 use crate::plot::{line_chart, Series};
 use clap::Args;
+use gearpump::config::units::{BAR, CM3, L_PER_MIN, REV_PER_MIN, UM};
 use gearpump::fmu::RunSummary;
 use gearpump::geometry::{surface_tables, SurfaceTables};
 use gearpump::mechanics::micromotion::{MicromotionMode, MicromotionReport};
@@ -15,7 +16,6 @@ use gearpump::PumpDefinition;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 use serde::Serialize;
-use std::f64::consts::TAU;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -208,14 +208,14 @@ const PROGRESS_AFTER: Duration = Duration::from_secs(2);
 
 /// Largest `--speed` [rev/min]: the model's largest shaft speed, whole rev/min.
 fn max_speed_rpm() -> f64 {
-    (MAX_SHAFT_SPEED * 60.0 / TAU).floor()
+    (REV_PER_MIN.from_si(MAX_SHAFT_SPEED)).floor()
 }
 
 /// The model parameters for an operating point: `--rtol` tightened to [`LOW_SPEED_RTOL`]
 /// below [`LOW_SPEED_RPM`].
 pub fn parameters_for(parameters: &ModelParameters, inputs: Inputs) -> ModelParameters {
     let mut p = parameters.clone();
-    if inputs.omega * 60.0 / TAU < LOW_SPEED_RPM {
+    if REV_PER_MIN.from_si(inputs.omega) < LOW_SPEED_RPM {
         p.rtol = p.rtol.min(LOW_SPEED_RTOL);
     }
     p
@@ -226,9 +226,9 @@ pub fn operating_inputs(speed_rpm: f64, p_in_bar: f64, p_out_bar: f64) -> Result
     check_flag("--p-in", p_in_bar, 0.05, 1000.0, "bar (absolute)")?;
     check_flag("--p-out", p_out_bar, 0.05, 1000.0, "bar (absolute)")?;
     Ok(Inputs {
-        p_inlet: p_in_bar * 1e5,
-        p_outlet: p_out_bar * 1e5,
-        omega: speed_rpm * TAU / 60.0,
+        p_inlet: BAR.to_si(p_in_bar),
+        p_outlet: BAR.to_si(p_out_bar),
+        omega: REV_PER_MIN.to_si(speed_rpm),
     })
 }
 
@@ -262,7 +262,10 @@ pub fn run_point(
                 shown = true;
             }
             bar.set_position(done);
-            bar.set_message(format!("mean delivery flow {:.4} L/min", q * 6e4));
+            bar.set_message(format!(
+                "mean delivery flow {:.4} L/min",
+                L_PER_MIN.from_si(q)
+            ));
         });
     bar.finish_and_clear();
     let mut steady = steady.map_err(|e| e.to_string())?;
@@ -394,7 +397,7 @@ impl PointReport {
 
     /// The one body of both summaries: the outputs by their names of the catalogue.
     fn from_outputs(o: &OutputValues, run: RunFacts) -> Self {
-        let rpm = as_given(run.omega * 60.0 / TAU);
+        let rpm = as_given(REV_PER_MIN.from_si(run.omega));
         let revs = run.revolutions;
         let (p_in, p_out) = (run.p_inlet, run.p_outlet);
         // The bearing operating point of gear G or N where a film carries the load.
@@ -404,23 +407,23 @@ impl PointReport {
         };
         let um = |gear: &str| {
             [
-                o.real(&format!("{gear}.centre.x")) * 1e6,
-                o.real(&format!("{gear}.centre.y")) * 1e6,
+                UM.from_si(o.real(&format!("{gear}.centre.x"))),
+                UM.from_si(o.real(&format!("{gear}.centre.y"))),
             ]
         };
         let count = |name: &str| o.integer(name).max(0) as u64;
         let (steps, rhs) = (count("solver.steps"), count("solver.rhs_evaluations"));
         PointReport {
             speed_rpm: rpm,
-            p_in_bar: as_given(p_in / 1e5),
-            p_out_bar: as_given(p_out / 1e5),
-            mean_delivery_flow_l_min: o.real("Q_mean") * 6e4,
-            mean_suction_flow_l_min: o.real("Q_suction_mean") * 6e4,
+            p_in_bar: as_given(BAR.from_si(p_in)),
+            p_out_bar: as_given(BAR.from_si(p_out)),
+            mean_delivery_flow_l_min: L_PER_MIN.from_si(o.real("Q_mean")),
+            mean_suction_flow_l_min: L_PER_MIN.from_si(o.real("Q_suction_mean")),
             theoretical_flow_l_min: o.real("displacement") * rpm * 1e3,
             volumetric_efficiency: o.real("eta_v"),
             flow_nonuniformity: o.real("flow_nonuniformity"),
-            max_chamber_pressure_bar: o.real("p_chamber_max") / 1e5,
-            min_chamber_pressure_bar: o.real("p_chamber_min") / 1e5,
+            max_chamber_pressure_bar: BAR.from_si(o.real("p_chamber_max")),
+            min_chamber_pressure_bar: BAR.from_si(o.real("p_chamber_min")),
             max_released_gas_fraction: o.real("gas_fraction_max"),
             released_gas_span_deg: o.real("gas_release_span").to_degrees(),
             mean_torque_n_m: o.real("tau_mean"),
@@ -436,13 +439,13 @@ impl PointReport {
             drive_bearing_load_angle_deg: o.real("G.bearing.angle").to_degrees(),
             drive_eccentricity_ratio: film("G", "bearing.eccentricity", |x| x),
             drive_attitude_angle_deg: film("G", "bearing.attitude", f64::to_degrees),
-            drive_min_film_thickness_um: film("G", "bearing.h_min", |x| x * 1e6),
+            drive_min_film_thickness_um: film("G", "bearing.h_min", |x| UM.from_si(x)),
             drive_axial_force_n: o.real("G.F_z_mean"),
             driven_bearing_load_n: o.real("N.bearing.F"),
             driven_bearing_load_angle_deg: o.real("N.bearing.angle").to_degrees(),
             driven_eccentricity_ratio: film("N", "bearing.eccentricity", |x| x),
             driven_attitude_angle_deg: film("N", "bearing.attitude", f64::to_degrees),
-            driven_min_film_thickness_um: film("N", "bearing.h_min", |x| x * 1e6),
+            driven_min_film_thickness_um: film("N", "bearing.h_min", |x| UM.from_si(x)),
             driven_axial_force_n: o.real("N.F_z_mean"),
             drive_centre_offset_um: um("G"),
             driven_centre_offset_um: um("N"),
@@ -459,7 +462,7 @@ impl PointReport {
             rhs_per_step: rhs as f64 / steps.max(1) as f64,
             jacobian_evaluations: count("solver.jacobian_evaluations"),
             error_test_failures: count("solver.error_test_failures"),
-            displacement_cm3: o.real("displacement") * 1e6,
+            displacement_cm3: CM3.from_si(o.real("displacement")),
             wall_time_s: run.wall,
             rtol: run.rtol,
             torque_terms_neglected: TORQUE_TERMS_NEGLECTED,
@@ -505,7 +508,7 @@ fn write_plots(dir: &Path, model: &PumpModel) -> Result<Vec<PathBuf>, String> {
                 .angle
                 .iter()
                 .zip(&tr.delivery_flow)
-                .map(|(a, q)| (a.to_degrees(), q * 6e4))
+                .map(|(a, q)| (a.to_degrees(), L_PER_MIN.from_si(*q)))
                 .collect(),
         }],
     )?;
@@ -522,7 +525,7 @@ fn write_plots(dir: &Path, model: &PumpModel) -> Result<Vec<PathBuf>, String> {
                     .angle
                     .iter()
                     .zip(&tr.chamber_pressure)
-                    .map(|(a, p)| (a.to_degrees(), p / 1e5))
+                    .map(|(a, p)| (a.to_degrees(), BAR.from_si(*p)))
                     .collect(),
             },
             // The angles at which G0 holds released gas (below the gas saturation pressure).
@@ -540,7 +543,7 @@ fn write_plots(dir: &Path, model: &PumpModel) -> Result<Vec<PathBuf>, String> {
                     .iter()
                     .zip(&tr.chamber_pressure)
                     .filter(|(_, &p)| model.network().fluid.released_gas_fraction(p) > 0.0)
-                    .map(|(a, p)| (a.to_degrees(), p / 1e5))
+                    .map(|(a, p)| (a.to_degrees(), BAR.from_si(*p)))
                     .collect(),
             },
         ],

@@ -1,6 +1,7 @@
 //! `gearpump tables`: build the surface tables of a pump, print a summary, write
 //! `summary.json`, one CSV per table family, and optionally plots and an animation.
 
+use gearpump::config::units::{CM3, MM};
 use gearpump::geometry::kinematics::{
     integral, kinematic_flow, kinematic_flow_single_flank, nonuniformity, single_flank_displacement,
 };
@@ -96,17 +97,18 @@ pub fn run(o: Options) -> Result<(), String> {
         pump: pump.name.clone(),
         samples: tables.samples(),
         dphi_deg: tables.dphi.to_degrees(),
-        displacement_cm3: tables.displacement_m3 * 1e6,
-        displacement_single_flank_formula_cm3: pair.displacement_single_flank_formula() * 1e6,
-        displacement_upper_bound_cm3: pair.displacement_upper_bound() * 1e6,
-        displacement_single_flank_cm3: single_flank_displacement(&tables) * 1e6,
-        center_distance_mm: s.center_distance_m * 1e3,
-        backlash_mm: pair.backlash * 1e3,
-        tip_radius_mm: s.tip_radius_m * 1e3,
-        tip_shortening_mm: pair.tip_shortening * 1e3,
-        root_radius_mm: s.root_radius_m * 1e3,
-        base_radius_mm: s.base_radius_m * 1e3,
-        bore_radius_mm: s.bore_radius_m * 1e3,
+        displacement_cm3: CM3.from_si(tables.displacement_m3),
+        displacement_single_flank_formula_cm3: CM3
+            .from_si(pair.displacement_single_flank_formula()),
+        displacement_upper_bound_cm3: CM3.from_si(pair.displacement_upper_bound()),
+        displacement_single_flank_cm3: CM3.from_si(single_flank_displacement(&tables)),
+        center_distance_mm: MM.from_si(s.center_distance_m),
+        backlash_mm: MM.from_si(pair.backlash),
+        tip_radius_mm: MM.from_si(s.tip_radius_m),
+        tip_shortening_mm: MM.from_si(pair.tip_shortening),
+        root_radius_mm: MM.from_si(s.root_radius_m),
+        base_radius_mm: MM.from_si(s.base_radius_m),
+        bore_radius_mm: MM.from_si(s.bore_radius_m),
         working_pressure_angle_deg: s.working_pressure_angle_rad.to_degrees(),
         transverse_contact_ratio: s.transverse_contact_ratio,
         overlap_ratio: s.overlap_ratio,
@@ -119,7 +121,7 @@ pub fn run(o: Options) -> Result<(), String> {
         kinematic_flow_nonuniformity_single_flank: nonuniformity(&kinematic_flow_single_flank(
             &tables,
         )),
-        kinematic_displacement_cm3: integral(&q, tables.dphi) * 1e6,
+        kinematic_displacement_cm3: CM3.from_si(integral(&q, tables.dphi)),
         groove_outline_area_mm2: lay
             .grooves
             .iter()
@@ -480,8 +482,8 @@ fn animate(
     let z = pair.teeth;
     let pitch_deg = 360.0 / z as f64;
     let frames = (2.0 * pitch_deg).round() as usize;
-    let a = pair.center_distance * 1e3;
-    let r = pair.bore_radius * 1e3;
+    let a = MM.from_si(pair.center_distance);
+    let r = MM.from_si(pair.bore_radius);
     let (w, hgt) = (
         1000u32,
         ((2.0 * r + 4.0) / (a + 2.0 * r + 4.0) * 1000.0) as u32,
@@ -500,7 +502,7 @@ fn animate(
             )
             .margin(5)
             .build_cartesian_2d((-r - 2.0)..(a + r + 2.0), (-r - 2.0)..(r + 2.0))?;
-        let mm = |p: &[f64; 2]| (p[0] * 1e3, p[1] * 1e3);
+        let mm = |p: &[f64; 2]| (MM.from_si(p[0]), MM.from_si(p[1]));
         for (gear, regions) in [(0, &reg.drive), (1, &reg.driven)] {
             for (k, mp) in regions.iter().enumerate() {
                 let color = chamber_color(gear, k, z);
@@ -509,7 +511,7 @@ fn animate(
                         .exterior()
                         .0
                         .iter()
-                        .map(|c| (c.x * 1e3, c.y * 1e3))
+                        .map(|c| (MM.from_si(c.x), MM.from_si(c.y)))
                         .collect();
                     chart.draw_series(std::iter::once(Polygon::new(pts, color.filled())))?;
                 }
