@@ -268,7 +268,7 @@ pub trait FmuModel {
     ) -> Result<Option<String>, String>;
     /// Leave initialisation: apply the parameters, build what the model needs.
     fn exit_initialization(&mut self) -> Result<(), String>;
-    /// Current communication time [s].
+    /// Current communication time \[s\].
     fn time(&self) -> f64;
     /// Advance from `time()` by `h` > 0. `Err` = the model is unusable.
     fn do_step(&mut self, h: f64) -> Result<StepOutcome, String>;

@@ -195,7 +195,7 @@ pub enum Coupling {
 #[derive(Debug, Clone)]
 pub struct CoupledSettings {
     pub coupling: Coupling,
-    /// Shaft speed [rad/s], inlet and tank pressure [Pa].
+    /// Shaft speed [rad/s], inlet and tank pressure \[Pa\].
     pub omega: f64,
     pub p_inlet: f64,
     pub p_tank: f64,
@@ -205,9 +205,9 @@ pub struct CoupledSettings {
     /// has that volume itself and the line's must be 0).
     pub line: crate::line::LineParams,
     pub initial_flow: f64,
-    /// Communication step [s].
+    /// Communication step \[s\].
     pub step: f64,
-    /// Time run before recording [s] and recorded time [s].
+    /// Time run before recording \[s\] and recorded time \[s\].
     pub settle: f64,
     pub record: f64,
 }

@@ -84,9 +84,9 @@ pub struct Connection {
 /// Boundary conditions and speed at one instant.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Operating {
-    /// Inlet port pressure, absolute [Pa].
+    /// Inlet port pressure, absolute \[Pa\].
     pub p_inlet: f64,
-    /// Outlet port pressure, absolute [Pa].
+    /// Outlet port pressure, absolute \[Pa\].
     pub p_outlet: f64,
     /// Driving-shaft speed [rad/s].
     pub omega: f64,
@@ -166,7 +166,7 @@ pub struct Network {
     pub drain_pressure: f64,
     pub lateral_gap: f64,
     pub shaft_radius: f64,
-    /// Displacement of each gear's centre from its bore centre [m] (G, N), from the
+    /// Displacement of each gear's centre from its bore centre \[m\] (G, N), from the
     /// journal bearings (micromotion, thesis Eq. 85-86). It changes the local tip gaps.
     pub centre_offsets: [[f64; 2]; 2],
     /// Column stem of each groove in the tables' CSV files (`groove{i}_{plate}_{port}`).
@@ -508,7 +508,7 @@ impl Network {
             .collect()
     }
 
-    /// Local radial clearance at the tip of tooth k of `gear` [m]: the table's (centred)
+    /// Local radial clearance at the tip of tooth k of `gear` \[m\]: the table's (centred)
     /// gap, or with the gear centre displaced, R - |e + r_a u| (`SurfaceTables::
     /// tip_gap_eccentric`). Bounded below by 0.5 um: a tip touching the bore is outside what
     /// the film model describes.
@@ -590,7 +590,7 @@ impl Network {
         }
     }
 
-    /// Covered length of the tip land of tooth `k` of `gear` (Eq. 6 l_tip) [m], smoothed as
+    /// Covered length of the tip land of tooth `k` of `gear` (Eq. 6 l_tip) \[m\], smoothed as
     /// the right-hand side reads it.
     #[inline]
     pub fn tip_sealing_length(&self, gear: Gear, loc: (usize, usize, f64)) -> f64 {
@@ -606,7 +606,7 @@ impl Network {
         }
     }
 
-    /// Chamber volumes [m3] and dV/dphi [m3/rad] at shaft angle `phi`.
+    /// Chamber volumes \[m3\] and dV/dphi [m3/rad] at shaft angle `phi`.
     pub fn volumes(&self, phi: f64, volume: &mut [f64], dvolume: &mut [f64]) {
         let t = &self.tables;
         let n = t.samples();
@@ -621,7 +621,7 @@ impl Network {
         }
     }
 
-    /// Fluid mass stored in the chambers [kg].
+    /// Fluid mass stored in the chambers \[kg\].
     pub fn stored_mass(&self, phi: f64, pressures: &[f64]) -> f64 {
         let n = self.chambers();
         let (mut v, mut dv) = (vec![0.0; n], vec![0.0; n]);
@@ -651,7 +651,7 @@ impl Network {
         self.tip_gaps(phi, &scratch.loc, &mut scratch.tip_gap);
     }
 
-    /// The pressure at density `rho` [Pa] and the density state there (the tabulated
+    /// The pressure at density `rho` \[Pa\] and the density state there (the tabulated
     /// inverse of the fluid's density law, `eos`).
     #[inline]
     pub fn pressure_at_density(&self, rho: f64) -> (f64, DensityState) {

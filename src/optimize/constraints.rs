@@ -41,12 +41,12 @@ pub const SHORT_CIRCUIT_AREA: f64 = 1e-3;
 /// Where the design opens an outlet -> inlet path.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ShortCircuit {
-    /// Longest run of consecutive table angles with a path, times the table step [rad]
+    /// Longest run of consecutive table angles with a path, times the table step \[rad\]
     /// (0: no angle has one).
     pub longest: f64,
     /// Table angles with a path over one revolution.
     pub angles: usize,
-    /// The first angle of the longest run [rad] (0 when there is none).
+    /// The first angle of the longest run \[rad\] (0 when there is none).
     pub at: f64,
     /// Table angles where the ports and gears alone (no groove) connect outlet and inlet:
     /// not the grooves' doing, not counted above.
@@ -194,7 +194,7 @@ impl PlateLimits {
         }
     }
 
-    /// How far the plate's grooves reach beyond the plate or into a shaft bore [m_n]
+    /// How far the plate's grooves reach beyond the plate or into a shaft bore \[m_n\]
     /// (0: they fit).
     pub fn plate_violation(&self, p: &PlateDesign) -> f64 {
         let m = self.module;

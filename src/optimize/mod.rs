@@ -14,7 +14,7 @@
 //!   table angle; grooves inside the plate and clear of the shaft bores.
 //! * [`simulation`]: one design simulated (`PumpModel` to periodic steady state at each
 //!   operating point) and the simulation stage's objective.
-//! * [`refine`]: the simulation stage, argmin's particle swarm from the geometric optimum.
+//! * [`refine`](mod@refine): the simulation stage, argmin's particle swarm from the geometric optimum.
 
 use crate::error::GeometryError;
 

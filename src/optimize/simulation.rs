@@ -92,16 +92,16 @@ impl Default for SimulationWeights {
 #[derive(Debug, Clone, PartialEq)]
 pub struct SimulationSettings {
     pub points: Vec<OperatingPoint>,
-    /// Inlet pressure, absolute [bar].
+    /// Inlet pressure, absolute \[bar\].
     pub p_in_bar: f64,
     /// Model settings (table step, tolerance), the same for every design.
     pub parameters: ModelParameters,
     pub max_revolutions: u64,
     pub steady_tolerance: f64,
-    /// Cavitation threshold [Pa]; `None`: the fluid's gas saturation pressure.
+    /// Cavitation threshold \[Pa\]; `None`: the fluid's gas saturation pressure.
     pub cavitation_pressure: Option<f64>,
     pub weights: SimulationWeights,
-    /// Longest allowed outlet -> inlet path [rad] (0: none at any table angle).
+    /// Longest allowed outlet -> inlet path \[rad\] (0: none at any table angle).
     pub max_overlap: f64,
 }
 
@@ -132,13 +132,13 @@ pub struct PointMetrics {
     pub mean_flow: f64,
     pub volumetric_efficiency: f64,
     pub flow_nonuniformity: f64,
-    /// Highest pressure of a G chamber and of an N chamber [Pa].
+    /// Highest pressure of a G chamber and of an N chamber \[Pa\].
     pub peak_pressure: [f64; 2],
-    /// Lowest chamber pressure [Pa].
+    /// Lowest chamber pressure \[Pa\].
     pub min_pressure: f64,
     pub revolutions: u64,
     pub converged: bool,
-    /// Shaft angle within the revolution [rad], pressure of G0 and N0 [Pa], delivery flow
+    /// Shaft angle within the revolution \[rad\], pressure of G0 and N0 \[Pa\], delivery flow
     /// [m3/s], every table step of the last revolution.
     pub angle: Vec<f64>,
     pub pressure: [Vec<f64>; 2],
@@ -148,7 +148,7 @@ pub struct PointMetrics {
 /// A design judged.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Outcome {
-    /// Grooves beyond the plate or into a shaft bore by this much [m_n] (not simulated).
+    /// Grooves beyond the plate or into a shaft bore by this much \[m_n\] (not simulated).
     OutsidePlate(f64),
     /// An outlet -> inlet path longer than allowed (not simulated).
     ShortCircuit(ShortCircuit),
@@ -165,7 +165,7 @@ pub struct Evaluator {
     pub pump: PumpDefinition,
     pub limits: PlateLimits,
     pub settings: SimulationSettings,
-    /// Cavitation threshold in use [Pa].
+    /// Cavitation threshold in use \[Pa\].
     pub cavitation_pressure: f64,
 }
 
