@@ -3,7 +3,7 @@
 //! pressure, beside the ideal values n a / (2 L) or (2n - 1) a / (4 L).
 
 use clap::{Args, ValueEnum};
-use gearpump::config::units::{BAR, MM};
+use gearpump::config::units::{BAR, L_PER_MIN, MM};
 use gearpump::line::{spectral_peaks, DeliveryLine, FarEnd, LineParams};
 
 /// End conditions for the natural-frequency run. The pump end is a flow boundary (no lumped
@@ -70,7 +70,7 @@ pub fn run(args: LineArgs) -> Result<(), String> {
             args.round_trips
         ));
     }
-    let q_step = args.flow_step_l_min / 60_000.0;
+    let q_step = L_PER_MIN.to_si(args.flow_step_l_min);
     if !(q_step.is_finite() && q_step != 0.0 && q_step.abs() <= 1.0) {
         return Err(format!(
             "--flow-step-l-min = {} is out of range: must be non-zero and at most 60000 in magnitude",
