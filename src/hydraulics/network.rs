@@ -129,6 +129,13 @@ pub struct Scratch {
     /// Jacobian-vector products (n of them per Jacobian) visit only these (most orifices
     /// are closed at any angle).
     active: Vec<u32>,
+    /// The active connections at each extended node, in `active` order (CSR: those of
+    /// node i are `incident[incident_start[i]..incident_start[i + 1]]`), built on the first
+    /// Jacobian-vector product after an evaluation: the Jacobian is assembled from unit
+    /// vectors, and a unit vector moves only the connections at its node.
+    incident_start: Vec<u32>,
+    incident: Vec<u32>,
+    incidence_built: bool,
     /// Pressure, density and net mass inflow of the extended nodes (chambers, then inlet,
     /// outlet, drain).
     ext_p: Vec<f64>,
@@ -577,6 +584,9 @@ impl Network {
             capacity_inv: vec![0.0; n],
             tip_gap: vec![0.0; n],
             active: Vec::with_capacity(self.connections.len()),
+            incident_start: vec![0; n + 4],
+            incident: Vec::with_capacity(2 * self.connections.len()),
+            incidence_built: false,
             ext_p: vec![0.0; n + 3],
             ext_rho: vec![0.0; n + 3],
             ext_net: vec![0.0; n + 3],
@@ -697,6 +707,7 @@ impl Network {
         scratch.ext_rho[..n].copy_from_slice(&scratch.rho);
         scratch.ext_net.iter_mut().for_each(|m| *m = 0.0);
         scratch.active.clear();
+        scratch.incidence_built = false;
         let s = &self.tables.summary;
         let tip_speed = op.omega * s.tip_radius_m;
         let constant_viscosity = self.fluid.viscosity_pressure_coefficient == 0.0;
@@ -844,10 +855,36 @@ impl Network {
     /// approximate Jacobian, and the conservation of mass does not depend on it.
     /// `outlet_dp` is the perturbation of the outlet pressure that goes with `v` (zero when
     /// the outlet pressure is prescribed; the port volume's when it is a state).
-    pub fn jvp(&self, scratch: &Scratch, v: &[f64], out: &mut [f64], outlet_dp: f64) -> [f64; 3] {
+    pub fn jvp(
+        &self,
+        scratch: &mut Scratch,
+        v: &[f64],
+        out: &mut [f64],
+        outlet_dp: f64,
+    ) -> [f64; 3] {
         let n = self.chambers();
         out[..n].iter_mut().for_each(|o| *o = 0.0);
         let mut boundary = [0.0; 3];
+        // A perturbation of one node only (a unit vector: a column of the Jacobian) moves
+        // only the connections at that node; every other term is exactly zero, so visiting
+        // those alone gives the same bits.
+        let mut moved = v
+            .iter()
+            .enumerate()
+            .filter(|(_, x)| **x != 0.0)
+            .map(|(i, _)| i);
+        let single = match (moved.next(), moved.next(), outlet_dp != 0.0) {
+            // No chamber and no outlet moved (the columns of the shaft angle and the
+            // quadratures): nothing flows differently.
+            (None, None, false) => return boundary,
+            (Some(i), None, false) => Some(i),
+            (None, None, true) => Some(n + 1),
+            _ => None,
+        };
+        if single.is_some() {
+            self.build_incidence(scratch);
+        }
+        let scratch = &*scratch;
         // Pressure perturbation of each extended node: chambers from their masses, the
         // outlet from `outlet_dp`, the inlet and drain none.
         let dp_of = |i: usize| {
@@ -859,7 +896,14 @@ impl Network {
                 0.0
             }
         };
-        for &index in &scratch.active {
+        let visited = match single {
+            Some(i) => {
+                let (a, b) = (scratch.incident_start[i], scratch.incident_start[i + 1]);
+                &scratch.incident[a as usize..b as usize]
+            }
+            None => &scratch.active[..],
+        };
+        for &index in visited {
             let index = index as usize;
             let c = &self.compiled[index];
             let (ia, ib) = (c.a as usize, c.b as usize);
@@ -881,6 +925,36 @@ impl Network {
             }
         }
         boundary
+    }
+
+    /// The active connections of every extended node (counting sort of `active` by both
+    /// ends, keeping its order), once per linearisation.
+    fn build_incidence(&self, scratch: &mut Scratch) {
+        if scratch.incidence_built {
+            return;
+        }
+        let start = &mut scratch.incident_start;
+        start.iter_mut().for_each(|s| *s = 0);
+        for &index in &scratch.active {
+            let c = &self.compiled[index as usize];
+            start[c.a as usize + 1] += 1;
+            start[c.b as usize + 1] += 1;
+        }
+        for i in 1..start.len() {
+            start[i] += start[i - 1];
+        }
+        let total = start[start.len() - 1] as usize;
+        scratch.incident.clear();
+        scratch.incident.resize(total, 0);
+        let mut next: Vec<u32> = start[..start.len() - 1].to_vec();
+        for &index in &scratch.active {
+            let c = &self.compiled[index as usize];
+            for end in [c.a as usize, c.b as usize] {
+                scratch.incident[next[end] as usize] = index;
+                next[end] += 1;
+            }
+        }
+        scratch.incidence_built = true;
     }
 
     /// A description of every control volume and connection, for `network.json`.

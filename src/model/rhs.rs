@@ -165,9 +165,12 @@ impl Shared {
             None => None,
         };
         let outlet_dp = port.map_or(0.0, |(.., dp)| dp);
-        let b = self
-            .network
-            .jvp(&self.scratch, &v[1..1 + n], &mut out[1..1 + n], outlet_dp);
+        let b = self.network.jvp(
+            &mut self.scratch,
+            &v[1..1 + n],
+            &mut out[1..1 + n],
+            outlet_dp,
+        );
         let inputs = self.ramp.at(t);
         let rho_in = self.scratch.boundary_density(fluid, 0, inputs.p_inlet).rho;
         // The quadrature rows, so that the linear invariant (mass) holds for every Newton
