@@ -11,9 +11,10 @@
 //! non-uniformity within 3 %, see below).
 //! (Measured figures are printed: `cargo test --release --test accuracy -- --nocapture`.)
 
+mod common;
+
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common};
-use gearpump::fmu::{default_library, package_pump_fmu};
 use gearpump::geometry::build_tables;
 use gearpump::model::{Inputs, ModelParameters, PumpModel, RevolutionStats, RevolutionTrace};
 use gearpump::variables::vr;
@@ -114,21 +115,9 @@ fn default_settings_match_the_reference_solution() {
 
 #[test]
 fn the_fmu_at_1e4_and_1e3_s_steps_matches_the_reference_solution() {
-    let lib = default_library().expect("target/release/libgearpump.so (cargo test --release)");
-    let dir = std::env::temp_dir().join(format!("gearpump-accuracy-{}", std::process::id()));
-    let fmu = package_pump_fmu(&PumpDefinition::reference(), &lib, &dir).unwrap();
-    let import: Fmi2Import = fmi::import::from_path(&fmu).unwrap();
+    let import: Fmi2Import = fmi::import::from_path(common::pump_fmu()).unwrap();
     for h in [1e-4, 1e-3] {
-        let mut inst = import.instantiate_cs("accuracy", false, true).unwrap();
-        inst.setup_experiment(None, 0.0, None).unwrap();
-        let i = inputs();
-        inst.set_real(
-            &[vr::INLET_P, vr::OUTLET_P, vr::SHAFT_W],
-            &[i.p_inlet, i.p_outlet, i.omega],
-        )
-        .unwrap();
-        inst.enter_initialization_mode().unwrap();
-        inst.exit_initialization_mode().unwrap();
+        let mut inst = common::started(&import, "accuracy", inputs());
         // Four revolutions: the last is at periodic steady state (simulate needs three).
         let steps = (4.0 * TAU / OMEGA / h).ceil() as usize + 1;
         let mut t = 0.0;
@@ -162,5 +151,4 @@ fn the_fmu_at_1e4_and_1e3_s_steps_matches_the_reference_solution() {
         // 5.4 %, tests/fmu_cli.rs); bounded at 3 %.
         check_revolution(&format!("GearPump.fmu at {h:e} s"), &stats, 0.03);
     }
-    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -83,17 +83,7 @@ fn assert_logged(name: &str, fragments: &[&str]) {
 // ---- helpers -----------------------------------------------------------------------------
 
 fn start(import: &Fmi2Import, name: &str) -> InstanceCS {
-    let mut inst = import.instantiate_cs(name, false, true).unwrap();
-    inst.setup_experiment(None, 0.0, None).unwrap();
-    let i = rig();
-    inst.set_real(
-        &[vr::INLET_P, vr::OUTLET_P, vr::SHAFT_W],
-        &[i.p_inlet, i.p_outlet, i.omega],
-    )
-    .unwrap();
-    inst.enter_initialization_mode().unwrap();
-    inst.exit_initialization_mode().unwrap();
-    inst
+    common::started(import, name, rig())
 }
 
 fn observed() -> Vec<u32> {
@@ -414,13 +404,7 @@ fn null_pointers_wrong_guid_and_model_exchange_are_refused_without_a_crash() {
     let lib = imp.binding("GearPump").unwrap();
     let guid = CString::new(pump_model_info(&PumpDefinition::reference()).guid).unwrap();
     let resources = CString::new(imp.canonical_resource_path_string()).unwrap();
-    let callbacks = b::fmi2CallbackFunctions {
-        logger: Some(b::logger::callback_logger_handler),
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: std::ptr::null_mut(),
-    };
+    let callbacks = common::raw_callbacks();
     let nullc: b::fmi2Component = std::ptr::null_mut();
     let inst = |name: &CString,
                 ty,

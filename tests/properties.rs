@@ -237,13 +237,7 @@ fn random_fmi_call_sequences_never_panic_or_hang_and_log_every_refusal() {
     let lib = imp.binding("GearPump").unwrap();
     let guid = CString::new(pump_model_info(&PumpDefinition::reference()).guid).unwrap();
     let resources = CString::new(imp.canonical_resource_path_string()).unwrap();
-    let callbacks = b::fmi2CallbackFunctions {
-        logger: Some(b::logger::callback_logger_handler),
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: std::ptr::null_mut(),
-    };
+    let callbacks = common::raw_callbacks();
     let case = std::cell::Cell::new(0);
     runner(16)
         .run(&proptest::collection::vec(call(), 1..14), |calls| {

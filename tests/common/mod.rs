@@ -144,3 +144,36 @@ fn release_library() -> std::path::PathBuf {
 fn fmu_dir() -> std::path::PathBuf {
     std::env::temp_dir().join(format!("gearpump-test-fmus-{}", std::process::id()))
 }
+
+/// A Co-Simulation instance of `import` (logging on), its experiment set up at t = 0, the
+/// inputs inlet.p, outlet.p and shaft.w set to `inputs`, and initialised.
+pub fn started(
+    import: &fmi::fmi2::import::Fmi2Import,
+    name: &str,
+    inputs: gearpump::model::Inputs,
+) -> fmi::fmi2::instance::InstanceCS {
+    use fmi::fmi2::instance::Common;
+    use gearpump::variables::vr;
+    let mut inst = import.instantiate_cs(name, false, true).unwrap();
+    inst.setup_experiment(None, 0.0, None).unwrap();
+    inst.set_real(
+        &[vr::INLET_P, vr::OUTLET_P, vr::SHAFT_W],
+        &[inputs.p_inlet, inputs.p_outlet, inputs.omega],
+    )
+    .unwrap();
+    inst.enter_initialization_mode().unwrap();
+    inst.exit_initialization_mode().unwrap();
+    inst
+}
+
+/// The callbacks a master passes through the raw binding: the `fmi` crate's logger, no
+/// allocator (FMI 2.0 lets the FMU use its own), no environment.
+pub fn raw_callbacks() -> fmi::fmi2::binding::fmi2CallbackFunctions {
+    fmi::fmi2::binding::fmi2CallbackFunctions {
+        logger: Some(fmi::fmi2::binding::logger::callback_logger_handler),
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: std::ptr::null_mut(),
+    }
+}
