@@ -130,6 +130,39 @@ fn store_tables(key: String, tables: Arc<SurfaceTables>) {
 
 type Settings = (PumpDefinition, ModelParameters);
 
+/// The fields of a [`Layer`] that [`PumpFmu::settings_of`] reads (besides the packaged pump,
+/// fixed for the instance's life).
+#[derive(Debug, Clone, PartialEq)]
+struct SettingsSource {
+    overrides: BTreeMap<u32, f64>,
+    file_definition: Option<PumpDefinition>,
+    tolerance: Option<f64>,
+    tlm: bool,
+    micromotion: bool,
+}
+
+impl SettingsSource {
+    fn of(layer: &Layer) -> Self {
+        Self {
+            overrides: layer.overrides.clone(),
+            file_definition: layer.file_definition.clone(),
+            tolerance: layer.tolerance,
+            tlm: layer.tlm,
+            micromotion: layer.micromotion,
+        }
+    }
+
+    /// Whether `layer` holds these fields (compared in place: this runs at every output
+    /// read).
+    fn is_of(&self, layer: &Layer) -> bool {
+        self.overrides == layer.overrides
+            && self.file_definition == layer.file_definition
+            && self.tolerance.map(f64::to_bits) == layer.tolerance.map(f64::to_bits)
+            && self.tlm == layer.tlm
+            && self.micromotion == layer.micromotion
+    }
+}
+
 pub struct PumpFmu {
     info: ModelInfo,
     packaged: PumpDefinition,
@@ -138,8 +171,10 @@ pub struct PumpFmu {
     start_wave: (f64, f64),
     layer: Layer,
     model: Option<PumpModel>,
-    /// Settings the live model was built with.
+    /// Settings the live model was built with, and the layer fields they were derived
+    /// from: while those fields stay the same, the settings do too.
     built: Option<Settings>,
+    built_from: Option<SettingsSource>,
     events: Vec<String>,
     /// Solver statistics when initialisation was left (the statistics outputs count from
     /// there).
@@ -179,6 +214,7 @@ impl PumpFmu {
             layer: Self::initial_layer(start_inputs, start_wave),
             model: None,
             built: None,
+            built_from: None,
             events: Vec::new(),
             statistics_base: SolverStatistics::default(),
         }
@@ -275,12 +311,26 @@ impl PumpFmu {
     }
 
     /// Build the live model for the present settings, unless it already is.
+    ///
+    /// Every output read comes here. The settings are a function of a few layer fields
+    /// only, so while those are the ones the live model was built from, neither the
+    /// settings nor their validation (a clone and a full check of the pump definition:
+    /// measured 11 % of the instructions of a `gearpump fmu --run` that reads its outputs
+    /// at every step) are redone.
     fn ensure_model(&mut self) -> Result<&mut PumpModel, FmiError> {
-        let s = self.settings_of(&self.layer)?;
-        if self.model.is_none() || self.built.as_ref() != Some(&s) {
-            let model = self.build_model(&s, self.layer.inputs)?;
-            self.model = Some(model);
-            self.built = Some(s);
+        let current = self.model.is_some()
+            && self
+                .built_from
+                .as_ref()
+                .is_some_and(|source| source.is_of(&self.layer));
+        if !current {
+            let s = self.settings_of(&self.layer)?;
+            if self.model.is_none() || self.built.as_ref() != Some(&s) {
+                let model = self.build_model(&s, self.layer.inputs)?;
+                self.model = Some(model);
+                self.built = Some(s);
+            }
+            self.built_from = Some(SettingsSource::of(&self.layer));
         }
         Ok(self.model.as_mut().expect("built above"))
     }
@@ -453,6 +503,11 @@ impl FmuModel for PumpFmu {
             vr::OUTLET_ZC => Ok(self.layer.wave.1),
             _ => {
                 if let Some(p) = PUMP_PARAMETERS.iter().find(|p| p.vr == vr) {
+                    if let (Some((def, mp)), Some(source)) = (&self.built, &self.built_from) {
+                        if source.is_of(&self.layer) {
+                            return Ok((p.get)(def, mp));
+                        }
+                    }
                     let (def, mp) = self.settings_of(&self.layer)?;
                     return Ok((p.get)(&def, &mp));
                 }
@@ -656,6 +711,7 @@ impl FmuModel for PumpFmu {
         self.layer = Self::initial_layer(self.start_inputs, self.start_wave);
         self.model = None;
         self.built = None;
+        self.built_from = None;
         self.statistics_base = SolverStatistics::default();
         Ok(())
     }
