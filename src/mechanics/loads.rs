@@ -1006,9 +1006,11 @@ impl LoadModel {
         // second pass moves F_t by about 1e-5 of itself).
         let mut f_t = -a / self.base_radius;
         let mut m = MeshFrictionMoments::default();
+        // Both passes read the same contacts (the shaft angle's), found once.
+        let mut mesh = losses.mesh.at(phi);
         for _ in 0..2 {
             let sign = f_t.signum();
-            m = losses.mesh.moments(phi, f_t, omega, network.fluid.mu_0);
+            m = mesh.moments(f_t, omega, network.fluid.mu_0);
             f_t = -a / (self.base_radius + sign * m.on_driven);
         }
         g.mesh_friction_moment = f_t.abs() * m.on_drive;

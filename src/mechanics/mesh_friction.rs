@@ -127,6 +127,74 @@ pub struct MeshFrictionMoments {
     pub on_driven: f64,
 }
 
+/// Contacts per slice of the face at most: the teeth next to the one nearest the section's
+/// pitch point and that one ([`MeshFriction::contact_set`] looks at no others).
+const CANDIDATES_PER_SLICE: usize = 3;
+/// Contacts of one line at one instant at most.
+const MAX_CONTACTS: usize = HELICAL_SLICES * CANDIDATES_PER_SLICE;
+
+impl Flank {
+    /// The flanks a transverse contact force `f_t` loads: the drive flanks when it is
+    /// positive, the coast flanks otherwise.
+    pub fn loaded_by(f_t: f64) -> Self {
+        if f_t > 0.0 {
+            Flank::Drive
+        } else {
+            Flank::Coast
+        }
+    }
+}
+
+/// The contacts of one line of action at one shaft angle: their signed distances from the
+/// pitch point, slice after slice. What the shaft angle alone fixes of the contact friction,
+/// found once and read by every pass that needs it (the two passes of the force balance in
+/// `loads`, whose contact forces differ but whose contacts do not).
+#[derive(Debug, Clone, Copy)]
+struct ContactSet {
+    flank: Flank,
+    len: usize,
+    s: [f64; MAX_CONTACTS],
+}
+
+impl ContactSet {
+    /// Share of the transverse contact force each contact carries (equal shares).
+    fn share(&self) -> f64 {
+        1.0 / self.len.max(1) as f64
+    }
+
+    /// The contacts' distances s from the pitch point \[m\].
+    fn distances(&self) -> &[f64] {
+        &self.s[..self.len]
+    }
+}
+
+/// The contact friction at one shaft angle, asked for at several contact forces (the
+/// passes of the force balance in `loads`): the contacts of a flank are found at the first
+/// call that loads it and kept for the next, the forces changing the friction coefficients
+/// but not where the teeth touch.
+#[derive(Debug, Clone)]
+pub struct MeshAt<'a> {
+    mesh: &'a MeshFriction,
+    phi: f64,
+    contacts: Option<ContactSet>,
+}
+
+impl MeshAt<'_> {
+    /// [`MeshFriction::moments`] at this shaft angle.
+    pub fn moments(&mut self, f_t: f64, omega: f64, viscosity: f64) -> MeshFrictionMoments {
+        if f_t == 0.0 || omega == 0.0 {
+            return MeshFrictionMoments::default();
+        }
+        let flank = Flank::loaded_by(f_t);
+        let contacts = match self.contacts {
+            Some(set) if set.flank == flank => set,
+            _ => self.mesh.contact_set(self.phi, flank),
+        };
+        self.contacts = Some(contacts);
+        self.mesh.moments_of(&contacts, f_t, omega, viscosity)
+    }
+}
+
 /// Constants of the contact friction, from the gear pair.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MeshFriction {
@@ -141,10 +209,12 @@ pub struct MeshFriction {
     pitch: f64,
     /// psi(r_w): half tooth angle of G at the working pitch radius [rad].
     half_tooth: f64,
-    helix_shift: f64,
     face_width: f64,
     cos_base_helix: f64,
     slices: usize,
+    /// Shaft-angle shift of slice k's section, (k + 1/2) / n Delta [rad] (the first
+    /// `slices` entries): a constant of the geometry, not recomputed per contact search.
+    slice_shifts: [f64; HELICAL_SLICES],
 }
 
 impl MeshFriction {
@@ -157,6 +227,15 @@ impl MeshFriction {
         let helix_shift = pair.helix_shift();
         // tan(beta_b) = tan(beta) cos(alpha_t).
         let base_helix = (pair.helix_angle.tan() * pair.transverse_pressure_angle.cos()).atan();
+        let slices = if helix_shift == 0.0 {
+            1
+        } else {
+            HELICAL_SLICES
+        };
+        let mut slice_shifts = [0.0; HELICAL_SLICES];
+        for (k, shift) in slice_shifts[..slices].iter_mut().enumerate() {
+            *shift = (k as f64 + 0.5) / slices as f64 * helix_shift;
+        }
         Ok(Self {
             base_radius: r_b,
             pitch_point: r_w,
@@ -166,14 +245,10 @@ impl MeshFriction {
             half_path: (pair.tip_radius.powi(2) - r_b * r_b).sqrt() - r_w * alpha.sin(),
             pitch: TAU / pair.teeth as f64,
             half_tooth: pair.half_tooth_angle(r_w),
-            helix_shift,
             face_width: pair.face_width,
             cos_base_helix: base_helix.cos(),
-            slices: if helix_shift == 0.0 {
-                1
-            } else {
-                HELICAL_SLICES
-            },
+            slices,
+            slice_shifts,
         })
     }
 
@@ -192,36 +267,51 @@ impl MeshFriction {
         self.cos_base_helix
     }
 
-    /// Calls `f` for every contact of `flank` at shaft angle `phi` over all slices of the
-    /// face, with its share of the load, and returns their number.
-    fn visit(&self, phi: f64, flank: Flank, f: &mut dyn FnMut(Contact)) -> usize {
-        let (offset, mirror) = match flank {
-            Flank::Drive => (self.half_tooth, 1.0),
-            Flank::Coast => (-self.half_tooth, -1.0),
+    /// The contacts of `flank` at shaft angle `phi` over all slices of the face.
+    fn contact_set(&self, phi: f64, flank: Flank) -> ContactSet {
+        let offset = match flank {
+            Flank::Drive => self.half_tooth,
+            Flank::Coast => -self.half_tooth,
         };
-        let n = self.slices;
-        let each = |f: &mut dyn FnMut(f64)| {
-            for k in 0..n {
-                let phi_k = phi + (k as f64 + 0.5) / n as f64 * self.helix_shift;
-                // s_j = r_b (phi + offset - j pitch) for the teeth near the mesh.
-                let x = phi_k + offset;
-                let j0 = (x / self.pitch).round();
-                for dj in [-1.0, 0.0, 1.0] {
-                    let s = self.base_radius * (x - (j0 + dj) * self.pitch);
-                    if s.abs() <= self.half_path {
-                        f(s);
-                    }
+        let mut set = ContactSet {
+            flank,
+            len: 0,
+            s: [0.0; MAX_CONTACTS],
+        };
+        for shift in &self.slice_shifts[..self.slices] {
+            // s_j = r_b (phi + offset - j pitch) for the teeth near the mesh.
+            let x = (phi + shift) + offset;
+            let j0 = (x / self.pitch).round();
+            for dj in [-1.0, 0.0, 1.0] {
+                let s = self.base_radius * (x - (j0 + dj) * self.pitch);
+                if s.abs() <= self.half_path {
+                    set.s[set.len] = s;
+                    set.len += 1;
                 }
             }
+        }
+        set
+    }
+
+    /// Radii of curvature (rho_G, rho_N) of the involutes at distance `s` on `flank`'s line.
+    fn radii(&self, flank: Flank, s: f64) -> (f64, f64) {
+        match flank {
+            Flank::Drive => (self.rolling_arm + s, self.rolling_arm - s),
+            Flank::Coast => (self.rolling_arm - s, self.rolling_arm + s),
+        }
+    }
+
+    /// Calls `f` for every contact of `flank` at shaft angle `phi` over all slices of the
+    /// face, with its share of the load.
+    fn visit(&self, phi: f64, flank: Flank, f: &mut dyn FnMut(Contact)) {
+        let set = self.contact_set(phi, flank);
+        let share = set.share();
+        let mirror = match flank {
+            Flank::Drive => 1.0,
+            Flank::Coast => -1.0,
         };
-        let mut count = 0usize;
-        each(&mut |_| count += 1);
-        let share = 1.0 / count.max(1) as f64;
-        each(&mut |s| {
-            let (rho_drive, rho_driven) = match flank {
-                Flank::Drive => (self.rolling_arm + s, self.rolling_arm - s),
-                Flank::Coast => (self.rolling_arm - s, self.rolling_arm + s),
-            };
+        for &s in set.distances() {
+            let (rho_drive, rho_driven) = self.radii(flank, s);
             f(Contact {
                 s,
                 rho_drive,
@@ -232,8 +322,7 @@ impl MeshFriction {
                 ],
                 share,
             })
-        });
-        count
+        }
     }
 
     /// The contacts of `flank` at shaft angle `phi`, over all slices of the face.
@@ -243,39 +332,51 @@ impl MeshFriction {
         out
     }
 
-    /// Normal load per unit length of contact line of contact `c` under the transverse
+    /// Normal load per unit length of contact line of a contact with `share` of the transverse
     /// force `f_t` [N/m]: its share of F_t / cos(beta_b) over its slice's contact line
     /// (b / n) / cos(beta_b).
-    fn line_load(&self, c: &Contact, f_t: f64) -> f64 {
-        c.share * f_t.abs() * self.slices as f64 / self.face_width
+    fn line_load(&self, share: f64, f_t: f64) -> f64 {
+        share * f_t.abs() * self.slices as f64 / self.face_width
     }
 
     /// Friction moments per unit transverse contact force at shaft angle `phi`, shaft
     /// speed `omega`, viscosity `viscosity` [Pa s], with the friction coefficients taken at
     /// the transverse contact force `f_t` \[N\] (its sign picks the loaded flanks).
     pub fn moments(&self, phi: f64, f_t: f64, omega: f64, viscosity: f64) -> MeshFrictionMoments {
-        let mut m = MeshFrictionMoments::default();
-        if f_t == 0.0 || omega == 0.0 {
-            return m;
+        self.at(phi).moments(f_t, omega, viscosity)
+    }
+
+    /// The contact friction at shaft angle `phi`, for several contact forces (see
+    /// [`MeshAt`]).
+    pub fn at(&self, phi: f64) -> MeshAt<'_> {
+        MeshAt {
+            mesh: self,
+            phi,
+            contacts: None,
         }
-        let flank = if f_t > 0.0 {
-            Flank::Drive
-        } else {
-            Flank::Coast
-        };
+    }
+
+    /// [`Self::moments`] over the contacts `contacts`, those of the flank `f_t` loads.
+    fn moments_of(
+        &self,
+        contacts: &ContactSet,
+        f_t: f64,
+        omega: f64,
+        viscosity: f64,
+    ) -> MeshFrictionMoments {
+        let mut m = MeshFrictionMoments::default();
         let v_sum = self.sum_speed(omega);
-        self.visit(phi, flank, &mut |c| {
-            let diff = c.rho_drive - c.rho_driven;
-            let mu = benedict_kelley(
-                self.line_load(&c, f_t),
-                omega.abs() * diff.abs(),
-                v_sum,
-                viscosity,
-            );
-            let per = mu * c.share / self.cos_base_helix * diff.signum();
-            m.on_drive += per * c.rho_drive;
-            m.on_driven += per * c.rho_driven;
-        });
+        // Equal shares: one line load for all the contacts.
+        let share = contacts.share();
+        let line_load = self.line_load(share, f_t);
+        for &s in contacts.distances() {
+            let (rho_drive, rho_driven) = self.radii(contacts.flank, s);
+            let diff = rho_drive - rho_driven;
+            let mu = benedict_kelley(line_load, omega.abs() * diff.abs(), v_sum, viscosity);
+            let per = mu * share / self.cos_base_helix * diff.signum();
+            m.on_drive += per * rho_drive;
+            m.on_driven += per * rho_driven;
+        }
         // Reverse rotation reverses the sliding.
         if omega < 0.0 {
             m.on_drive = -m.on_drive;
@@ -292,11 +393,7 @@ impl MeshFriction {
         if f_t == 0.0 || omega == 0.0 {
             return 0.0;
         }
-        let flank = if f_t > 0.0 {
-            Flank::Drive
-        } else {
-            Flank::Coast
-        };
+        let flank = Flank::loaded_by(f_t);
         let v_sum = self.sum_speed(omega);
         let a = 2.0 * self.pitch_point;
         let mut power = 0.0;
@@ -308,7 +405,7 @@ impl MeshFriction {
             let v_s = (v_g[0] - v_n[0]).hypot(v_g[1] - v_n[1]);
             let diff = c.rho_drive - c.rho_driven;
             let mu = benedict_kelley(
-                self.line_load(&c, f_t),
+                self.line_load(c.share, f_t),
                 omega.abs() * diff.abs(),
                 v_sum,
                 viscosity,
