@@ -791,8 +791,9 @@ impl BearingTable {
         bearing: &JournalBearing,
         load: &BearingLoad,
     ) -> Result<BearingFriction, BearingError> {
-        let (e, overloaded) = match self.operating_point(bearing, load) {
-            Ok(op) => (op.eccentricity_ratio, false),
+        // The eccentricity alone: the attitude angle and the centre are not needed here.
+        let (e, overloaded) = match self.eccentricity(bearing, load) {
+            Ok((_, e)) => (e, false),
             Err(BearingError::Overload { .. }) => (MAX_ECCENTRICITY, true),
             Err(other) => return Err(other),
         };
@@ -838,6 +839,34 @@ impl BearingTable {
         bearing: &JournalBearing,
         load: &BearingLoad,
     ) -> Result<BearingOperatingPoint, BearingError> {
+        let (sommerfeld, e) = self.eccentricity(bearing, load)?;
+        let c = bearing.radial_clearance;
+        let phi = self.attitude_unchecked(e);
+        // The journal centre is turned from the load line by the attitude angle in the
+        // direction of rotation (Eq. 85-86: x = e c cos(beta + alpha)).
+        let sense = match load.rotation {
+            Rotation::CounterClockwise => 1.0,
+            Rotation::Clockwise => -1.0,
+        };
+        let angle = load.direction + sense * phi;
+        Ok(BearingOperatingPoint {
+            sommerfeld,
+            eccentricity_ratio: e,
+            attitude_angle: phi,
+            min_film_thickness: c * (1.0 - e),
+            centre_angle: angle,
+            centre_x: e * c * angle.cos(),
+            centre_y: e * c * angle.sin(),
+        })
+    }
+
+    /// The Sommerfeld number of `load` and the eccentricity ratio it runs at, the part of
+    /// [`Self::operating_point`] that [`Self::friction_torque`] needs.
+    fn eccentricity(
+        &self,
+        bearing: &JournalBearing,
+        load: &BearingLoad,
+    ) -> Result<(f64, f64), BearingError> {
         bearing.validate()?;
         load.validate()?;
         let rel = (bearing.length / bearing.diameter - self.l_over_d).abs() / self.l_over_d;
@@ -872,23 +901,7 @@ impl BearingTable {
                 });
             }
         };
-        let phi = self.attitude_unchecked(e);
-        // The journal centre is turned from the load line by the attitude angle in the
-        // direction of rotation (Eq. 85-86: x = e c cos(beta + alpha)).
-        let sense = match load.rotation {
-            Rotation::CounterClockwise => 1.0,
-            Rotation::Clockwise => -1.0,
-        };
-        let angle = load.direction + sense * phi;
-        Ok(BearingOperatingPoint {
-            sommerfeld,
-            eccentricity_ratio: e,
-            attitude_angle: phi,
-            min_film_thickness: c * (1.0 - e),
-            centre_angle: angle,
-            centre_x: e * c * angle.cos(),
-            centre_y: e * c * angle.sin(),
-        })
+        Ok((sommerfeld, e))
     }
 }
 

@@ -147,8 +147,17 @@ impl Bearings {
 /// at shaft speed `omega` [rad/s] and film viscosity `viscosity` [Pa s].
 fn bearing_load(gear: Gear, force: [f64; 2], omega: f64, viscosity: f64) -> BearingLoad {
     BearingLoad {
-        magnitude: force[0].hypot(force[1]) / BEARINGS_PER_GEAR,
         direction: force[1].atan2(force[0]),
+        ..friction_load(gear, force, omega, viscosity)
+    }
+}
+
+/// [`bearing_load`] without the direction of the load (left at 0), which the friction torque
+/// does not depend on (the bearing is axisymmetric): no atan2 per evaluation of the loads.
+fn friction_load(gear: Gear, force: [f64; 2], omega: f64, viscosity: f64) -> BearingLoad {
+    BearingLoad {
+        magnitude: force[0].hypot(force[1]) / BEARINGS_PER_GEAR,
+        direction: 0.0,
         speed: omega,
         rotation: match gear {
             Gear::Drive => Rotation::Clockwise,
@@ -167,7 +176,7 @@ impl Bearings {
         if omega == 0.0 {
             return 0.0;
         }
-        let load = bearing_load(gear, force, omega, viscosity);
+        let load = friction_load(gear, force, omega, viscosity);
         match self.table.friction_torque(&self.bearing, &load) {
             Ok(f) => BEARINGS_PER_GEAR * f.torque,
             Err(_) => f64::NAN,
