@@ -495,6 +495,29 @@ fn friction_tends_to_petroff_at_small_eccentricity() {
         assert_eq!(fr.overloaded, w == 1e6);
         last = fr.torque;
     }
+    // The torque is taken at the operating point's eccentricity (computed without its
+    // attitude angle) and does not depend on the load's direction or rotation sense.
+    for w in [1.0, 500.0, 2000.0, 5000.0] {
+        let at = |direction: f64, rotation: Rotation| BearingLoad {
+            magnitude: w,
+            direction,
+            rotation,
+            ..load
+        };
+        let op = table
+            .operating_point(&bearing, &at(0.0, load.rotation))
+            .unwrap();
+        let fr = table
+            .friction_torque(&bearing, &at(0.0, load.rotation))
+            .unwrap();
+        assert_eq!(fr.eccentricity_ratio, op.eccentricity_ratio, "{w}");
+        for (direction, rotation) in [(2.1, Rotation::Clockwise), (-0.7, load.rotation)] {
+            let other = table
+                .friction_torque(&bearing, &at(direction, rotation))
+                .unwrap();
+            assert_eq!(other, fr, "{w} N at {direction} rad, {rotation:?}");
+        }
+    }
 }
 
 const TAU_PETROFF: f64 = 2.0 * PI;

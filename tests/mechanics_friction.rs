@@ -138,6 +138,38 @@ fn sliding_vanishes_and_reverses_at_the_pitch_point() {
     }
 }
 
+/// The contact friction at one shaft angle asked for at several forces (`MeshFriction::at`,
+/// what the force balance of the loads does: the contacts found once and kept) gives, bit
+/// for bit, what a fresh search per force gives, including when the force changes sign and
+/// the other flanks are loaded, and nothing at zero force or speed.
+#[test]
+fn contacts_kept_over_several_forces_are_those_of_a_fresh_search() {
+    for pump in [PumpDefinition::reference(), spur()] {
+        let mesh = MeshFriction::new(&pump).unwrap();
+        let pitch = TAU / pump.gears.teeth as f64;
+        for i in 0..97 {
+            let phi = -3.0 + i as f64 * pitch / 13.0;
+            let mut at = mesh.at(phi);
+            for (f_t, omega) in [
+                (4000.0, 157.0),
+                (4000.5, 157.0),
+                (-3000.0, 157.0),
+                (-2999.0, -157.0),
+                (0.0, 157.0),
+                (2500.0, 0.0),
+                (2500.0, 157.0),
+            ] {
+                let kept = at.moments(f_t, omega, 0.0376);
+                let fresh = mesh.moments(phi, f_t, omega, 0.0376);
+                assert_eq!(kept, fresh, "phi {phi}, F_t {f_t}, omega {omega}");
+                if f_t == 0.0 || omega == 0.0 {
+                    assert_eq!(fresh, Default::default());
+                }
+            }
+        }
+    }
+}
+
 /// Benedict & Kelley's correlation: the published form, its limits.
 #[test]
 fn benedict_kelley_coefficient() {

@@ -61,6 +61,10 @@
 //! constants). The tip gaps and sealing lengths are the RHS's own cubic (`SmoothTable`
 //! nodes), evaluated with the basis functions shared by all teeth. Results agree with a
 //! per-chamber lookup to round-off (unit test); other samplings use that lookup.
+//! With [`ShaftLosses`], the contacts of the teeth are found once per evaluation and read
+//! by both passes of N's balance (`MeshFriction::at`); what remains per contact and pass
+//! is Benedict & Kelley's log10, whose argument depends on the force of the pass. The
+//! bearings' friction takes the eccentricity alone (no attitude angle, no load direction).
 //!
 //! # Shaft torque (Eq. 12-13)
 //!
