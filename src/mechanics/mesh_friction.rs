@@ -95,6 +95,23 @@ pub fn benedict_kelley(w: f64, v_s: f64, v_sum: f64, viscosity: f64) -> f64 {
     (BENEDICT_KELLEY_SLOPE * arg.log10()).clamp(0.0, MAX_FRICTION_COEFFICIENT)
 }
 
+/// `y.round()` (halves away from zero) by truncation: the baseline x86-64 target has no
+/// rounding instruction (SSE4.1), so `f64::round` is a library call, once per slice and
+/// contact search. The same value for every finite |y| < 2^63 (y - trunc(y) is exact, and
+/// beyond 2^52 every y is whole), but for the sign of a zero; -0.0 and 0.0 give the same
+/// contacts. Not finite: no contact either way (the distances are not finite).
+fn round_half_away_from_zero(y: f64) -> f64 {
+    let whole = (y as i64) as f64;
+    let fraction = y - whole;
+    if fraction >= 0.5 {
+        whole + 1.0
+    } else if fraction <= -0.5 {
+        whole - 1.0
+    } else {
+        whole
+    }
+}
+
 /// Which line of action carries the contact force.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Flank {
@@ -157,6 +174,14 @@ struct ContactSet {
 }
 
 impl ContactSet {
+    fn empty(flank: Flank) -> Self {
+        Self {
+            flank,
+            len: 0,
+            s: [0.0; MAX_CONTACTS],
+        }
+    }
+
     /// Share of the transverse contact force each contact carries (equal shares).
     fn share(&self) -> f64 {
         1.0 / self.len.max(1) as f64
@@ -176,7 +201,9 @@ impl ContactSet {
 pub struct MeshAt<'a> {
     mesh: &'a MeshFriction,
     phi: f64,
-    contacts: Option<ContactSet>,
+    contacts: ContactSet,
+    /// Whether `contacts` holds the contacts of its flank at `phi` yet.
+    found: bool,
 }
 
 impl MeshAt<'_> {
@@ -186,12 +213,12 @@ impl MeshAt<'_> {
             return MeshFrictionMoments::default();
         }
         let flank = Flank::loaded_by(f_t);
-        let contacts = match self.contacts {
-            Some(set) if set.flank == flank => set,
-            _ => self.mesh.contact_set(self.phi, flank),
-        };
-        self.contacts = Some(contacts);
-        self.mesh.moments_of(&contacts, f_t, omega, viscosity)
+        if !self.found || self.contacts.flank != flank {
+            // Filled in place: the set is a few hundred bytes.
+            self.mesh.find_contacts(self.phi, flank, &mut self.contacts);
+            self.found = true;
+        }
+        self.mesh.moments_of(&self.contacts, f_t, omega, viscosity)
     }
 }
 
@@ -269,19 +296,23 @@ impl MeshFriction {
 
     /// The contacts of `flank` at shaft angle `phi` over all slices of the face.
     fn contact_set(&self, phi: f64, flank: Flank) -> ContactSet {
+        let mut set = ContactSet::empty(flank);
+        self.find_contacts(phi, flank, &mut set);
+        set
+    }
+
+    /// [`Self::contact_set`] into `set`.
+    fn find_contacts(&self, phi: f64, flank: Flank, set: &mut ContactSet) {
         let offset = match flank {
             Flank::Drive => self.half_tooth,
             Flank::Coast => -self.half_tooth,
         };
-        let mut set = ContactSet {
-            flank,
-            len: 0,
-            s: [0.0; MAX_CONTACTS],
-        };
+        set.flank = flank;
+        set.len = 0;
         for shift in &self.slice_shifts[..self.slices] {
             // s_j = r_b (phi + offset - j pitch) for the teeth near the mesh.
             let x = (phi + shift) + offset;
-            let j0 = (x / self.pitch).round();
+            let j0 = round_half_away_from_zero(x / self.pitch);
             for dj in [-1.0, 0.0, 1.0] {
                 let s = self.base_radius * (x - (j0 + dj) * self.pitch);
                 if s.abs() <= self.half_path {
@@ -290,7 +321,6 @@ impl MeshFriction {
                 }
             }
         }
-        set
     }
 
     /// Radii of curvature (rho_G, rho_N) of the involutes at distance `s` on `flank`'s line.
@@ -352,7 +382,8 @@ impl MeshFriction {
         MeshAt {
             mesh: self,
             phi,
-            contacts: None,
+            contacts: ContactSet::empty(Flank::Drive),
+            found: false,
         }
     }
 
@@ -413,5 +444,25 @@ impl MeshFriction {
             power += mu * c.share * f_t.abs() / self.cos_base_helix * v_s;
         });
         power
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The truncation rounding is `f64::round` on whole numbers, halves, their neighbours,
+    /// small and large magnitudes of both signs (zeros compared by value).
+    #[test]
+    fn rounding_by_truncation_is_round() {
+        let mut ys = vec![0.0, -0.0, 0.49999999999999994, 0.5, 2.5, -2.5, 1e15 + 0.5];
+        ys.extend([4503599627370495.5, 4503599627370497.0, 9.2e18, -9.2e18]);
+        for k in -2000..=2000 {
+            let y = k as f64 * 0.25;
+            ys.extend([y, y.next_up(), y.next_down(), y * 1e-3, y * 977.0 + 0.123]);
+        }
+        for y in ys {
+            assert_eq!(round_half_away_from_zero(y), y.round(), "{y:e}");
+        }
     }
 }
