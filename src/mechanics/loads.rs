@@ -61,6 +61,10 @@
 //! constants). The tip gaps and sealing lengths are the RHS's own cubic (`SmoothTable`
 //! nodes), evaluated with the basis functions shared by all teeth. Results agree with a
 //! per-chamber lookup to round-off (unit test); other samplings use that lookup.
+//! With [`ShaftLosses`], the contacts of the teeth are found once per evaluation and read
+//! by both passes of N's balance (`MeshFriction::at`); what remains per contact and pass
+//! is Benedict & Kelley's log10, whose argument depends on the force of the pass. The
+//! bearings' friction takes the eccentricity alone (no attitude angle, no load direction).
 //!
 //! # Shaft torque (Eq. 12-13)
 //!
@@ -1006,9 +1010,11 @@ impl LoadModel {
         // second pass moves F_t by about 1e-5 of itself).
         let mut f_t = -a / self.base_radius;
         let mut m = MeshFrictionMoments::default();
+        // Both passes read the same contacts (the shaft angle's), found once.
+        let mut mesh = losses.mesh.at(phi);
         for _ in 0..2 {
             let sign = f_t.signum();
-            m = losses.mesh.moments(phi, f_t, omega, network.fluid.mu_0);
+            m = mesh.moments(f_t, omega, network.fluid.mu_0);
             f_t = -a / (self.base_radius + sign * m.on_driven);
         }
         g.mesh_friction_moment = f_t.abs() * m.on_drive;
