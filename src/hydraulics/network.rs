@@ -125,6 +125,12 @@ pub struct Scratch {
     pub capacity_inv: Vec<f64>,
     /// Tip gaps of every tooth at `phi` (G's then N's), from [`Network::tip_gaps`].
     tip_gap: Vec<f64>,
+    /// The connections that can carry flow at `phi`, with their table values there, in
+    /// connection order, and the candidates of `phi`'s interval that are closed there
+    /// (from [`Network::open_connections`]); valid when `open_valid`.
+    open: Vec<OpenConnection>,
+    closed: Vec<u32>,
+    open_valid: bool,
     /// The connections with a non-zero conductance at the last evaluation: the
     /// Jacobian-vector products (n of them per Jacobian) visit only these (most orifices
     /// are closed at any angle).
@@ -257,6 +263,33 @@ enum Kind {
     Orifice(u32),
     /// Tip leakage of gear 0 (G) or 1 (N).
     Tip(u32),
+    Side(f64),
+    Radial(f64),
+}
+
+/// A connection that can carry flow at the shaft angle of the scratch it is in: its ends
+/// (indices into the extended node arrays, as in [`Compiled`]), its index in `connections`
+/// and its law with the values its tables have at that angle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct OpenConnection {
+    index: u32,
+    a: u32,
+    b: u32,
+    law: OpenLaw,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum OpenLaw {
+    /// Area (> 0) and hydraulic diameter.
+    Orifice {
+        area: f64,
+        dh: f64,
+    },
+    /// Tip gap and covered land length (> 0) of the tooth.
+    Tip {
+        gap: f64,
+        seal: f64,
+    },
     Side(f64),
     Radial(f64),
 }
@@ -583,6 +616,9 @@ impl Network {
             conductance: vec![0.0; self.connections.len()],
             capacity_inv: vec![0.0; n],
             tip_gap: vec![0.0; n],
+            open: Vec::with_capacity(self.connections.len()),
+            closed: Vec::with_capacity(self.connections.len()),
+            open_valid: false,
             active: Vec::with_capacity(self.connections.len()),
             incident_start: vec![0; n + 4],
             incident: Vec::with_capacity(2 * self.connections.len()),
@@ -659,6 +695,56 @@ impl Network {
             }
         }
         self.tip_gaps(phi, &scratch.loc, &mut scratch.tip_gap);
+        // Looked up by the first `mass_rates` at this angle: the load samples need the
+        // pressures alone.
+        scratch.open_valid = false;
+    }
+
+    /// The candidates of the shaft angle's sample interval (`flow_candidates`) split into
+    /// those open at the angle of `scratch`, with their table values (area and hydraulic
+    /// diameter of an orifice, gap and covered land of a tip), and those closed (zero area
+    /// or no covered land), at the phases and tip gaps `prepare_volumes` left there. These
+    /// depend on the angle only: looked up here, they are not looked up again by the
+    /// evaluations that repeat the angle (`Shared::prepare_volumes`).
+    fn open_connections(&self, scratch: &mut Scratch) {
+        scratch.open_valid = true;
+        let t = &self.tables;
+        let shaft = PeriodicTable::locate(t.samples(), t.dphi, scratch.phi).0;
+        scratch.open.clear();
+        scratch.closed.clear();
+        for &index in &self.candidates[shaft] {
+            let c = &self.compiled[index as usize];
+            let loc = scratch.loc[c.phase as usize];
+            let law = match c.kind {
+                Kind::Orifice(t) => {
+                    let table = &self.orifices[t as usize];
+                    let area = table.area.at(loc);
+                    if area <= 0.0 {
+                        scratch.closed.push(index);
+                        continue;
+                    }
+                    let dh = table.hydraulic_diameter.at(loc);
+                    OpenLaw::Orifice { area, dh }
+                }
+                Kind::Tip(gear) => {
+                    let seal = self.tips[gear as usize].sealing_length.at(loc);
+                    if seal <= 0.0 {
+                        scratch.closed.push(index);
+                        continue;
+                    }
+                    let gap = scratch.tip_gap[gear as usize * self.teeth + c.phase as usize];
+                    OpenLaw::Tip { gap, seal }
+                }
+                Kind::Side(conductance) => OpenLaw::Side(conductance),
+                Kind::Radial(conductance) => OpenLaw::Radial(conductance),
+            };
+            scratch.open.push(OpenConnection {
+                index,
+                a: c.a,
+                b: c.b,
+                law,
+            });
+        }
     }
 
     /// The pressure at density `rho` \[Pa\] and the density state there (the tabulated
@@ -708,30 +794,16 @@ impl Network {
         scratch.ext_net.iter_mut().for_each(|m| *m = 0.0);
         scratch.active.clear();
         scratch.incidence_built = false;
+        if !scratch.open_valid {
+            self.open_connections(scratch);
+        }
         let s = &self.tables.summary;
         let tip_speed = op.omega * s.tip_radius_m;
         let constant_viscosity = self.fluid.viscosity_pressure_coefficient == 0.0;
         let (ext_p, ext_rho) = (&scratch.ext_p, &scratch.ext_rho);
-        let t = &self.tables;
-        let shaft = PeriodicTable::locate(t.samples(), t.dphi, scratch.phi).0;
-        for &index in &self.candidates[shaft] {
-            let index = index as usize;
-            let c = &self.compiled[index];
-            let loc = scratch.loc[c.phase as usize];
-            // Closed orifices (most of them at any angle) are skipped before anything else.
-            let orifice = match c.kind {
-                Kind::Orifice(t) => {
-                    let table = &self.orifices[t as usize];
-                    let area = table.area.at(loc);
-                    if area <= 0.0 {
-                        scratch.conductance[index] = 0.0;
-                        continue;
-                    }
-                    Some((table, area))
-                }
-                _ => None,
-            };
-            let (ia, ib) = (c.a as usize, c.b as usize);
+        let land_width = self.tables.leakage.tip_land_width;
+        for o in &scratch.open {
+            let (ia, ib) = (o.a as usize, o.b as usize);
             let (pa, pb) = (ext_p[ia], ext_p[ib]);
             let dp = pa - pb;
             let rho = 0.5 * (ext_rho[ia] + ext_rho[ib]);
@@ -740,50 +812,36 @@ impl Network {
             } else {
                 self.fluid.viscosity(0.5 * (pa + pb))
             };
-            let (q, dq) = match (c.kind, orifice) {
+            let (q, dq) = match o.law {
                 // Eq. 2-5
-                (Kind::Orifice(_), Some((table, area))) => {
-                    let dh = table.hydraulic_diameter.at(loc);
-                    self.law.flow(area, dh, dp, rho, mu / rho)
-                }
-                (Kind::Tip(gear), _) => {
-                    let seal = self.tips[gear as usize].sealing_length.at(loc);
-                    if seal <= 0.0 {
-                        scratch.conductance[index] = 0.0;
-                        continue;
-                    }
-                    let gap = scratch.tip_gap[gear as usize * self.teeth + c.phase as usize];
-                    let (q, dq) = tip_leakage(
-                        s.face_width_m,
-                        gap,
-                        seal,
-                        self.tables.leakage.tip_land_width,
-                        mu,
-                        tip_speed,
-                        dp,
-                    ); // Eq. 6
+                OpenLaw::Orifice { area, dh } => self.law.flow(area, dh, dp, rho, mu / rho),
+                OpenLaw::Tip { gap, seal } => {
+                    let (q, dq) =
+                        tip_leakage(s.face_width_m, gap, seal, land_width, mu, tip_speed, dp); // Eq. 6
                     flows.tip_leakage += q.abs();
                     (q, dq)
                 }
-                (Kind::Side(conductance), _) => {
+                OpenLaw::Side(conductance) => {
                     let g = conductance * self.fluid.mu_0 / mu; // Eq. 7
                     flows.side_leakage += (g * dp).abs();
                     (g * dp, g)
                 }
-                (Kind::Radial(conductance), _) => {
+                OpenLaw::Radial(conductance) => {
                     let g = conductance * self.fluid.mu_0 / mu; // Eq. 8
                     flows.radial_leakage += g * dp;
                     (g * dp, g)
                 }
-                (Kind::Orifice(_), None) => unreachable!("an open orifice has its table"),
             };
             let (mdot, g) = (rho * q, rho * dq);
-            scratch.conductance[index] = g;
+            scratch.conductance[o.index as usize] = g;
             if g != 0.0 {
-                scratch.active.push(index as u32);
+                scratch.active.push(o.index);
             }
             scratch.ext_net[ia] -= mdot;
             scratch.ext_net[ib] += mdot;
+        }
+        for &index in &scratch.closed {
+            scratch.conductance[index as usize] = 0.0;
         }
         flows.mass_from_inlet = -scratch.ext_net[n];
         flows.mass_to_outlet = scratch.ext_net[n + 1];

@@ -25,7 +25,8 @@ pub(super) struct Shared {
     /// solver's linearisation in `scratch`.
     pub(super) output_scratch: Scratch,
     /// The shaft angle (bits) at which `scratch` / `output_scratch` hold the chamber
-    /// volumes, tip gaps and table locations of `Network::prepare_volumes`: these depend
+    /// volumes, tip gaps, table locations and open connections (with their table values)
+    /// of `Network::prepare_volumes`: these depend
     /// on phi only, and dphi/dt = omega is linear, so phi often repeats bit for bit between
     /// Newton iterates (measured: 40 % of the lookups skipped at the reference point; the
     /// pivoted LU leaves round-off in the others). Keyed on the exact bits, so the skip
