@@ -142,11 +142,8 @@ pub struct Scratch {
     incident_start: Vec<u32>,
     incident: Vec<u32>,
     incidence_built: bool,
-    /// Pressure, density and net mass inflow of the extended nodes (chambers, then inlet,
-    /// outlet, drain).
-    ext_p: Vec<f64>,
-    ext_rho: Vec<f64>,
-    ext_net: Vec<f64>,
+    /// The extended nodes (chambers, then inlet, outlet, drain) at the last evaluation.
+    ext: Vec<NodeState>,
     /// Densities of the boundaries (inlet, outlet, drain) at the pressures they were last
     /// evaluated at: the boundary pressures change only with the inputs, and the density law
     /// costs two `powf`.
@@ -292,6 +289,15 @@ enum OpenLaw {
     },
     Side(f64),
     Radial(f64),
+}
+
+/// Pressure, density and net mass inflow of an extended node, together: a connection
+/// reads the first two and updates the third at both its ends, one bounds check per end.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+struct NodeState {
+    p: f64,
+    rho: f64,
+    net: f64,
 }
 
 /// Area and hydraulic diameter of one orifice source, smoothed.
@@ -623,9 +629,7 @@ impl Network {
             incident_start: vec![0; n + 4],
             incident: Vec::with_capacity(2 * self.connections.len()),
             incidence_built: false,
-            ext_p: vec![0.0; n + 3],
-            ext_rho: vec![0.0; n + 3],
-            ext_net: vec![0.0; n + 3],
+            ext: vec![NodeState::default(); n + 3],
             boundary_density: [(
                 f64::NAN,
                 DensityState {
@@ -786,12 +790,16 @@ impl Network {
         let mut flows = FlowSummary::default();
         let boundary = [op.p_inlet, op.p_outlet, self.drain_pressure];
         for (slot, &pb) in boundary.iter().enumerate() {
-            scratch.ext_rho[n + slot] = scratch.boundary_density(&self.fluid, slot, pb).rho;
-            scratch.ext_p[n + slot] = pb;
+            let rho = scratch.boundary_density(&self.fluid, slot, pb).rho;
+            scratch.ext[n + slot] = NodeState {
+                p: pb,
+                rho,
+                net: 0.0,
+            };
         }
-        scratch.ext_p[..n].copy_from_slice(&p[..n]);
-        scratch.ext_rho[..n].copy_from_slice(&scratch.rho);
-        scratch.ext_net.iter_mut().for_each(|m| *m = 0.0);
+        for ((node, &p), &rho) in scratch.ext[..n].iter_mut().zip(&p[..n]).zip(&scratch.rho) {
+            *node = NodeState { p, rho, net: 0.0 };
+        }
         scratch.active.clear();
         scratch.incidence_built = false;
         if !scratch.open_valid {
@@ -800,13 +808,16 @@ impl Network {
         let s = &self.tables.summary;
         let tip_speed = op.omega * s.tip_radius_m;
         let constant_viscosity = self.fluid.viscosity_pressure_coefficient == 0.0;
-        let (ext_p, ext_rho) = (&scratch.ext_p, &scratch.ext_rho);
+        // Slices: their lengths are fixed for the loop, so a repeated index is checked once.
+        let ext = &mut scratch.ext[..];
+        let conductance = &mut scratch.conductance[..];
         let land_width = self.tables.leakage.tip_land_width;
         for o in &scratch.open {
             let (ia, ib) = (o.a as usize, o.b as usize);
-            let (pa, pb) = (ext_p[ia], ext_p[ib]);
+            let (node_a, node_b) = (ext[ia], ext[ib]);
+            let (pa, pb) = (node_a.p, node_b.p);
             let dp = pa - pb;
-            let rho = 0.5 * (ext_rho[ia] + ext_rho[ib]);
+            let rho = 0.5 * (node_a.rho + node_b.rho);
             let mu = if constant_viscosity {
                 self.fluid.mu_0
             } else {
@@ -833,22 +844,23 @@ impl Network {
                 }
             };
             let (mdot, g) = (rho * q, rho * dq);
-            scratch.conductance[o.index as usize] = g;
+            conductance[o.index as usize] = g;
             if g != 0.0 {
                 scratch.active.push(o.index);
             }
-            scratch.ext_net[ia] -= mdot;
-            scratch.ext_net[ib] += mdot;
+            ext[ia].net -= mdot;
+            ext[ib].net += mdot;
         }
         for &index in &scratch.closed {
-            scratch.conductance[index as usize] = 0.0;
+            conductance[index as usize] = 0.0;
         }
-        flows.mass_from_inlet = -scratch.ext_net[n];
-        flows.mass_to_outlet = scratch.ext_net[n + 1];
-        flows.mass_to_drain = scratch.ext_net[n + 2];
+        flows.mass_from_inlet = -ext[n].net;
+        flows.mass_to_outlet = ext[n + 1].net;
+        flows.mass_to_drain = ext[n + 2].net;
         // Eq. 1 in mass form.
-        dmdt[..n].copy_from_slice(&scratch.ext_net[..n]);
-        scratch.net_mass.copy_from_slice(&scratch.ext_net[..n]);
+        for ((rate, net), node) in dmdt[..n].iter_mut().zip(&mut scratch.net_mass).zip(&*ext) {
+            (*rate, *net) = (node.net, node.net);
+        }
         // dp/dm at fixed volume, for the Jacobian.
         for ((cap, drho), v) in scratch
             .capacity_inv
