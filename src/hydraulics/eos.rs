@@ -83,6 +83,8 @@ struct Segment {
     u0: f64,
     du: f64,
     inv_du: f64,
+    /// The last node's index, as a float (the upper bound of the located position).
+    x_max: f64,
     /// (p, dp/du * du) at each node.
     nodes: Vec<[f64; 2]>,
     /// Whether the interpolant is accurate enough on each interval to be the answer.
@@ -108,6 +110,7 @@ impl Segment {
             u0: u_lo,
             du,
             inv_du: 1.0 / du,
+            x_max: intervals as f64,
             nodes,
             accurate: vec![false; intervals],
         };
@@ -148,11 +151,13 @@ impl Segment {
     #[inline]
     fn lookup(&self, u: f64) -> Option<(f64, f64, usize)> {
         let x = (u - self.u0) * self.inv_du;
-        if !(x >= 0.0 && x <= (self.nodes.len() - 1) as f64) {
+        if !(x >= 0.0 && x <= self.x_max) {
             return None;
         }
-        let i = (x as usize).min(self.nodes.len() - 2);
-        let t = x - i as f64;
+        // x is in [0, x_max]: through i64 the conversions (both ways) are exact and cheaper
+        // than those of usize, which x86-64 has no instruction for.
+        let i = (x as i64 as usize).min(self.nodes.len() - 2);
+        let t = x - i as i64 as f64;
         let [y0, m0] = self.nodes[i];
         let [y1, m1] = self.nodes[i + 1];
         let t2 = t * t;
@@ -240,6 +245,7 @@ impl PressureTable {
                 u0: u_lo,
                 du,
                 inv_du: 1.0 / du,
+                x_max: intervals as f64,
                 nodes,
                 accurate: flags,
             };
@@ -308,8 +314,41 @@ impl PressureTable {
 
     /// The pressure at density `rho` and the density state there, as
     /// [`Fluid::pressure_at_density`] (to the table's accuracy).
+    ///
+    /// The common case (a density inside the table, on an interval the interpolant answers)
+    /// here, small enough to be inlined into the loop over the chambers; everything else in
+    /// [`PressureTable::pressure_beyond_interpolant`], which gives the same answer in the
+    /// common case too.
     #[inline]
     pub fn pressure_at_density(&self, fluid: &Fluid, rho: f64) -> (f64, DensityState) {
+        if rho > 0.0 {
+            let u = rho.ln();
+            let boiling = matches!(self.boiling, Some((u_boil, _)) if u < u_boil);
+            let segment = if u >= self.high.u0 {
+                &self.high
+            } else {
+                &self.low
+            };
+            if let (false, Some((p, dpdu, i))) = (boiling, segment.lookup(u)) {
+                if segment.accurate[i] && dpdu > 0.0 {
+                    return (
+                        p,
+                        DensityState {
+                            rho,
+                            drho_dp: rho / dpdu,
+                        },
+                    );
+                }
+            }
+        }
+        self.pressure_beyond_interpolant(fluid, rho)
+    }
+
+    /// [`PressureTable::pressure_at_density`] in every case: a boiling liquid, the
+    /// intervals that Newton's method polishes, densities outside the table.
+    #[cold]
+    #[inline(never)]
+    fn pressure_beyond_interpolant(&self, fluid: &Fluid, rho: f64) -> (f64, DensityState) {
         if rho > 0.0 {
             let u = rho.ln();
             if let Some((u_boil, state)) = self.boiling {

@@ -753,7 +753,7 @@ impl Network {
 
     /// The pressure at density `rho` \[Pa\] and the density state there (the tabulated
     /// inverse of the fluid's density law, `eos`).
-    #[inline]
+    #[inline(always)]
     pub fn pressure_at_density(&self, rho: f64) -> (f64, DensityState) {
         self.eos.pressure_at_density(&self.fluid, rho)
     }
@@ -767,11 +767,14 @@ impl Network {
         scratch: &mut Scratch,
         pressure: &mut [f64],
     ) {
-        for c in 0..self.chambers() {
-            let (p, d) = self.pressure_at_density(masses[c] / scratch.volume[c]);
-            pressure[c] = p;
-            scratch.rho[c] = d.rho;
-            scratch.drho[c] = d.drho_dp;
+        let n = self.chambers();
+        assert!(masses.len() >= n && pressure.len() >= n);
+        let (rho, drho) = (&mut scratch.rho, &mut scratch.drho);
+        let chambers = masses.iter().zip(&scratch.volume).zip(pressure.iter_mut());
+        for (((m, v), p), (rho, drho)) in chambers.zip(rho.iter_mut().zip(drho.iter_mut())) {
+            let d;
+            (*p, d) = self.pressure_at_density(m / v);
+            (*rho, *drho) = (d.rho, d.drho_dp);
         }
     }
 
