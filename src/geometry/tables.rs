@@ -39,6 +39,43 @@ pub struct PeriodicTable {
     pub values: Vec<f64>,
 }
 
+/// `x.rem_euclid(n)` for a whole number `n` > 0, bit for bit, without `fmod` (a loop in
+/// software, most of the cost of [`PeriodicTable::locate`]) where |x| < 2^52 (every shaft
+/// angle of a simulation; the chamber phases are negative for most chambers). `rem_euclid`
+/// is fmod(x, n) (exact, with the sign of x) brought into [0, n) by adding n; here fmod is
+/// computed on a = |x|: q = trunc(a / n) is floor(a / n) or, when the division rounds up
+/// onto a whole number, one more; q n is a whole number below 2^53, so exact; a - q n, a
+/// multiple of ulp(a) no larger than a in magnitude, is exact too, as is the correction by
+/// n when q was one too many. The remainder is then the exact one, and the rest the
+/// operations of `rem_euclid`.
+#[inline]
+fn periodic_position(x: f64, n: f64) -> f64 {
+    const EXACT_BELOW: f64 = 4_503_599_627_370_496.0; // 2^52
+    let a = x.abs();
+    if a < EXACT_BELOW {
+        let q = (a / n) as i64 as f64;
+        let r = a - q * n;
+        let remainder = if r < 0.0 { r + n } else { r };
+        let fmod = remainder.copysign(x);
+        if fmod < 0.0 {
+            fmod + n
+        } else {
+            fmod
+        }
+    } else {
+        // Also NaN.
+        rem_euclid_out_of_line(x, n)
+    }
+}
+
+/// `x.rem_euclid(n)` behind a call: inlined, its `fmod` is a pure instruction that the
+/// vectoriser evaluated for every lane of `PeriodicTable::locate`'s loops, used or not.
+#[cold]
+#[inline(never)]
+fn rem_euclid_out_of_line(x: f64, n: f64) -> f64 {
+    x.rem_euclid(n)
+}
+
 impl PeriodicTable {
     pub fn new(values: Vec<f64>) -> Self {
         Self { values }
@@ -61,9 +98,11 @@ impl PeriodicTable {
     /// Locate phi: the sample index below it and the fraction towards the next sample.
     #[inline]
     pub fn locate(n: usize, dphi: f64, phi: f64) -> (usize, usize, f64) {
-        let x = (phi / dphi).rem_euclid(n as f64);
-        let i = (x.floor() as usize).min(n - 1);
-        let t = x - i as f64;
+        let x = periodic_position(phi / dphi, n as f64);
+        // x >= 0 (or NaN): truncation is the floor, and through i64 both conversions are
+        // single instructions (the x86-64 baseline has no `floor` instruction either).
+        let i = (x as i64 as usize).min(n - 1);
+        let t = x - i as i64 as f64;
         let j = if i + 1 == n { 0 } else { i + 1 };
         (i, j, t)
     }
@@ -314,6 +353,58 @@ impl SurfaceTables {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn periodic_position_is_rem_euclid_bit_for_bit() {
+        let reference = |n: usize, dphi: f64, phi: f64| {
+            let x = (phi / dphi).rem_euclid(n as f64);
+            let i = (x.floor() as usize).min(n - 1);
+            (i, if i + 1 == n { 0 } else { i + 1 }, x - i as f64)
+        };
+        let same = |a: (usize, usize, f64), b: (usize, usize, f64)| {
+            a.0 == b.0 && a.1 == b.1 && a.2.to_bits() == b.2.to_bits()
+        };
+        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut uniform = || {
+            // xorshift64*: reproducible, no dependency
+            state ^= state >> 12;
+            state ^= state << 25;
+            state ^= state >> 27;
+            (state.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for n in [1440usize, 720, 1000, 4096, 7] {
+            let dphi = TAU / n as f64;
+            let mut angles = vec![0.0, -0.0, 1e-300, -1e-300, TAU, -TAU, 1e9, -1e9, 1e15];
+            for k in 0..2000 {
+                // On and beside the samples and the periods, over many revolutions.
+                let phi = k as f64 * 37.0 * dphi;
+                angles.extend([phi, -phi, phi.next_up(), phi.next_down(), -phi.next_up()]);
+                let period = (k as f64) * TAU;
+                angles.extend([period, period.next_up(), period.next_down()]);
+            }
+            for _ in 0..20000 {
+                angles.push((uniform() - 0.1) * 2000.0 * TAU);
+                angles.push(uniform() * 1e-3);
+            }
+            for &phi in &angles {
+                let (got, want) = (PeriodicTable::locate(n, dphi, phi), reference(n, dphi, phi));
+                assert!(same(got, want), "n {n} phi {phi:e}: {got:?} vs {want:?}");
+            }
+            let x = n as f64;
+            for y in [
+                x,
+                x.next_down(),
+                x.next_up(),
+                2.0 * x,
+                (2.0 * x).next_down(),
+                0.5,
+            ] {
+                assert_eq!(periodic_position(y, x).to_bits(), y.rem_euclid(x).to_bits());
+            }
+            let nan = PeriodicTable::locate(n, dphi, f64::NAN);
+            assert!(nan.0 == 0 && nan.2.is_nan());
+        }
+    }
     use std::f64::consts::TAU;
 
     #[test]
