@@ -808,20 +808,77 @@ impl Network {
         if !scratch.open_valid {
             self.open_connections(scratch);
         }
-        let s = &self.tables.summary;
-        let tip_speed = op.omega * s.tip_radius_m;
-        let constant_viscosity = self.fluid.viscosity_pressure_coefficient == 0.0;
-        // Slices: their lengths are fixed for the loop, so a repeated index is checked once.
+        let tip_speed = op.omega * self.tables.summary.tip_radius_m;
         let ext = &mut scratch.ext[..];
         let conductance = &mut scratch.conductance[..];
+        let (open, active) = (&scratch.open[..], &mut scratch.active);
+        // Two copies of the loop, so that the constant viscosity costs no test per connection.
+        if self.fluid.viscosity_pressure_coefficient == 0.0 {
+            self.connection_mass_flows::<true>(
+                open,
+                ext,
+                conductance,
+                active,
+                tip_speed,
+                &mut flows,
+            );
+        } else {
+            self.connection_mass_flows::<false>(
+                open,
+                ext,
+                conductance,
+                active,
+                tip_speed,
+                &mut flows,
+            );
+        }
+        for &index in &scratch.closed {
+            conductance[index as usize] = 0.0;
+        }
+        flows.mass_from_inlet = -ext[n].net;
+        flows.mass_to_outlet = ext[n + 1].net;
+        flows.mass_to_drain = ext[n + 2].net;
+        // Eq. 1 in mass form.
+        for ((rate, net), node) in dmdt[..n].iter_mut().zip(&mut scratch.net_mass).zip(&*ext) {
+            (*rate, *net) = (node.net, node.net);
+        }
+        // dp/dm at fixed volume, for the Jacobian.
+        for ((cap, drho), v) in scratch
+            .capacity_inv
+            .iter_mut()
+            .zip(&scratch.drho)
+            .zip(&scratch.volume)
+        {
+            *cap = 1.0 / (drho * v);
+        }
+        flows
+    }
+
+    /// The mass flows of the `open` connections, in their order, into the net inflows of
+    /// `ext` (its pressures and densities the state's), their conductances d(mdot)/d(dp)
+    /// into `conductance` and the indices of the non-zero ones into `active`; the leakage
+    /// totals into `flows`. The arguments are the scratch's fields, apart so that the
+    /// compiler knows that they do not overlap (it keeps `active`'s length and the totals in
+    /// registers).
+    #[inline]
+    fn connection_mass_flows<const CONSTANT_VISCOSITY: bool>(
+        &self,
+        open: &[OpenConnection],
+        ext: &mut [NodeState],
+        conductance: &mut [f64],
+        active: &mut Vec<u32>,
+        tip_speed: f64,
+        flows: &mut FlowSummary,
+    ) {
+        let s = &self.tables.summary;
         let land_width = self.tables.leakage.tip_land_width;
-        for o in &scratch.open {
+        for o in open {
             let (ia, ib) = (o.a as usize, o.b as usize);
             let (node_a, node_b) = (ext[ia], ext[ib]);
             let (pa, pb) = (node_a.p, node_b.p);
             let dp = pa - pb;
             let rho = 0.5 * (node_a.rho + node_b.rho);
-            let mu = if constant_viscosity {
+            let mu = if CONSTANT_VISCOSITY {
                 self.fluid.mu_0
             } else {
                 self.fluid.viscosity(0.5 * (pa + pb))
@@ -849,31 +906,11 @@ impl Network {
             let (mdot, g) = (rho * q, rho * dq);
             conductance[o.index as usize] = g;
             if g != 0.0 {
-                scratch.active.push(o.index);
+                active.push(o.index);
             }
             ext[ia].net -= mdot;
             ext[ib].net += mdot;
         }
-        for &index in &scratch.closed {
-            conductance[index as usize] = 0.0;
-        }
-        flows.mass_from_inlet = -ext[n].net;
-        flows.mass_to_outlet = ext[n + 1].net;
-        flows.mass_to_drain = ext[n + 2].net;
-        // Eq. 1 in mass form.
-        for ((rate, net), node) in dmdt[..n].iter_mut().zip(&mut scratch.net_mass).zip(&*ext) {
-            (*rate, *net) = (node.net, node.net);
-        }
-        // dp/dm at fixed volume, for the Jacobian.
-        for ((cap, drho), v) in scratch
-            .capacity_inv
-            .iter_mut()
-            .zip(&scratch.drho)
-            .zip(&scratch.volume)
-        {
-            *cap = 1.0 / (drho * v);
-        }
-        flows
     }
 
     /// Volume flow of every connection [m3/s], positive from `a` to `b`, in the order of
