@@ -319,7 +319,7 @@ impl PressureTable {
     /// here, small enough to be inlined into the loop over the chambers; everything else in
     /// [`PressureTable::pressure_beyond_interpolant`], which gives the same answer in the
     /// common case too.
-    #[inline]
+    #[inline(always)]
     pub fn pressure_at_density(&self, fluid: &Fluid, rho: f64) -> (f64, DensityState) {
         if rho > 0.0 {
             let u = rho.ln();
