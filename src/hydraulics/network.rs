@@ -125,6 +125,12 @@ pub struct Scratch {
     pub capacity_inv: Vec<f64>,
     /// Tip gaps of every tooth at `phi` (G's then N's), from [`Network::tip_gaps`].
     tip_gap: Vec<f64>,
+    /// The connections that can carry flow at `phi`, with their table values there, in
+    /// connection order, and the candidates of `phi`'s interval that are closed there
+    /// (from [`Network::open_connections`]); valid when `open_valid`.
+    open: Vec<OpenConnection>,
+    closed: Vec<u32>,
+    open_valid: bool,
     /// The connections with a non-zero conductance at the last evaluation: the
     /// Jacobian-vector products (n of them per Jacobian) visit only these (most orifices
     /// are closed at any angle).
@@ -136,11 +142,8 @@ pub struct Scratch {
     incident_start: Vec<u32>,
     incident: Vec<u32>,
     incidence_built: bool,
-    /// Pressure, density and net mass inflow of the extended nodes (chambers, then inlet,
-    /// outlet, drain).
-    ext_p: Vec<f64>,
-    ext_rho: Vec<f64>,
-    ext_net: Vec<f64>,
+    /// The extended nodes (chambers, then inlet, outlet, drain) at the last evaluation.
+    ext: Vec<NodeState>,
     /// Densities of the boundaries (inlet, outlet, drain) at the pressures they were last
     /// evaluated at: the boundary pressures change only with the inputs, and the density law
     /// costs two `powf`.
@@ -259,6 +262,42 @@ enum Kind {
     Tip(u32),
     Side(f64),
     Radial(f64),
+}
+
+/// A connection that can carry flow at the shaft angle of the scratch it is in: its ends
+/// (indices into the extended node arrays, as in [`Compiled`]), its index in `connections`
+/// and its law with the values its tables have at that angle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct OpenConnection {
+    index: u32,
+    a: u32,
+    b: u32,
+    law: OpenLaw,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum OpenLaw {
+    /// Area (> 0) and hydraulic diameter.
+    Orifice {
+        area: f64,
+        dh: f64,
+    },
+    /// Tip gap and covered land length (> 0) of the tooth.
+    Tip {
+        gap: f64,
+        seal: f64,
+    },
+    Side(f64),
+    Radial(f64),
+}
+
+/// Pressure, density and net mass inflow of an extended node, together: a connection
+/// reads the first two and updates the third at both its ends, one bounds check per end.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+struct NodeState {
+    p: f64,
+    rho: f64,
+    net: f64,
 }
 
 /// Area and hydraulic diameter of one orifice source, smoothed.
@@ -583,13 +622,14 @@ impl Network {
             conductance: vec![0.0; self.connections.len()],
             capacity_inv: vec![0.0; n],
             tip_gap: vec![0.0; n],
+            open: Vec::with_capacity(self.connections.len()),
+            closed: Vec::with_capacity(self.connections.len()),
+            open_valid: false,
             active: Vec::with_capacity(self.connections.len()),
             incident_start: vec![0; n + 4],
             incident: Vec::with_capacity(2 * self.connections.len()),
             incidence_built: false,
-            ext_p: vec![0.0; n + 3],
-            ext_rho: vec![0.0; n + 3],
-            ext_net: vec![0.0; n + 3],
+            ext: vec![NodeState::default(); n + 3],
             boundary_density: [(
                 f64::NAN,
                 DensityState {
@@ -659,11 +699,61 @@ impl Network {
             }
         }
         self.tip_gaps(phi, &scratch.loc, &mut scratch.tip_gap);
+        // Looked up by the first `mass_rates` at this angle: the load samples need the
+        // pressures alone.
+        scratch.open_valid = false;
+    }
+
+    /// The candidates of the shaft angle's sample interval (`flow_candidates`) split into
+    /// those open at the angle of `scratch`, with their table values (area and hydraulic
+    /// diameter of an orifice, gap and covered land of a tip), and those closed (zero area
+    /// or no covered land), at the phases and tip gaps `prepare_volumes` left there. These
+    /// depend on the angle only: looked up here, they are not looked up again by the
+    /// evaluations that repeat the angle (`Shared::prepare_volumes`).
+    fn open_connections(&self, scratch: &mut Scratch) {
+        scratch.open_valid = true;
+        let t = &self.tables;
+        let shaft = PeriodicTable::locate(t.samples(), t.dphi, scratch.phi).0;
+        scratch.open.clear();
+        scratch.closed.clear();
+        for &index in &self.candidates[shaft] {
+            let c = &self.compiled[index as usize];
+            let loc = scratch.loc[c.phase as usize];
+            let law = match c.kind {
+                Kind::Orifice(t) => {
+                    let table = &self.orifices[t as usize];
+                    let area = table.area.at(loc);
+                    if area <= 0.0 {
+                        scratch.closed.push(index);
+                        continue;
+                    }
+                    let dh = table.hydraulic_diameter.at(loc);
+                    OpenLaw::Orifice { area, dh }
+                }
+                Kind::Tip(gear) => {
+                    let seal = self.tips[gear as usize].sealing_length.at(loc);
+                    if seal <= 0.0 {
+                        scratch.closed.push(index);
+                        continue;
+                    }
+                    let gap = scratch.tip_gap[gear as usize * self.teeth + c.phase as usize];
+                    OpenLaw::Tip { gap, seal }
+                }
+                Kind::Side(conductance) => OpenLaw::Side(conductance),
+                Kind::Radial(conductance) => OpenLaw::Radial(conductance),
+            };
+            scratch.open.push(OpenConnection {
+                index,
+                a: c.a,
+                b: c.b,
+                law,
+            });
+        }
     }
 
     /// The pressure at density `rho` \[Pa\] and the density state there (the tabulated
     /// inverse of the fluid's density law, `eos`).
-    #[inline]
+    #[inline(always)]
     pub fn pressure_at_density(&self, rho: f64) -> (f64, DensityState) {
         self.eos.pressure_at_density(&self.fluid, rho)
     }
@@ -677,11 +767,14 @@ impl Network {
         scratch: &mut Scratch,
         pressure: &mut [f64],
     ) {
-        for c in 0..self.chambers() {
-            let (p, d) = self.pressure_at_density(masses[c] / scratch.volume[c]);
-            pressure[c] = p;
-            scratch.rho[c] = d.rho;
-            scratch.drho[c] = d.drho_dp;
+        let n = self.chambers();
+        assert!(masses.len() >= n && pressure.len() >= n);
+        let (rho, drho) = (&mut scratch.rho, &mut scratch.drho);
+        let chambers = masses.iter().zip(&scratch.volume).zip(pressure.iter_mut());
+        for (((m, v), p), (rho, drho)) in chambers.zip(rho.iter_mut().zip(drho.iter_mut())) {
+            let d;
+            (*p, d) = self.pressure_at_density(m / v);
+            (*rho, *drho) = (d.rho, d.drho_dp);
         }
     }
 
@@ -700,97 +793,55 @@ impl Network {
         let mut flows = FlowSummary::default();
         let boundary = [op.p_inlet, op.p_outlet, self.drain_pressure];
         for (slot, &pb) in boundary.iter().enumerate() {
-            scratch.ext_rho[n + slot] = scratch.boundary_density(&self.fluid, slot, pb).rho;
-            scratch.ext_p[n + slot] = pb;
+            let rho = scratch.boundary_density(&self.fluid, slot, pb).rho;
+            scratch.ext[n + slot] = NodeState {
+                p: pb,
+                rho,
+                net: 0.0,
+            };
         }
-        scratch.ext_p[..n].copy_from_slice(&p[..n]);
-        scratch.ext_rho[..n].copy_from_slice(&scratch.rho);
-        scratch.ext_net.iter_mut().for_each(|m| *m = 0.0);
+        for ((node, &p), &rho) in scratch.ext[..n].iter_mut().zip(&p[..n]).zip(&scratch.rho) {
+            *node = NodeState { p, rho, net: 0.0 };
+        }
         scratch.active.clear();
         scratch.incidence_built = false;
-        let s = &self.tables.summary;
-        let tip_speed = op.omega * s.tip_radius_m;
-        let constant_viscosity = self.fluid.viscosity_pressure_coefficient == 0.0;
-        let (ext_p, ext_rho) = (&scratch.ext_p, &scratch.ext_rho);
-        let t = &self.tables;
-        let shaft = PeriodicTable::locate(t.samples(), t.dphi, scratch.phi).0;
-        for &index in &self.candidates[shaft] {
-            let index = index as usize;
-            let c = &self.compiled[index];
-            let loc = scratch.loc[c.phase as usize];
-            // Closed orifices (most of them at any angle) are skipped before anything else.
-            let orifice = match c.kind {
-                Kind::Orifice(t) => {
-                    let table = &self.orifices[t as usize];
-                    let area = table.area.at(loc);
-                    if area <= 0.0 {
-                        scratch.conductance[index] = 0.0;
-                        continue;
-                    }
-                    Some((table, area))
-                }
-                _ => None,
-            };
-            let (ia, ib) = (c.a as usize, c.b as usize);
-            let (pa, pb) = (ext_p[ia], ext_p[ib]);
-            let dp = pa - pb;
-            let rho = 0.5 * (ext_rho[ia] + ext_rho[ib]);
-            let mu = if constant_viscosity {
-                self.fluid.mu_0
-            } else {
-                self.fluid.viscosity(0.5 * (pa + pb))
-            };
-            let (q, dq) = match (c.kind, orifice) {
-                // Eq. 2-5
-                (Kind::Orifice(_), Some((table, area))) => {
-                    let dh = table.hydraulic_diameter.at(loc);
-                    self.law.flow(area, dh, dp, rho, mu / rho)
-                }
-                (Kind::Tip(gear), _) => {
-                    let seal = self.tips[gear as usize].sealing_length.at(loc);
-                    if seal <= 0.0 {
-                        scratch.conductance[index] = 0.0;
-                        continue;
-                    }
-                    let gap = scratch.tip_gap[gear as usize * self.teeth + c.phase as usize];
-                    let (q, dq) = tip_leakage(
-                        s.face_width_m,
-                        gap,
-                        seal,
-                        self.tables.leakage.tip_land_width,
-                        mu,
-                        tip_speed,
-                        dp,
-                    ); // Eq. 6
-                    flows.tip_leakage += q.abs();
-                    (q, dq)
-                }
-                (Kind::Side(conductance), _) => {
-                    let g = conductance * self.fluid.mu_0 / mu; // Eq. 7
-                    flows.side_leakage += (g * dp).abs();
-                    (g * dp, g)
-                }
-                (Kind::Radial(conductance), _) => {
-                    let g = conductance * self.fluid.mu_0 / mu; // Eq. 8
-                    flows.radial_leakage += g * dp;
-                    (g * dp, g)
-                }
-                (Kind::Orifice(_), None) => unreachable!("an open orifice has its table"),
-            };
-            let (mdot, g) = (rho * q, rho * dq);
-            scratch.conductance[index] = g;
-            if g != 0.0 {
-                scratch.active.push(index as u32);
-            }
-            scratch.ext_net[ia] -= mdot;
-            scratch.ext_net[ib] += mdot;
+        if !scratch.open_valid {
+            self.open_connections(scratch);
         }
-        flows.mass_from_inlet = -scratch.ext_net[n];
-        flows.mass_to_outlet = scratch.ext_net[n + 1];
-        flows.mass_to_drain = scratch.ext_net[n + 2];
+        let tip_speed = op.omega * self.tables.summary.tip_radius_m;
+        let ext = &mut scratch.ext[..];
+        let conductance = &mut scratch.conductance[..];
+        let (open, active) = (&scratch.open[..], &mut scratch.active);
+        // Two copies of the loop, so that the constant viscosity costs no test per connection.
+        if self.fluid.viscosity_pressure_coefficient == 0.0 {
+            self.connection_mass_flows::<true>(
+                open,
+                ext,
+                conductance,
+                active,
+                tip_speed,
+                &mut flows,
+            );
+        } else {
+            self.connection_mass_flows::<false>(
+                open,
+                ext,
+                conductance,
+                active,
+                tip_speed,
+                &mut flows,
+            );
+        }
+        for &index in &scratch.closed {
+            conductance[index as usize] = 0.0;
+        }
+        flows.mass_from_inlet = -ext[n].net;
+        flows.mass_to_outlet = ext[n + 1].net;
+        flows.mass_to_drain = ext[n + 2].net;
         // Eq. 1 in mass form.
-        dmdt[..n].copy_from_slice(&scratch.ext_net[..n]);
-        scratch.net_mass.copy_from_slice(&scratch.ext_net[..n]);
+        for ((rate, net), node) in dmdt[..n].iter_mut().zip(&mut scratch.net_mass).zip(&*ext) {
+            (*rate, *net) = (node.net, node.net);
+        }
         // dp/dm at fixed volume, for the Jacobian.
         for ((cap, drho), v) in scratch
             .capacity_inv
@@ -801,6 +852,65 @@ impl Network {
             *cap = 1.0 / (drho * v);
         }
         flows
+    }
+
+    /// The mass flows of the `open` connections, in their order, into the net inflows of
+    /// `ext` (its pressures and densities the state's), their conductances d(mdot)/d(dp)
+    /// into `conductance` and the indices of the non-zero ones into `active`; the leakage
+    /// totals into `flows`. The arguments are the scratch's fields, apart so that the
+    /// compiler knows that they do not overlap (it keeps `active`'s length and the totals in
+    /// registers).
+    #[inline]
+    fn connection_mass_flows<const CONSTANT_VISCOSITY: bool>(
+        &self,
+        open: &[OpenConnection],
+        ext: &mut [NodeState],
+        conductance: &mut [f64],
+        active: &mut Vec<u32>,
+        tip_speed: f64,
+        flows: &mut FlowSummary,
+    ) {
+        let s = &self.tables.summary;
+        let land_width = self.tables.leakage.tip_land_width;
+        for o in open {
+            let (ia, ib) = (o.a as usize, o.b as usize);
+            let (node_a, node_b) = (ext[ia], ext[ib]);
+            let (pa, pb) = (node_a.p, node_b.p);
+            let dp = pa - pb;
+            let rho = 0.5 * (node_a.rho + node_b.rho);
+            let mu = if CONSTANT_VISCOSITY {
+                self.fluid.mu_0
+            } else {
+                self.fluid.viscosity(0.5 * (pa + pb))
+            };
+            let (q, dq) = match o.law {
+                // Eq. 2-5
+                OpenLaw::Orifice { area, dh } => self.law.flow(area, dh, dp, rho, mu / rho),
+                OpenLaw::Tip { gap, seal } => {
+                    let (q, dq) =
+                        tip_leakage(s.face_width_m, gap, seal, land_width, mu, tip_speed, dp); // Eq. 6
+                    flows.tip_leakage += q.abs();
+                    (q, dq)
+                }
+                OpenLaw::Side(conductance) => {
+                    let g = conductance * self.fluid.mu_0 / mu; // Eq. 7
+                    flows.side_leakage += (g * dp).abs();
+                    (g * dp, g)
+                }
+                OpenLaw::Radial(conductance) => {
+                    let g = conductance * self.fluid.mu_0 / mu; // Eq. 8
+                    flows.radial_leakage += g * dp;
+                    (g * dp, g)
+                }
+            };
+            let (mdot, g) = (rho * q, rho * dq);
+            conductance[o.index as usize] = g;
+            if g != 0.0 {
+                active.push(o.index);
+            }
+            ext[ia].net -= mdot;
+            ext[ib].net += mdot;
+        }
     }
 
     /// Volume flow of every connection [m3/s], positive from `a` to `b`, in the order of
