@@ -813,25 +813,12 @@ impl Network {
         let conductance = &mut scratch.conductance[..];
         let (open, active) = (&scratch.open[..], &mut scratch.active);
         // Two copies of the loop, so that the constant viscosity costs no test per connection.
-        if self.fluid.viscosity_pressure_coefficient == 0.0 {
-            self.connection_mass_flows::<true>(
-                open,
-                ext,
-                conductance,
-                active,
-                tip_speed,
-                &mut flows,
-            );
+        let connection_flows = if self.fluid.viscosity_pressure_coefficient == 0.0 {
+            Self::connection_mass_flows::<true>
         } else {
-            self.connection_mass_flows::<false>(
-                open,
-                ext,
-                conductance,
-                active,
-                tip_speed,
-                &mut flows,
-            );
-        }
+            Self::connection_mass_flows::<false>
+        };
+        connection_flows(self, open, ext, conductance, active, tip_speed, &mut flows);
         for &index in &scratch.closed {
             conductance[index as usize] = 0.0;
         }
