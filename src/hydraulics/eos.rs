@@ -317,8 +317,8 @@ impl PressureTable {
     ///
     /// The common case (a density inside the table, on an interval the interpolant answers)
     /// here, small enough to be inlined into the loop over the chambers; everything else in
-    /// [`PressureTable::pressure_beyond_interpolant`], which gives the same answer in the
-    /// common case too.
+    /// the private `PressureTable::pressure_beyond_interpolant`, which gives the same answer
+    /// in the common case too.
     #[inline(always)]
     pub fn pressure_at_density(&self, fluid: &Fluid, rho: f64) -> (f64, DensityState) {
         if rho > 0.0 {
