@@ -310,6 +310,15 @@ impl PumpFmu {
         Ok(PumpModel::with_tables(&s.0, tables, s.1.clone(), inputs)?)
     }
 
+    /// The settings of the last build, if the layer fields they came from are still the
+    /// layer's (then they are what `settings_of` would give).
+    fn current_settings(&self) -> Option<&Settings> {
+        match (&self.built, &self.built_from) {
+            (Some(settings), Some(source)) if source.is_of(&self.layer) => Some(settings),
+            _ => None,
+        }
+    }
+
     /// Build the live model for the present settings, unless it already is.
     ///
     /// Every output read comes here. The settings are a function of a few layer fields
@@ -318,12 +327,7 @@ impl PumpFmu {
     /// measured 11 % of the instructions of a `gearpump fmu --run` that reads its outputs
     /// at every step) are redone.
     fn ensure_model(&mut self) -> Result<&mut PumpModel, FmiError> {
-        let current = self.model.is_some()
-            && self
-                .built_from
-                .as_ref()
-                .is_some_and(|source| source.is_of(&self.layer));
-        if !current {
+        if self.model.is_none() || self.current_settings().is_none() {
             let s = self.settings_of(&self.layer)?;
             if self.model.is_none() || self.built.as_ref() != Some(&s) {
                 let model = self.build_model(&s, self.layer.inputs)?;
@@ -503,10 +507,8 @@ impl FmuModel for PumpFmu {
             vr::OUTLET_ZC => Ok(self.layer.wave.1),
             _ => {
                 if let Some(p) = PUMP_PARAMETERS.iter().find(|p| p.vr == vr) {
-                    if let (Some((def, mp)), Some(source)) = (&self.built, &self.built_from) {
-                        if source.is_of(&self.layer) {
-                            return Ok((p.get)(def, mp));
-                        }
+                    if let Some((def, mp)) = self.current_settings() {
+                        return Ok((p.get)(def, mp));
                     }
                     let (def, mp) = self.settings_of(&self.layer)?;
                     return Ok((p.get)(&def, &mp));
