@@ -35,6 +35,17 @@ use thiserror::Error;
 type M = NalgebraMat<f64>;
 type V = diffsol::NalgebraVec<f64>;
 
+/// Accepted steps after which diffsol re-evaluates the Jacobian of the right-hand side
+/// (its default: 50). The pump's Jacobian changes with the shaft angle, not only with the
+/// state: the conductance of an orifice that is opening grows with its area squared, so
+/// within a few steps the modified Newton iteration runs on a stale matrix and fails
+/// (measured on the reference pump at the default settings: 1425 Newton failures per 3
+/// revolutions against 879 error-test failures, concentrated at the chambers' delivery
+/// opening, the trapped-volume peak and its release). Every 5 steps: 737 Newton failures,
+/// 23 % fewer right-hand sides, the same number of steps; 7 % fewer instructions per
+/// revolution over four operating points and per FMU second (README "Performance").
+const JACOBIAN_MAX_AGE_STEPS: usize = 5;
+
 /// Right-hand side f(y, t) -> dy/dt.
 pub type RhsFn = Box<dyn Fn(&[f64], f64, &mut [f64]) + Send>;
 /// Jacobian-vector product (y, t, v) -> J(y, t) v.
@@ -176,6 +187,7 @@ impl StiffIntegrator {
                 reason: e.to_string(),
             })?;
         problem.ode_options.max_number_timesteps = usize::MAX;
+        problem.ode_options.update_rhs_jacobian_after_steps = JACOBIAN_MAX_AGE_STEPS;
         let state = problem
             .bdf_state::<NalgebraLU<f64>>()
             .map_err(|e| SolverError::Setup {
