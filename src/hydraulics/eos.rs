@@ -4,14 +4,18 @@
 //! for every chamber. [`Fluid::pressure_at_density`] inverts the mixture law of `fluid.rs`
 //! by Newton's method (three to five iterations of a `powf` and two `exp` each); profiled on
 //! the reference pump it was half of the whole integration time. Here the inverse is
-//! tabulated once per fluid as a cubic Hermite interpolant in u = ln rho, with the exact
-//! pressure and the exact slope dp/du = rho / (d rho / dp) = beta_eff at every node (both
-//! from `fluid.rs`: the pressure by its Newton inversion, the slope by the forward law).
+//! tabulated once per fluid as a cubic Hermite interpolant, with the exact pressure and the
+//! exact slope at every node (both from `fluid.rs`: the pressure by its Newton inversion,
+//! the slope by the forward law): in u = ln rho where the released gas makes rho span
+//! decades (slope dp/du = rho / (d rho / dp) = beta_eff), in rho itself above, where the
+//! chambers of a running pump are (slope dp/d rho = 1 / (d rho / dp)). There locating the
+//! interval needs no logarithm: `ln` was 7 % of the integration's instructions, called
+//! once per chamber and right-hand side.
 //!
 //! Accuracy: the interpolant is checked against the Newton inverse at every interval
 //! midpoint (where a cubic Hermite errs most). Where it agrees to [`RELATIVE_ACCURACY`] of
 //! the pressure plus [`ABSOLUTE_ACCURACY`] (everywhere for the Table 4 fluid with 0.1 % to 5 %
-//! air and without air at [`INTERVALS`]; below 1.5 bar with 1e-6 air), the table's value is the answer; in the other intervals (for a
+//! air and without air at [`INTERVALS`]; below 1.7 bar with 1e-6 air), the table's value is the answer; in the other intervals (for a
 //! fluid whose knee between the air-laden and the liquid range is sharper, p varies by
 //! decades over a small change of density there) the interpolated value is only the start of Newton's method on
 //! ln rho(p) = ln rho*, iterated to the same accuracy. Either way the result depends on rho
@@ -21,10 +25,12 @@
 //! dp comes from its slope (from the density law where Newton polished the value), so the
 //! Jacobian is consistent with the residual.
 //!
-//! The table has two uniform segments in u: below the density at p_v + p_sat (1 + w) (gas
-//! released, `fluid.rs`) a coarse one down to a gas pressure of [`TABLE_MIN_GAS_PRESSURE`],
-//! above it the fine one up to [`TABLE_MAX_PRESSURE`] that the knee between the air-laden
-//! and the liquid range needs. Outside the table (chambers that expand much faster than
+//! The table has two uniform segments: below the density at p_v + p_sat (1 + w) (gas
+//! released, `fluid.rs`) a coarse one in u down to a gas pressure of
+//! [`TABLE_MIN_GAS_PRESSURE`], above it the fine one in rho up to [`TABLE_MAX_PRESSURE`]
+//! that the knee between the air-laden and the liquid range needs (rho grows by some
+//! 30 % over it, so its spacing is within that of a grid uniform in u with as many
+//! intervals). Outside the table (chambers that expand much faster than
 //! they fill, trial Newton iterates with absurd densities) the Newton inversion of
 //! `fluid.rs` is used; it gives a pressure above the vapour pressure for every density, so
 //! nothing is clamped. Only a liquid with no gas at all has a floor, p_v, where it boils.
@@ -77,15 +83,19 @@ pub(crate) fn density_law_key(fluid: &Fluid) -> [u64; 8] {
     .map(f64::to_bits)
 }
 
-/// p(u), u = ln rho, on a uniform grid of u with the slopes dp/du.
+/// p(c) on a uniform grid of the coordinate c with the slopes dp/dc; c = ln rho in the
+/// released-gas segment (where rho spans decades), c = rho in the liquid-air one (where it
+/// varies by a few per cent, and locating rho needs no logarithm).
 #[derive(Debug, Clone)]
 struct Segment {
-    u0: f64,
-    du: f64,
-    inv_du: f64,
+    /// Whether c = ln rho (else c = rho).
+    log: bool,
+    c0: f64,
+    dc: f64,
+    inv_dc: f64,
     /// The last node's index, as a float (the upper bound of the located position).
     x_max: f64,
-    /// (p, dp/du * du) at each node.
+    /// (p, dp/dc * dc) at each node.
     nodes: Vec<[f64; 2]>,
     /// Whether the interpolant is accurate enough on each interval to be the answer.
     accurate: Vec<bool>,
@@ -101,32 +111,60 @@ pub struct PressureTable {
 }
 
 impl Segment {
-    fn new(fluid: &Fluid, u_lo: f64, u_hi: f64, intervals: usize) -> Self {
-        let du = (u_hi - u_lo) / intervals as f64;
-        let nodes = (0..=intervals)
-            .map(|i| Self::node(fluid, u_lo, du, i))
-            .collect();
-        let mut segment = Self {
-            u0: u_lo,
-            du,
-            inv_du: 1.0 / du,
-            x_max: intervals as f64,
-            nodes,
-            accurate: vec![false; intervals],
-        };
+    fn new(fluid: &Fluid, log: bool, c_lo: f64, c_hi: f64, intervals: usize) -> Self {
+        let mut segment = Self::empty(log, c_lo, c_hi, intervals);
+        segment.nodes = (0..=intervals).map(|i| segment.node(fluid, i)).collect();
         segment.accurate = (0..intervals)
             .map(|i| segment.midpoint_error(fluid, i) <= 1.0)
             .collect();
         segment
     }
 
-    /// Node `i` of the segment starting at `u_lo` with spacing `du`: the exact pressure and
-    /// slope dp/du there (times du, the Hermite form).
-    fn node(fluid: &Fluid, u_lo: f64, du: f64, i: usize) -> [f64; 2] {
-        let rho = (u_lo + i as f64 * du).exp();
+    /// The grid of `intervals` intervals from `c_lo` to `c_hi`, without nodes.
+    fn empty(log: bool, c_lo: f64, c_hi: f64, intervals: usize) -> Self {
+        let dc = (c_hi - c_lo) / intervals as f64;
+        Self {
+            log,
+            c0: c_lo,
+            dc,
+            inv_dc: 1.0 / dc,
+            x_max: intervals as f64,
+            nodes: Vec::new(),
+            accurate: vec![false; intervals],
+        }
+    }
+
+    /// The density at coordinate `c`.
+    fn density(&self, c: f64) -> f64 {
+        if self.log {
+            c.exp()
+        } else {
+            c
+        }
+    }
+
+    /// d rho / dp from the slope dp/dc at density `rho`.
+    #[inline(always)]
+    fn drho_dp(&self, rho: f64, dpdc: f64) -> f64 {
+        if self.log {
+            rho / dpdc
+        } else {
+            1.0 / dpdc
+        }
+    }
+
+    /// Node `i`: the exact pressure and slope dp/dc there (times dc, the Hermite form);
+    /// dp/d ln rho = rho / (d rho / dp), dp/d rho = 1 / (d rho / dp).
+    fn node(&self, fluid: &Fluid, i: usize) -> [f64; 2] {
+        let rho = self.density(self.c0 + i as f64 * self.dc);
         let (p, _) = fluid.pressure_at_density(rho);
         let d = fluid.density(p);
-        [p, d.rho / d.drho_dp * du]
+        let dpdc = if self.log {
+            d.rho / d.drho_dp
+        } else {
+            1.0 / d.drho_dp
+        };
+        [p, dpdc * self.dc]
     }
 
     /// Error of the interpolant on interval `i`, in units of the required accuracy: of the
@@ -135,11 +173,12 @@ impl Segment {
     /// at the midpoint).
     fn midpoint_error(&self, fluid: &Fluid, i: usize) -> f64 {
         let error_at = |t: f64| {
-            let u = self.u0 + (i as f64 + t) * self.du;
-            let (exact, state) = fluid.pressure_at_density(u.exp());
-            let (p, dpdu, _) = self.lookup(u).expect("a point inside the table");
+            let c = self.c0 + (i as f64 + t) * self.dc;
+            let rho = self.density(c);
+            let (exact, state) = fluid.pressure_at_density(rho);
+            let (p, dpdc, _) = self.lookup(c).expect("a point inside the table");
             let value = (p - exact).abs() / (RELATIVE_ACCURACY * exact + ABSOLUTE_ACCURACY);
-            let slope = ((dpdu * state.drho_dp / state.rho) - 1.0).abs() / SLOPE_ACCURACY;
+            let slope = (state.drho_dp / self.drho_dp(rho, dpdc) - 1.0).abs() / SLOPE_ACCURACY;
             (value, slope)
         };
         let (value, _) = error_at(0.5);
@@ -147,10 +186,12 @@ impl Segment {
         value.max(slope)
     }
 
-    /// (p, dp/du, interval) at u = ln rho, None outside the segment.
-    #[inline]
-    fn lookup(&self, u: f64) -> Option<(f64, f64, usize)> {
-        let x = (u - self.u0) * self.inv_du;
+    /// (p, dp/dc, interval) at the coordinate c, None outside the segment. Inlined into
+    /// [`PressureTable::pressure_at_density`]: as a call it returned its Option through
+    /// memory.
+    #[inline(always)]
+    fn lookup(&self, c: f64) -> Option<(f64, f64, usize)> {
+        let x = (c - self.c0) * self.inv_dc;
         if !(x >= 0.0 && x <= self.x_max) {
             return None;
         }
@@ -169,18 +210,20 @@ impl Segment {
         let dp = ((6.0 * t2 - 6.0 * t) * (y0 - y1)
             + (3.0 * t2 - 4.0 * t + 1.0) * m0
             + (3.0 * t2 - 2.0 * t) * m1)
-            * self.inv_du;
+            * self.inv_dc;
         Some((p, dp, i))
     }
 }
 
-/// Where the segments of a fluid's table lie in u = ln rho, and a gas-free liquid's boiling
-/// point: cheap to compute (a few evaluations of the density law), so a table read back
-/// from the disk cache (`eos_cache`) is placed by the same code that places a built one.
+/// Where the segments of a fluid's table lie (the lower in u = ln rho, the upper in rho),
+/// and a gas-free liquid's boiling point: cheap to compute (a few evaluations of the
+/// density law), so a table read back from the disk cache (`eos_cache`) is placed by the
+/// same code that places a built one.
 struct Layout {
     u_lo: f64,
     u_knee: f64,
-    u_hi: f64,
+    rho_knee: f64,
+    rho_hi: f64,
     boiling: Option<(f64, (f64, DensityState))>,
 }
 
@@ -190,8 +233,8 @@ impl Layout {
         // The segments meet where the gas is all dissolved (or at 100 Pa of gas pressure).
         let knee =
             p_v + (fluid.gas_saturation_pressure * (1.0 + RELEASE_ONSET_HALF_WIDTH)).max(100.0);
-        let u_knee = fluid.density(knee).rho.ln();
-        let u_hi = fluid.density(TABLE_MAX_PRESSURE).rho.ln();
+        let rho_knee = fluid.density(knee).rho;
+        let rho_hi = fluid.density(TABLE_MAX_PRESSURE).rho;
         let (u_lo, boiling) = if fluid.is_gas_free() {
             let rho = fluid.density(p_v).rho;
             (rho.ln(), Some((rho.ln(), fluid.pressure_at_density(rho))))
@@ -200,15 +243,16 @@ impl Layout {
         };
         Self {
             u_lo,
-            u_knee,
-            u_hi,
+            u_knee: rho_knee.ln(),
+            rho_knee,
+            rho_hi,
             boiling,
         }
     }
 }
 
 /// The computed content of a table, as the disk cache stores it: per segment (released
-/// gas, then liquid-air) the nodes (p, dp/du du) and which intervals the interpolant
+/// gas, then liquid-air) the nodes (p, dp/dc dc) and which intervals the interpolant
 /// answers.
 pub(crate) type TableContent = [(Vec<[f64; 2]>, Vec<bool>); 2];
 
@@ -218,8 +262,8 @@ impl PressureTable {
     pub fn new(fluid: &Fluid) -> Self {
         let l = Layout::of(fluid);
         Self {
-            low: Segment::new(fluid, l.u_lo, l.u_knee, LOW_INTERVALS),
-            high: Segment::new(fluid, l.u_knee, l.u_hi, INTERVALS),
+            low: Segment::new(fluid, true, l.u_lo, l.u_knee, LOW_INTERVALS),
+            high: Segment::new(fluid, false, l.rho_knee, l.rho_hi, INTERVALS),
             boiling: l.boiling,
         }
     }
@@ -236,30 +280,28 @@ impl PressureTable {
     pub(crate) fn from_content(fluid: &Fluid, content: TableContent) -> Option<Self> {
         let l = Layout::of(fluid);
         let [(low_nodes, low_flags), (high_nodes, high_flags)] = content;
-        let segment = |u_lo: f64, u_hi: f64, intervals: usize, nodes: Vec<[f64; 2]>, flags| {
+        let segment = |log, c_lo, c_hi, intervals: usize, nodes: Vec<[f64; 2]>, flags| {
             if nodes.len() != intervals + 1 {
                 return None;
             }
-            let du = (u_hi - u_lo) / intervals as f64;
             let segment = Segment {
-                u0: u_lo,
-                du,
-                inv_du: 1.0 / du,
-                x_max: intervals as f64,
                 nodes,
                 accurate: flags,
+                ..Segment::empty(log, c_lo, c_hi, intervals)
             };
             let checked = (0..=intervals).step_by(1024).chain([intervals]);
             for i in checked {
-                if segment.nodes[i] != Segment::node(fluid, u_lo, du, i) {
+                if segment.nodes[i] != segment.node(fluid, i) {
                     return None;
                 }
             }
             (segment.accurate.len() == intervals).then_some(segment)
         };
         Some(Self {
-            low: segment(l.u_lo, l.u_knee, LOW_INTERVALS, low_nodes, low_flags)?,
-            high: segment(l.u_knee, l.u_hi, INTERVALS, high_nodes, high_flags)?,
+            low: segment(true, l.u_lo, l.u_knee, LOW_INTERVALS, low_nodes, low_flags)?,
+            high: segment(
+                false, l.rho_knee, l.rho_hi, INTERVALS, high_nodes, high_flags,
+            )?,
             boiling: l.boiling,
         })
     }
@@ -321,21 +363,16 @@ impl PressureTable {
     /// in the common case too.
     #[inline(always)]
     pub fn pressure_at_density(&self, fluid: &Fluid, rho: f64) -> (f64, DensityState) {
-        if rho > 0.0 {
-            let u = rho.ln();
-            let boiling = matches!(self.boiling, Some((u_boil, _)) if u < u_boil);
-            let segment = if u >= self.high.u0 {
-                &self.high
-            } else {
-                &self.low
-            };
-            if let (false, Some((p, dpdu, i))) = (boiling, segment.lookup(u)) {
-                if segment.accurate[i] && dpdu > 0.0 {
+        // The liquid-air segment (nearly every chamber of a running pump) is located by rho
+        // itself: no logarithm; above the gas-free boiling point.
+        if rho >= self.high.c0 {
+            if let Some((p, dpdrho, i)) = self.high.lookup(rho) {
+                if self.high.accurate[i] && dpdrho > 0.0 {
                     return (
                         p,
                         DensityState {
                             rho,
-                            drho_dp: rho / dpdu,
+                            drho_dp: 1.0 / dpdrho,
                         },
                     );
                 }
@@ -356,18 +393,18 @@ impl PressureTable {
                     return (state.0, DensityState { rho, ..state.1 });
                 }
             }
-            let segment = if u >= self.high.u0 {
-                &self.high
+            let (segment, c) = if rho >= self.high.c0 {
+                (&self.high, rho)
             } else {
-                &self.low
+                (&self.low, u)
             };
-            if let Some((p, dpdu, i)) = segment.lookup(u) {
-                if segment.accurate[i] && dpdu > 0.0 {
+            if let Some((p, dpdc, i)) = segment.lookup(c) {
+                if segment.accurate[i] && dpdc > 0.0 {
                     return (
                         p,
                         DensityState {
                             rho,
-                            drho_dp: rho / dpdu,
+                            drho_dp: segment.drho_dp(rho, dpdc),
                         },
                     );
                 }
@@ -440,18 +477,25 @@ mod tests {
                 table.accurate_above(),
                 100.0 * table.accurate_share_released()
             );
-            // Between the samples too, in both kinds of interval, from 0.1 Pa of gas pressure.
+            // Between the samples too, in both kinds of interval, from 0.1 Pa of gas pressure;
+            // the worst error printed in units of the required accuracy, and of the slope.
             let lo = fluid.vapour_pressure + 0.1;
-            for k in 0..1997 {
-                let p = lo * (TABLE_MAX_PRESSURE / lo).powf((k as f64 + 0.37) / 1997.0);
+            let (mut worst, mut worst_slope) = (0.0f64, 0.0f64);
+            for k in 0..19997 {
+                let p = lo * (TABLE_MAX_PRESSURE / lo).powf((k as f64 + 0.37) / 19997.0);
                 let rho = fluid.density(p).rho;
-                let (back, _) = table.pressure_at_density(&fluid, rho);
-                let exact = fluid.pressure_at_density(rho).0;
-                assert!(
-                    (back - exact).abs() <= 2.0 * (RELATIVE_ACCURACY * exact + ABSOLUTE_ACCURACY),
-                    "alpha {alpha} p {p}: {back} vs {exact}"
-                );
+                let (back, d) = table.pressure_at_density(&fluid, rho);
+                let (exact, e) = fluid.pressure_at_density(rho);
+                let error = (back - exact).abs() / (RELATIVE_ACCURACY * exact + ABSOLUTE_ACCURACY);
+                assert!(error <= 2.0, "alpha {alpha} p {p}: {back} vs {exact}");
+                worst = worst.max(error);
+                worst_slope = worst_slope.max((d.drho_dp / e.drho_dp - 1.0).abs());
             }
+            eprintln!(
+                "alpha {alpha} gas {gas}: worst pressure error {worst:.3} of the required \
+                 accuracy, worst slope error {worst_slope:.2e}"
+            );
+            assert!(worst_slope < 10.0 * SLOPE_ACCURACY);
             for p in [
                 0.5, 150.0, 5e3, 2.45e4, 2.5e4, 2.55e4, 9e4, 1.12e5, 1e6, 2e7, 4.7e7, 5e8,
             ] {

@@ -10,8 +10,8 @@
 //! answered from a table of the old code; a table read back is spot-checked against the
 //! density law ([`PressureTable::from_content`]) and rebuilt if anything disagrees.
 //!
-//! Format: little-endian, the magic `GPEOS1\0\0`, then per segment the node count n (u64),
-//! 2n f64 (p and dp/du du of each node) and n - 1 bytes (1 where the interpolant answers).
+//! Format: little-endian, the magic `GPEOS2\0\0`, then per segment the node count n (u64),
+//! 2n f64 (p and dp/dc dc of each node, c = ln rho below the knee and rho above) and n - 1 bytes (1 where the interpolant answers).
 
 use super::eos::{density_law_key, PressureTable, TableContent};
 use crate::cache;
@@ -22,7 +22,8 @@ const SOURCES: [&str; 2] = [include_str!("eos.rs"), include_str!("../fluid.rs")]
 const PREFIX: &str = "eos-table-";
 /// Entries kept (one per fluid in use).
 const KEEP: usize = 16;
-const MAGIC: &[u8; 8] = b"GPEOS1\0\0";
+/// Version 2: the liquid-air segment uniform in rho (version 1: in ln rho).
+const MAGIC: &[u8; 8] = b"GPEOS2\0\0";
 
 fn file_name(fluid: &Fluid) -> String {
     let law: Vec<u8> = density_law_key(fluid)
@@ -107,6 +108,10 @@ mod tests {
             );
             assert_eq!((a.0, a.1.rho, a.1.drho_dp), (b.0, b.1.rho, b.1.drho_dp));
         }
+        // A file of the version-1 layout (uniform in ln rho throughout) is refused.
+        let mut old = bytes.clone();
+        old[..8].copy_from_slice(b"GPEOS1\0\0");
+        assert!(decode(&old).is_none());
         // Truncated or trailing bytes are refused.
         assert!(decode(&bytes[..bytes.len() - 1]).is_none());
         let mut longer = bytes.clone();
