@@ -597,8 +597,12 @@ impl Instance {
         }
         let mut status = Status::Ok;
         for (vr, slot) in vrs.iter().zip(out.iter_mut()) {
-            if let Err(s) = self.variable(function, ty, *vr) {
-                status = status.worst(s);
+            // Only whether it exists: `variable` copies the name, and a master reads its
+            // outputs at every step.
+            if self.model.info().find(ty, *vr).is_none() {
+                if let Err(s) = self.variable(function, ty, *vr) {
+                    status = status.worst(s);
+                }
                 continue;
             }
             match get(self.model.as_mut(), *vr) {

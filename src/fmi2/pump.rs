@@ -438,7 +438,7 @@ impl PumpFmu {
             .outputs
             .iter()
             .position(|o| o.variable.ty == ty && o.variable.vr == vr)
-            .ok_or(FmiError::NoOutput {
+            .ok_or_else(|| FmiError::NoOutput {
                 ty: ty.xml_name(),
                 vr,
             })?;

@@ -24,10 +24,11 @@
 //! [`StepOutputs::delivery_flow`] and [`RevolutionTrace::delivery_flow`]), which stay
 //! within the tolerance. The default 1e-6 is chosen from measurements on the reference
 //! pump at 1500 rev/min, 200 bar, against a reference at rtol 1e-9 and table step 0.125
-//! deg (`tests/accuracy.rs`, 14.5 cm3/rev pump with the gas-release fluid): mean flow
-//! within 2.2e-5, peak chamber pressure 0.2 %, flow non-uniformity 1.7 % (its bound is 2 %:
-//! the extremes of the sampled flow are the most sensitive figure), sampled delivery flow
-//! 0.34 % RMS of the mean flow, with 3025 steps per revolution (on the former 16.4 cm3 pump
+//! deg (`tests/accuracy.rs`, 14.5 cm3/rev pump with the gas-release fluid; the reference
+//! taken over the default's 0.25 deg sample windows): mean flow within 2e-5, peak chamber
+//! pressure 0.6 %, flow non-uniformity 0.8 % (its bound is 2 %: the extremes of the sampled
+//! flow are the most sensitive figure), sampled delivery flow 0.05 % RMS of the mean flow,
+//! with 2900-3000 steps per revolution (3025 when first measured; on the former 16.4 cm3 pump
 //! 2970, against 4420 with the former scaling and 7800 at
 //! rtol 1e-7); at rtol 1e-5 single sampled flows were off by 1 L/min and the
 //! non-uniformity by 30 %.
@@ -132,6 +133,8 @@ pub struct PumpModel {
     step_start: [f64; 2],
     y: Vec<f64>,
     dy: Vec<f64>,
+    /// Scratch of the uniform-angle samples (`after_step`). No part of the model's state.
+    sample_scratch: revolution::SampleScratch,
     /// Index of the first quadrature in the state vector.
     q0: usize,
     loads: LoadModel,
@@ -260,6 +263,7 @@ impl PumpModel {
             step_start: [0.0; 2],
             y: y0,
             dy: vec![0.0; nstates],
+            sample_scratch: Default::default(),
             q0,
             loads,
             bearings,

@@ -101,24 +101,27 @@ impl PumpModel {
         }
     }
 
-    /// Loads, chamber pressures and outlet-interface pressure of the state `y` at time `t`
-    /// for a uniform-angle sample: the pressures alone decide them, so the connection
-    /// flows of a full evaluation (two thirds of its cost) are not computed.
-    pub(super) fn sample_loads(&self, y: &[f64], t: f64) -> (PumpLoads, Vec<f64>, f64) {
-        let (inputs, p_outlet, p) = {
+    /// Loads and outlet-interface pressure of the state `y` at time `t` for a
+    /// uniform-angle sample, with its chamber pressures into `p` (the samples of a
+    /// revolution reuse one vector): the pressures alone decide the loads, so the
+    /// connection flows of a full evaluation (two thirds of its cost) are not computed.
+    pub(super) fn sample_loads(&self, y: &[f64], t: f64, p: &mut Vec<f64>) -> (PumpLoads, f64) {
+        let (inputs, p_outlet) = {
             let mut guard = lock(&self.shared);
             let s = &mut *guard;
             // In the output scratch, as in point_outputs.
             s.swap_scratch();
             let p_outlet = s.pressures(y, t);
-            let result = (s.ramp.at(t), p_outlet, s.pressure.clone());
+            p.clear();
+            p.extend_from_slice(&s.pressure);
+            let result = (s.ramp.at(t), p_outlet);
             s.swap_scratch();
             result
         };
         let mut op = inputs.operating();
         op.p_outlet = p_outlet;
-        let loads = self.loads.evaluate(&self.network, y[0], &p, &op);
-        (loads, p, p_outlet)
+        let loads = self.loads.evaluate(&self.network, y[0], p, &op);
+        (loads, p_outlet)
     }
 
     pub(super) fn instantaneous_outputs(&mut self) -> StepOutputs {

@@ -119,6 +119,16 @@ pub struct RevolutionTrace {
     pub mesh_friction_torque: Vec<f64>,
 }
 
+/// Buffers of the uniform-angle samples, reused from step to step: the interpolated
+/// state, the right-hand side of a sample without a window behind it, and the sample's
+/// chamber pressures.
+#[derive(Debug, Clone, Default)]
+pub(super) struct SampleScratch {
+    state: Vec<f64>,
+    rhs: Vec<f64>,
+    pressures: Vec<f64>,
+}
+
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub(super) struct RevolutionTracker {
     pub(super) index: u64,
@@ -170,13 +180,38 @@ impl PumpModel {
     /// Bookkeeping after an accepted internal step from (t0, phi0) to t (state in self.y):
     /// pressure extremes, uniform-angle samples, completed revolutions.
     pub(super) fn after_step(&mut self, t0: f64, phi0: f64, t1: f64) -> Result<(), ModelError> {
-        let phi1 = self.y[0];
         if let Some(log) = self.step_log.as_mut() {
             log.push((phi0, t1 - t0));
         }
+        // Kept between steps: this runs at every accepted internal step, and two fresh
+        // state-sized vectors each time were 0.8 % of the instructions of an FMU run.
+        let mut scratch = std::mem::take(&mut self.sample_scratch);
+        scratch.state.resize(self.y.len(), 0.0);
+        scratch.rhs.resize(self.y.len(), 0.0);
+        let SampleScratch {
+            state,
+            rhs,
+            pressures,
+        } = &mut scratch;
+        let result = self.take_samples(t0, phi0, t1, state, rhs, pressures);
+        self.sample_scratch = scratch;
+        result
+    }
+
+    /// The uniform-angle samples of [`PumpModel::after_step`], interpolated into `buf`
+    /// (`dbuf`: right-hand side of a sample without a window behind it; `pressures`: the
+    /// sample's chamber pressures).
+    fn take_samples(
+        &mut self,
+        t0: f64,
+        phi0: f64,
+        t1: f64,
+        buf: &mut [f64],
+        dbuf: &mut [f64],
+        pressures: &mut Vec<f64>,
+    ) -> Result<(), ModelError> {
+        let phi1 = self.y[0];
         let dphi_sample = TAU / self.tracker.samples_per_rev as f64;
-        let mut buf = vec![0.0; self.y.len()];
-        let mut dbuf = vec![0.0; self.y.len()];
         let mut completed = false;
         loop {
             let rev = self.tracker.index;
@@ -188,15 +223,15 @@ impl PumpModel {
             // phi is (nearly) linear in t over a step; one secant refinement on the
             // interpolant makes the sample time exact to round-off for constant speed.
             let mut ts = t0 + (t1 - t0) * ((phi_s - phi0) / (phi1 - phi0)).clamp(0.0, 1.0);
-            self.integrator.interpolate_into(ts, &mut buf)?;
+            self.integrator.interpolate_into(ts, buf)?;
             let err = buf[0] - phi_s;
             let omega = self.inputs_at(ts).omega;
             if omega > 0.0 && err.abs() > 1e-12 {
                 ts = (ts - err / omega).clamp(t0, t1);
-                self.integrator.interpolate_into(ts, &mut buf)?;
+                self.integrator.interpolate_into(ts, buf)?;
             }
             if k == 0 && rev > 0 {
-                self.complete_revolution(ts, &buf);
+                self.complete_revolution(ts, buf);
                 completed = true;
             }
             let q0 = self.q0;
@@ -205,23 +240,19 @@ impl PumpModel {
                 phi: buf[0],
                 volumes: [buf[q0], buf[q0 + 1]],
             };
-            let (loads, pressures, p_outlet, [delivery, suction]) = match self.tracker.recent[1] {
+            let (loads, p_outlet, [delivery, suction]) = match self.tracker.recent[1] {
                 Some(prev) if ts > prev.t => {
-                    let (loads, pressures, p_outlet) = self.sample_loads(&buf, ts);
+                    let (loads, p_outlet) = self.sample_loads(buf, ts, pressures);
                     let flows =
                         [0, 1].map(|i| (sample.volumes[i] - prev.volumes[i]) / (ts - prev.t));
-                    (loads, pressures, p_outlet, flows)
+                    (loads, p_outlet, flows)
                 }
                 _ => {
                     // No window behind this sample: the flows at the instant.
-                    let point = self.point_outputs(&buf, ts, &mut dbuf);
+                    let point = self.point_outputs(buf, ts, dbuf);
                     let b = point.boundary;
-                    (
-                        point.loads,
-                        point.pressures,
-                        b.p_outlet,
-                        [b.delivery, b.suction],
-                    )
+                    *pressures = point.pressures;
+                    (point.loads, b.p_outlet, [b.delivery, b.suction])
                 }
             };
             self.tracker.recent = [self.tracker.recent[1], Some(sample)];
@@ -244,10 +275,8 @@ impl PumpModel {
             tr.chamber_pressure.push(pressures[0]);
             tr.driven_chamber_pressure
                 .push(pressures[self.network.teeth]);
-            self.tracker
-                .release
-                .observe(&self.network.fluid, &pressures);
-            for p in pressures {
+            self.tracker.release.observe(&self.network.fluid, pressures);
+            for &p in pressures.iter() {
                 self.tracker.max_p = self.tracker.max_p.max(p);
                 self.tracker.min_p = self.tracker.min_p.min(p);
             }
