@@ -10,6 +10,16 @@
 //! throughput; the same figures through GearPump.fmu stepped at 1e-4 s and 1e-3 s (its
 //! non-uniformity within 3 %, see below).
 //! (Measured figures are printed: `cargo test --release --test accuracy -- --nocapture`.)
+//!
+//! Like with like: the sampled flows are means over the sample interval, one table step
+//! (`RevolutionTrace::delivery_flow`), so the reference's own samples are means over
+//! 0.125 deg and the default's over 0.25 deg, and the wider window alone lowers the
+//! non-uniformity (its extremes are averaged down). Measured: the default tables integrated
+//! at rtol 1e-9 read 2.7 % below the reference's own figure, the default settings 2.3 %,
+//! though both agree with the reference averaged over the same 0.25 deg windows to 0.4 % and
+//! 0.9 %. The reference is therefore compared over the default's windows: each default
+//! sample against the mean of the two reference samples of its interval (equal durations
+//! at constant speed), for the non-uniformity and the sampled flow alike.
 
 mod common;
 
@@ -58,14 +68,79 @@ fn reference() -> &'static Run {
     REFERENCE.get_or_init(|| run(0.125, 1e-9))
 }
 
+/// Table step of the default settings and the reference [deg]; the default's sample
+/// interval holds `WINDOW_RATIO` of the reference's.
+const DEFAULT_STEP_DEG: f64 = 0.25;
+const REFERENCE_STEP_DEG: f64 = 0.125;
+const WINDOW_RATIO: usize = 2;
+
+/// Samples of the reference's grid per revolution.
+const REFERENCE_SAMPLES: i64 = (360.0 / REFERENCE_STEP_DEG) as i64;
+
+/// Key of a sample angle on the reference's grid, within one revolution.
+fn grid_key(angle: f64) -> i64 {
+    ((angle.to_degrees() / REFERENCE_STEP_DEG).round() as i64).rem_euclid(REFERENCE_SAMPLES)
+}
+
+/// The reference's delivery flow averaged over the default's sample windows: for each
+/// angle of the reference's trace that is a multiple of the default step, the mean of the
+/// reference samples whose intervals make up that window (keyed by `grid_key`).
+fn reference_flow_on_default_windows() -> &'static std::collections::HashMap<i64, f64> {
+    static WINDOWS: OnceLock<std::collections::HashMap<i64, f64>> = OnceLock::new();
+    WINDOWS.get_or_init(|| {
+        assert_eq!(
+            (DEFAULT_STEP_DEG / REFERENCE_STEP_DEG).round() as usize,
+            WINDOW_RATIO
+        );
+        let r = &reference().trace;
+        let by_key: std::collections::HashMap<i64, f64> = r
+            .angle
+            .iter()
+            .zip(&r.delivery_flow)
+            .map(|(&a, &q)| (grid_key(a), q))
+            .collect();
+        assert_eq!(
+            by_key.len() as i64,
+            REFERENCE_SAMPLES,
+            "the reference trace misses samples"
+        );
+        by_key
+            .keys()
+            .filter(|k| *k % WINDOW_RATIO as i64 == 0)
+            .map(|&k| {
+                let sum: f64 = (0..WINDOW_RATIO as i64)
+                    .map(|d| by_key[&(k - d).rem_euclid(REFERENCE_SAMPLES)])
+                    .sum();
+                (k, sum / WINDOW_RATIO as f64)
+            })
+            .collect()
+    })
+}
+
+/// The reference's flow non-uniformity over the default's sample windows.
+fn reference_nonuniformity() -> f64 {
+    let q = reference_flow_on_default_windows().values();
+    let (max, min) = q.fold((f64::NEG_INFINITY, f64::INFINITY), |(a, b), &v| {
+        (a.max(v), b.min(v))
+    });
+    (max - min) / reference().stats.mean_delivery_flow
+}
+
 /// The per-revolution figures the issue bounds, relative to the reference; the flow
-/// non-uniformity within `nonuniformity_bound`.
+/// non-uniformity (over the default's windows) within `nonuniformity_bound`.
 fn check_revolution(label: &str, s: &RevolutionStats, nonuniformity_bound: f64) {
     let r = &reference().stats;
     let rel = |a: f64, b: f64| (a / b - 1.0).abs();
     let flow = rel(s.mean_delivery_flow, r.mean_delivery_flow);
     let eta = rel(s.volumetric_efficiency, r.volumetric_efficiency);
-    let nonuniformity = rel(s.flow_nonuniformity, r.flow_nonuniformity);
+    let nonuniformity = rel(s.flow_nonuniformity, reference_nonuniformity());
+    println!(
+        "{label}: non-uniformity {:.4} against the reference's {:.4} over 0.25 deg windows \
+         ({:.4} over its own 0.125 deg)",
+        s.flow_nonuniformity,
+        reference_nonuniformity(),
+        r.flow_nonuniformity
+    );
     let peak = rel(s.max_chamber_pressure, r.max_chamber_pressure);
     println!(
         "{label}: mean flow {flow:.2e}, eta_v {eta:.2e}, non-uniformity {nonuniformity:.4}, \
@@ -88,21 +163,14 @@ fn check_revolution(label: &str, s: &RevolutionStats, nonuniformity_bound: f64) 
 
 #[test]
 fn default_settings_match_the_reference_solution() {
-    let default = run(0.25, ModelParameters::default().rtol);
+    let default = run(DEFAULT_STEP_DEG, ModelParameters::default().rtol);
     check_revolution("simulate (default)", &default.stats, 0.02);
-    // Sampled delivery flow: the reference holds every default angle (0.25 = 2 x 0.125).
-    let r = &reference().trace;
-    let key = |a: f64| (a.to_degrees() * 8.0).round() as i64;
-    let lookup: std::collections::HashMap<i64, f64> = r
-        .angle
-        .iter()
-        .zip(&r.delivery_flow)
-        .map(|(&a, &q)| (key(a), q))
-        .collect();
+    // Sampled delivery flow, each default sample against the reference over its window.
+    let lookup = reference_flow_on_default_windows();
     let mut sum = 0.0;
     let mut count = 0usize;
     for (&a, &q) in default.trace.angle.iter().zip(&default.trace.delivery_flow) {
-        if let Some(&q_ref) = lookup.get(&key(a)) {
+        if let Some(&q_ref) = lookup.get(&grid_key(a)) {
             sum += (q - q_ref).powi(2);
             count += 1;
         }
@@ -145,10 +213,7 @@ fn the_fmu_at_1e4_and_1e3_s_steps_matches_the_reference_solution() {
             mass_balance_error: v[4],
             ..reference().stats.clone()
         };
-        // The extremes of the sampled flow depend on where the solver's steps fall, and
-        // through the FMU its steps end at the communication points: measured 1.86 % at
-        // 1e-4 s and 2.05 % at 1e-3 s (the baseline's FMU differed from its own simulate by
-        // 5.4 %, tests/fmu_cli.rs); bounded at 3 %.
-        check_revolution(&format!("GearPump.fmu at {h:e} s"), &stats, 0.03);
+        // The FMU samples its revolution statistics at the same table-step windows.
+        check_revolution(&format!("GearPump.fmu at {h:e} s"), &stats, 0.02);
     }
 }
