@@ -10,7 +10,7 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use fmi::fmi2::import::Fmi2Import;
-use fmi::fmi2::instance::{CoSimulation, Common};
+use fmi::fmi2::instance::{CoSimulation, Common, FmuState, InstanceCS};
 use gearpump::fmu::{default_library, package_pump_fmu, package_pump_fmu_with_source};
 use gearpump::geometry::build_tables;
 use gearpump::model::{Inputs, ModelParameters, PumpModel};
@@ -32,6 +32,34 @@ fn rig() -> Inputs {
         p_outlet: 200e5,
         omega: 1500.0 * TAU / 60.0,
     }
+}
+
+/// The timed loop of every FMU benchmark: `iters` spans of `n` steps of `step` from the
+/// state `saved` at time `t0`, one fmi2DoStep and one fmi2GetReal of two outputs per step
+/// (what a master does at least); the restores are not timed.
+fn time_spans(
+    inst: &mut InstanceCS,
+    saved: &FmuState,
+    t0: f64,
+    step: f64,
+    n: usize,
+    iters: u64,
+) -> Duration {
+    let mut q = [0.0; 2];
+    let mut elapsed = Duration::ZERO;
+    for _ in 0..iters {
+        inst.set_fmu_state(saved);
+        let start = Instant::now();
+        let mut t = t0;
+        for _ in 0..n {
+            inst.do_step(t, step, true).unwrap();
+            inst.get_real(&[vr::OUTLET_Q, vr::SHAFT_TAU], &mut q)
+                .unwrap();
+            t += step;
+        }
+        elapsed += start.elapsed();
+    }
+    elapsed
 }
 
 fn bench(c: &mut Criterion) {
@@ -63,24 +91,11 @@ fn bench(c: &mut Criterion) {
         }
         let saved = inst.get_fmu_state().unwrap();
         let n = (SPAN / step).round() as usize;
-        let mut q = [0.0; 2];
         let mut total = Duration::ZERO;
         let mut count = 0u64;
         g.bench_function(format!("span_0.01s_step_{step:e}"), |b| {
             b.iter_custom(|iters| {
-                let mut elapsed = Duration::ZERO;
-                for _ in 0..iters {
-                    inst.set_fmu_state(&saved);
-                    let start = Instant::now();
-                    let mut t = t;
-                    for _ in 0..n {
-                        inst.do_step(t, step, true).unwrap();
-                        inst.get_real(&[vr::OUTLET_Q, vr::SHAFT_TAU], &mut q)
-                            .unwrap();
-                        t += step;
-                    }
-                    elapsed += start.elapsed();
-                }
+                let elapsed = time_spans(&mut inst, &saved, t, step, n, iters);
                 total += elapsed;
                 count += iters;
                 elapsed
@@ -173,23 +188,10 @@ fn bench(c: &mut Criterion) {
             let step = 1e-4;
             let saved = inst.get_fmu_state().unwrap();
             let n = (SOURCE_SPAN / step).round() as usize;
-            let mut q = [0.0; 2];
             let (mut total, mut count) = (Duration::ZERO, 0u64);
             g.bench_function(format!("source_level_{level}_span_1s_step_1e-4"), |b| {
                 b.iter_custom(|iters| {
-                    let mut elapsed = Duration::ZERO;
-                    for _ in 0..iters {
-                        inst.set_fmu_state(&saved);
-                        let start = Instant::now();
-                        let mut t = 0.0;
-                        for _ in 0..n {
-                            inst.do_step(t, step, true).unwrap();
-                            inst.get_real(&[vr::OUTLET_Q, vr::SHAFT_TAU], &mut q)
-                                .unwrap();
-                            t += step;
-                        }
-                        elapsed += start.elapsed();
-                    }
+                    let elapsed = time_spans(&mut inst, &saved, 0.0, step, n, iters);
                     total += elapsed;
                     count += iters;
                     elapsed

@@ -39,7 +39,8 @@ pub struct SourceArgs {
     #[arg(long)]
     pub no_centre_check: bool,
     /// Merge these source.json files (disjoint nodes of one grid, e.g. from a Dask sweep)
-    /// into one table instead of identifying (comma separated).
+    /// into one table instead of identifying (comma separated); with `--pump`, every part
+    /// must have been identified for that pump definition.
     #[arg(long, value_delimiter = ',')]
     pub merge: Vec<PathBuf>,
     /// Output directory.
@@ -56,7 +57,7 @@ pub fn run(args: SourceArgs) -> Result<(), String> {
     let table = if args.merge.is_empty() {
         identify(&args)?
     } else {
-        merge(&args.merge)?
+        merge(&args.merge, args.pump.as_ref())?
     };
     std::fs::create_dir_all(&args.out)
         .map_err(|e| format!("cannot create `{}`: {e}", args.out.display()))?;
@@ -165,10 +166,24 @@ pub fn identify_table(
     table
 }
 
-fn merge(files: &[PathBuf]) -> Result<SourceTable, String> {
-    let mut tables = files
-        .iter()
-        .map(|f| SourceTable::from_file(f).map_err(|e| e.to_string()));
+/// Merge the parts `files`; with `pump`, each must have been identified for it (its hash).
+fn merge(files: &[PathBuf], pump: Option<&PathBuf>) -> Result<SourceTable, String> {
+    let expected = match pump {
+        Some(p) => Some((gearpump::source::pump_hash(&crate::load_pump(Some(p))?), p)),
+        None => None,
+    };
+    let mut tables = files.iter().map(|f| {
+        let t = SourceTable::from_file(f).map_err(|e| e.to_string())?;
+        match &expected {
+            Some((hash, p)) if &t.pump_hash != hash => Err(format!(
+                "`{}` was identified for another pump definition ({}) than `{}` ({hash})",
+                f.display(),
+                t.pump_hash,
+                p.display()
+            )),
+            _ => Ok(t),
+        }
+    });
     let mut first = tables.next().expect("--merge holds at least one file")?;
     for (t, file) in tables.zip(&files[1..]) {
         let t = t?;
