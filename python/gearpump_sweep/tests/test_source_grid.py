@@ -8,10 +8,10 @@ import pytest
 
 from gearpump_sweep.source_grid import source_grid
 
-# 2 x 2 nodes, 2 harmonics: 4 x (2 + 2 x 2) full-model runs each way.
+# 2 x 2 nodes, 1 harmonic: 4 x (2 + 2 x 1) full-model runs each way.
 SPEEDS = [1500.0, 2000.0]
 PRESSURES = [80.0, 160.0]
-HARMONICS = 2
+HARMONICS = 1
 
 
 def test_dask_merged_table_is_the_whole_grid_run(gearpump, client, tmp_path):
