@@ -134,70 +134,290 @@ fn stiff_fluid_without_leakage_delivers_the_displacement() {
     );
 }
 
+/// Port areas (the port's opening plus the grooves cut from it) of every chamber at table
+/// sample `i`: (outlet, inlet) per chamber index (G_0..G_{z-1}, N_0..N_{z-1}), and the
+/// groups of chambers joined by the mesh passages wider than `joined` [m2], as a group
+/// index per chamber. Read from the surface tables alone (no network).
+fn chamber_groups(
+    pump: &PumpDefinition,
+    t: &gearpump::geometry::SurfaceTables,
+    i: usize,
+    joined: f64,
+) -> (Vec<(f64, f64)>, Vec<usize>) {
+    use gearpump::config::PortSide;
+    let n = t.samples();
+    let z = t.summary.teeth;
+    let m = n / z;
+    let at = |k: usize| (i + n - k * m) % n;
+    let mut ports = Vec::with_capacity(2 * z);
+    for ch in [&t.drive, &t.driven] {
+        for k in 0..z {
+            let j = at(k);
+            let (mut out, mut inl) = (ch.outlet.area.values[j], ch.inlet.area.values[j]);
+            for (g, table) in pump.grooves.iter().zip(&ch.grooves) {
+                match g.port {
+                    PortSide::Outlet => out += table.area.values[j],
+                    PortSide::Inlet => inl += table.area.values[j],
+                }
+            }
+            ports.push((out, inl));
+        }
+    }
+    // Union-find over the mesh passages: G chamber k reaches chamber to_index + k of the
+    // other gear, its table read at chamber k's phase.
+    let mut root: Vec<usize> = (0..2 * z).collect();
+    fn find(root: &mut [usize], a: usize) -> usize {
+        let mut a = a;
+        while root[a] != a {
+            root[a] = root[root[a]];
+            a = root[a];
+        }
+        a
+    }
+    let base = |g: gearpump::geometry::Gear| {
+        if g == gearpump::geometry::Gear::Drive {
+            0
+        } else {
+            z
+        }
+    };
+    for c in &t.mesh {
+        for k in 0..z {
+            if c.orifice.area.values[at(k)] > joined {
+                let (a, b) = (base(c.from) + k, base(c.to) + (c.to_index + k) % z);
+                let (ra, rb) = (find(&mut root, a), find(&mut root, b));
+                root[ra] = rb;
+            }
+        }
+    }
+    let groups = (0..2 * z).map(|c| find(&mut root, c)).collect();
+    (ports, groups)
+}
+
+/// The kinematic delivery of the pump as its ports and grooves route it, from the surface
+/// tables alone [m3/rad], per table interval (i - 1, i): every group of chambers joined
+/// across the mesh (the single-flank pocket G_k + N_k+o while the backlash gap joins them)
+/// sends its volume change to the port it is open to. With a stiff fluid and no leakage
+/// that is what the pump delivers, whatever the groove design, provided no group is open
+/// to both ports (a short circuit, whose flow the orifices set, not the kinematics) and
+/// none is sealed while its volume changes; the counts of such intervals are returned with
+/// the flow (the routing taken at both ends of the interval, averaged).
+fn routed_kinematic_delivery(
+    pump: &PumpDefinition,
+    t: &gearpump::geometry::SurfaceTables,
+    joined: f64,
+) -> (Vec<f64>, usize, f64) {
+    let n = t.samples();
+    let z = t.summary.teeth;
+    let m = n / z;
+    let volume = |c: usize, i: usize| {
+        let (ch, k) = if c < z {
+            (&t.drive, c)
+        } else {
+            (&t.driven, c - z)
+        };
+        ch.volume.values[(i + n - k * m) % n]
+    };
+    let scale = t.drive.volume.max() - t.drive.volume.min();
+    let (mut short_circuits, mut sealed_change) = (0, 0.0f64);
+    let q = (0..n)
+        .map(|i| {
+            let before = (i + n - 1) % n;
+            let mut delivered = 0.0;
+            for end in [before, i] {
+                let (ports, groups) = chamber_groups(pump, t, end, joined);
+                for g in 0..2 * z {
+                    let members: Vec<usize> = (0..2 * z).filter(|&c| groups[c] == g).collect();
+                    if members.is_empty() {
+                        continue;
+                    }
+                    let dv: f64 = members
+                        .iter()
+                        .map(|&c| volume(c, i) - volume(c, before))
+                        .sum();
+                    let out = members.iter().any(|&c| ports[c].0 > 0.0);
+                    let inl = members.iter().any(|&c| ports[c].1 > 0.0);
+                    match (out, inl) {
+                        (true, false) => delivered -= 0.5 * dv,
+                        (true, true) => short_circuits += 1,
+                        (false, false) => sealed_change = sealed_change.max(dv.abs() / scale),
+                        (false, true) => {}
+                    }
+                }
+            }
+            delivered / t.dphi
+        })
+        .collect();
+    (q, short_circuits, sealed_change)
+}
+
 /// The analytic limit of the ripple: a spur pump with backlash (single-flank contact, the
 /// pocket between two driving contacts joined across the coast-side gap), no leakage and a
-/// stiff fluid delivers the kinematic flow of the region ahead of the driving contact,
-/// b omega (r_a^2 - r_w^2 - u^2) per gear pair, u the contact's distance from the pitch point
-/// along the line of action, sweeping [-p_b / 2, p_b / 2] once per tooth: a non-uniformity
-/// (p_b^2 / 4) / (r_a^2 - r_w^2 - p_b^2 / 12) and, u^2 being a periodic parabola, harmonics of
-/// the tooth frequency k z of relative amplitude (p_b^2 / (k^2 pi^2)) / (r_a^2 - r_w^2 -
-/// p_b^2 / 12) (Manring & Kasaragadda 2003; the Fourier series of x^2 on [-L, L]).
+/// stiff fluid, whose relief grooves vent each pocket to the outlet while it shrinks and to
+/// the inlet while it grows, delivers the kinematic flow of the region ahead of the driving
+/// contact, b omega (r_a^2 - r_w^2 - u^2) per gear pair, u the contact's distance from the
+/// pitch point along the line of action, sweeping [-p_b / 2, p_b / 2] once per tooth: a
+/// non-uniformity (p_b^2 / 4) / (r_a^2 - r_w^2 - p_b^2 / 12) and, u^2 being a periodic
+/// parabola, harmonics of the tooth frequency k z of relative amplitude (p_b^2 / (k^2
+/// pi^2)) / (r_a^2 - r_w^2 - p_b^2 / 12) (Manring & Kasaragadda 2003; the Fourier series of
+/// x^2 on [-L, L]).
 ///
-/// It fails, and is kept (ignored) as the measurement for the model question it raises:
-/// the delivered non-uniformity is 0.272 against the formula's 0.1756 (0.286 at a ten
-/// times stiffer fluid, 2.21 without the relief grooves), the harmonics 2.1, 1.9 and 2.3
-/// times theirs, while the geometry's single-flank pocket flow gives the formula to 1 %
-/// (geometry_oracles.rs): the hydraulic network does not deliver the pocket kinematics in
-/// this limit.
+/// The grooves matter: the reference grooves are placed for the helical reference pump,
+/// whose end sections reach their minimum 10.7 deg apart; on this spur pump with backlash
+/// they join the outlet to the inlet through G chamber -> gap -> N chamber for 16.5 deg of
+/// every 30 deg pitch, and the orifice flow of that short circuit, not the kinematics, sets
+/// the ripple (measured at this fluid: non-uniformity 0.286, first three harmonics 2.1, 2.0
+/// and 2.3 times the analytic, eta_v 0.908, the delivery 5.0 % below the kinematics;
+/// against 0.1777, 1.00-1.04 times, 0.956 and -0.02 % with the grooves below). So the test first checks from the tables that its grooves open no
+/// path and seal no changing volume, then compares the delivery of the network with the
+/// kinematic delivery routed by those grooves (computed from the chamber volumes and port
+/// areas alone) and with the formula.
 #[test]
-#[ignore = "fails: delivered non-uniformity 0.272 against 0.1756 (model question, see the doc)"]
 fn a_spur_pump_without_leakage_delivers_the_kinematic_ripple() {
     let mut pump = PumpDefinition::reference();
     pump.gears.helix_angle_deg = 0.0;
     pump.gears.backlash_mm = 0.06;
     pump.housing.tip_gap_um = 0.0;
     pump.housing.lateral_gap_um = 0.0;
-    pump.fluid.bulk_modulus_bar = 1e5;
+    pump.fluid.bulk_modulus_bar = 1e6;
     pump.fluid.bulk_modulus_pressure_coefficient = 0.0;
     pump.fluid.air_volume_fraction = 0.0;
-    pump.validate().unwrap();
     let parameters = ModelParameters::default();
+    let m_n = pump.gears.normal_module_mm * 1e-3;
+    // Passages across the mesh narrower than this do not join two chambers (the driving
+    // contacts of the polygons leave up to 1e-3 m_n^2; the backlash gap is 0.09 m_n^2).
+    let joined = 1e-2 * m_n * m_n;
+    // The premise fails with the reference grooves: a path for 66 of the 120 intervals of
+    // each pitch (1584 interval ends per revolution, both ends of each interval counted).
+    let reference = gearpump::geometry::build_tables(&pump, parameters.table_step).unwrap();
+    let (_, paths, _) = routed_kinematic_delivery(&pump, &reference, joined);
+    eprintln!("reference grooves: outlet -> inlet path at {paths} interval ends per revolution");
+    assert!(paths > 20 * pump.gears.teeth as usize, "{paths}");
+    // Grooves for the spur section's single-flank pocket: the outlet grooves close, the
+    // inlet grooves open, at the pocket's smallest volume (distances from a sweep in steps
+    // of 0.02 m_n about the switching angle; at most one interval per pitch, at the
+    // minimum, sees both grooves open, through areas of a few 1e-3 mm2).
+    for g in pump.grooves.iter_mut() {
+        g.distance_module = Some(match g.port {
+            gearpump::config::PortSide::Outlet => 1.28,
+            gearpump::config::PortSide::Inlet => 1.35,
+        });
+    }
+    pump.validate().unwrap();
     let tables = Arc::new(gearpump::geometry::build_tables(&pump, parameters.table_step).unwrap());
     let pair = gearpump::geometry::layout(&pump).unwrap().pair;
+    let (kin, short_circuits, sealed) = routed_kinematic_delivery(&pump, &tables, joined);
     let inputs = rig(100.0, 1000.0);
-    let mut m = PumpModel::with_tables(&pump, tables, parameters, inputs).unwrap();
+    let mut m = PumpModel::with_tables(&pump, tables.clone(), parameters, inputs).unwrap();
     m.run_to_periodic_steady_state(6, 1e-5).unwrap();
-    let q = &m.last_revolution_trace().delivery_flow;
+    let trace = m.last_revolution_trace();
+    let q = &trace.delivery_flow;
+    let n = tables.samples();
+    // The routed kinematics on the trace's intervals, as a flow at the run's speed.
+    let kin: Vec<f64> = trace
+        .angle
+        .iter()
+        .map(|a| kin[((a / tables.dphi).round() as usize) % n] * inputs.omega)
+        .collect();
     let (r_a, r_w, p_b) = (
         pair.tip_radius,
         pair.working_pitch_radius(),
         pair.base_pitch(),
     );
     let mean_square = r_a * r_a - r_w * r_w - p_b * p_b / 12.0;
-    let delta = gearpump::geometry::kinematics::nonuniformity(q);
     let formula = (p_b * p_b / 4.0) / mean_square;
-    let mean = q.iter().sum::<f64>() / q.len() as f64;
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
     let z = pair.teeth;
-    let harmonics: Vec<(f64, f64)> = (1..=3)
+    let (delta, delta_kin) = (
+        gearpump::geometry::kinematics::nonuniformity(q),
+        gearpump::geometry::kinematics::nonuniformity(&kin),
+    );
+    let harmonics: Vec<(f64, f64, f64)> = (1..=3)
         .map(|k| {
-            let a = gearpump::geometry::kinematics::harmonic_amplitude(q, k * z) / mean;
+            let h =
+                |v: &[f64]| gearpump::geometry::kinematics::harmonic_amplitude(v, k * z) / mean(v);
             let analytic = p_b * p_b / (k * k) as f64 / (PI * PI) / mean_square;
-            (a, analytic)
+            (h(q), h(&kin), analytic)
         })
         .collect();
+    let rms = (q
+        .iter()
+        .zip(&kin)
+        .map(|(a, b)| (a - b).powi(2))
+        .sum::<f64>()
+        / n as f64)
+        .sqrt()
+        / mean(&kin);
+    let worst = q
+        .iter()
+        .zip(&kin)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max)
+        / mean(&kin);
+    let rev = m.last_revolution().unwrap();
     eprintln!(
-        "spur, backlash, no leakage, stiff: non-uniformity {delta:.5} against {formula:.5}; \
-         harmonics (model, analytic) {harmonics:?}"
+        "spur, backlash, no leakage, stiff, single-flank grooves: short-circuit intervals {short_circuits}, \
+         sealed change {sealed:.2e} of the swing; eta_v {:.5}, peak {:.1} bar; non-uniformity {delta:.5}, \
+         routed kinematics {delta_kin:.5}, formula {formula:.5}; flow against the kinematics: \
+         rms {rms:.2e}, worst {worst:.2e} of the mean; mean {:e} against {:e}; \
+         harmonics (model, kinematics, analytic) {harmonics:?}",
+        rev.volumetric_efficiency,
+        rev.max_chamber_pressure / 1e5,
+        mean(q),
+        mean(&kin)
+    );
+    let z = pair.teeth;
+    assert!(
+        short_circuits <= 2 * z,
+        "{short_circuits} interval ends with a path"
     );
     assert!(
-        (delta / formula - 1.0).abs() < 0.01,
+        sealed < 1e-6,
+        "a sealed group changes its volume by {sealed:e} of the swing"
+    );
+    // The routed kinematics of the tables against the formula (a geometry oracle, no
+    // network): measured +1.09 %; harmonics +0.27, +1.06, +2.4 %.
+    assert!(
+        (delta_kin / formula - 1.0).abs() < 0.015,
+        "{delta_kin} against {formula}"
+    );
+    for (k, (_, hk, analytic), tol) in [
+        (1, harmonics[0], 0.01),
+        (2, harmonics[1], 0.015),
+        (3, harmonics[2], 0.03),
+    ] {
+        assert!(
+            (hk / analytic - 1.0).abs() < tol,
+            "kinematic harmonic {k}: {hk} against {analytic}"
+        );
+    }
+    // The network's delivery against the routed kinematics: measured rms 0.15 % and worst
+    // 0.83 % of the mean (at the switching, where the closing groove throttles the pocket:
+    // the peak pressure), mean -1.9e-4 (the compression dp / beta = 1e-4 and the pocket's
+    // compression at the switching, returned to the inlet), non-uniformity +0.10 %,
+    // harmonics +0.16, -0.18, +1.2 %; against the formula +1.19 %, +0.43, +0.88 %.
+    assert!(rms < 3e-3, "rms {rms}");
+    assert!((mean(q) / mean(&kin) - 1.0).abs() < 3e-4);
+    assert!(
+        (delta / delta_kin - 1.0).abs() < 0.01,
+        "{delta} against {delta_kin}"
+    );
+    assert!(
+        (delta / formula - 1.0).abs() < 0.015,
         "{delta} against {formula}"
     );
-    for (k, (a, analytic)) in harmonics.iter().enumerate() {
+    for (k, (h, hk, analytic), tol) in [
+        (1, harmonics[0], 0.01),
+        (2, harmonics[1], 0.01),
+        (3, harmonics[2], 0.03),
+    ] {
         assert!(
-            (a / analytic - 1.0).abs() < 0.02,
-            "harmonic {}: {a} against {analytic}",
-            k + 1
+            (h / hk - 1.0).abs() < tol,
+            "harmonic {k}: {h} against the kinematics' {hk}"
+        );
+        assert!(
+            (h / analytic - 1.0).abs() < tol + 0.01,
+            "harmonic {k}: {h} against {analytic}"
         );
     }
 }
