@@ -408,28 +408,127 @@ fn measured_ripple_figures() {
     );
     assert!((pocket / mk - 1.0).abs() < 0.015, "{pocket} against {mk}");
 
-    // Helical: below its spur section, first harmonic ratio near |sin(pi eb)/(pi eb)|.
+    // Helical. A 3D chamber is one control volume across the face width: its volume is
+    // the section's averaged over the helix window Delta = eps_beta pitch (thesis Eq. 9-11,
+    // V3(phi) = 1/Delta int_0^Delta V(phi + s) ds), and q_kin counts its net shrinkage,
+    // max(0, -dV3/dphi) with dV3/dphi = (V(phi + Delta) - V(phi)) / Delta. That is the
+    // oracle here, computed from the spur section's tables (an implementation of Eq. 9-11
+    // independent of the builder's). The reduction of the line of order N by
+    // |sin(x) / x|, x = pi eps_beta N / z, holds for another machine: one whose slices vent
+    // independently, each to the port its own section faces, whose delivery is the running
+    // mean of the section's q_kin (asserted as the identity it is). The chambers' q_kin is
+    // not reduced so (a chamber's shrinking slices feed its growing ones where they
+    // straddle its minimum): measured relative to the mean, the reference's 2 z line 1.051
+    // times its section's (sinc 0.352), the z15 pump's z and 2 z lines 1.052 and 1.019
+    // times (sinc 0.144, 0.132). The reference's z line, whose ratio was once compared with
+    // the sinc (0.854 against 0.804), is 2e-9 of the mean in both: zero by the dual-flank
+    // symmetry, a ratio of round-off.
     for case in geometry_common::cases()
         .into_iter()
         .filter(|c| c.pump.gears.helix_angle_deg > 0.0)
     {
         let pair = layout(&case.pump).unwrap().pair;
-        let spur = kinematic_flow(&spur_section(&case.pump));
-        let hel = kinematic_flow(&build_tables(&case.pump, DPHI).unwrap());
+        let section = spur_section(&case.pump);
+        let spur = kinematic_flow(&section);
+        let t3 = build_tables(&case.pump, DPHI).unwrap();
+        let hel = kinematic_flow(&t3);
         let z = pair.teeth;
-        let ratio = harmonic_amplitude(&hel, z) / harmonic_amplitude(&spur, z);
+        let n = section.samples();
+        let m = n / z;
+        let delta = pair.helix_shift();
         let eb = pair.overlap_ratio();
-        let ideal = ((PI * eb).sin() / (PI * eb)).abs();
+        assert!((delta / section.pitch() - eb).abs() < 1e-9);
+        // One chamber volume per control volume, averaged over the window.
+        let slope3 = |c: &ChamberTables| -> Vec<f64> {
+            (0..n)
+                .map(|i| {
+                    let phi = i as f64 * DPHI;
+                    (c.volume.hermite(&c.dvolume_dphi, DPHI, phi + delta).0 - c.volume.values[i])
+                        / delta
+                })
+                .collect()
+        };
+        let (dg, dn) = (slope3(&section.drive), slope3(&section.driven));
+        let oracle: Vec<f64> = (0..n)
+            .map(|i| {
+                (0..z)
+                    .map(|k| {
+                        let j = (i + n - k * m) % n;
+                        (-dg[j]).max(0.0) + (-dn[j]).max(0.0)
+                    })
+                    .sum()
+            })
+            .collect();
+        // Independent venting of the slices: the running mean of the section's q_kin.
+        let vented: Vec<f64> = {
+            let table = PeriodicTable::new(spur.clone());
+            let k = 64;
+            (0..n)
+                .map(|i| {
+                    let phi = i as f64 * DPHI;
+                    (0..k)
+                        .map(|j| table.linear(DPHI, phi + (j as f64 + 0.5) * delta / k as f64))
+                        .sum::<f64>()
+                        / k as f64
+                })
+                .collect()
+        };
+        let mean_of = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+        let relative = |v: &[f64], order: usize| harmonic_amplitude(v, order) / mean_of(v);
+        let (d3, d_oracle) = (nonuniformity(&hel), nonuniformity(&oracle));
         println!(
-            "{}: non-uniformity helical {:.4} vs section {:.4}; first harmonic ratio {ratio:.3} vs |sinc| {ideal:.3} (eps_beta {eb:.3})",
-            case.name, nonuniformity(&hel), nonuniformity(&spur)
+            "{}: non-uniformity helical {d3:.4} (oracle {d_oracle:.4}) vs section {:.4} (eps_beta {eb:.3})",
+            case.name,
+            nonuniformity(&spur)
         );
-        // The same with single-flank pockets: a 3D pocket vents as a whole (printed only).
+        // The builder's 3D q_kin (its spline derivative of the averaged table) against the
+        // oracle's derivative of the average.
+        assert!(
+            (d3 / d_oracle - 1.0).abs() < 0.01,
+            "{}: non-uniformity {d3} against {d_oracle}",
+            case.name
+        );
+        assert!(d3 < nonuniformity(&spur));
+        // The tooth-frequency lines z n and 2 z n (a dual-flank pair of identical gears has
+        // none at z n: G <-> N with half a pitch is a symmetry; amplitudes below 1e-6 of
+        // the mean are that zero and not compared).
+        for order in [z, 2 * z] {
+            let (h_spur, h3, h_oracle, h_vented) = (
+                relative(&spur, order),
+                relative(&hel, order),
+                relative(&oracle, order),
+                relative(&vented, order),
+            );
+            let x = PI * eb * order as f64 / z as f64;
+            let sinc = (x.sin() / x).abs();
+            println!(
+                "{}: line {order}: section {h_spur:.4e}, helical {h3:.4e}, oracle {h_oracle:.4e} of the mean: ratio {:.3} (oracle {:.3}); independently vented slices {:.3}, |sinc| {sinc:.3}",
+                case.name,
+                h3 / h_spur,
+                h_oracle / h_spur,
+                h_vented / h_spur
+            );
+            if h_spur < 1e-6 {
+                assert!(h3 < 1e-6, "{}: line {order} {h3:e}", case.name);
+                continue;
+            }
+            assert!(
+                (h3 / h_oracle - 1.0).abs() < 0.01,
+                "{}: line {order}: {h3} against {h_oracle}",
+                case.name
+            );
+            // The sinc holds for the machine it describes (the midpoint rule's error in
+            // the running mean below 1e-3).
+            assert!(
+                (h_vented / h_spur - sinc).abs() < 2e-3,
+                "{}: line {order}: vented slices {} against sinc {sinc}",
+                case.name,
+                h_vented / h_spur
+            );
+        }
+        // The same with single-flank pockets (printed only).
         let pocket = |t: &SurfaceTables| kinematic_flow_single_flank(t);
-        let (hp, sp) = (
-            pocket(&build_tables(&case.pump, DPHI).unwrap()),
-            pocket(&spur_section(&case.pump)),
-        );
+        let (hp, sp) = (pocket(&t3), pocket(&section));
         println!(
             "{}: single-flank pockets: first harmonic ratio {:.3}, non-uniformity helical {:.4} vs section {:.4}",
             case.name,
@@ -437,10 +536,6 @@ fn measured_ripple_figures() {
             nonuniformity(&hp),
             nonuniformity(&sp)
         );
-        // Direction only: the chamber-based q_kin mixes the slices of a 3D chamber, so its
-        // harmonics do not follow the ideal per-slice venting (values printed above).
-        assert!(nonuniformity(&hel) < nonuniformity(&spur));
-        assert!(ratio < 1.5);
     }
 }
 
