@@ -268,10 +268,14 @@ fn routed_kinematic_delivery(
 /// every 30 deg pitch, and the orifice flow of that short circuit, not the kinematics, sets
 /// the ripple (measured at this fluid: non-uniformity 0.286, first three harmonics 2.1, 2.0
 /// and 2.3 times the analytic, eta_v 0.908, the delivery 5.0 % below the kinematics;
-/// against 0.1777, 1.00-1.04 times, 0.956 and -0.02 % with the grooves below). So the test first checks from the tables that its grooves open no
-/// path and seal no changing volume, then compares the delivery of the network with the
-/// kinematic delivery routed by those grooves (computed from the chamber volumes and port
-/// areas alone) and with the formula.
+/// against 0.1777, 1.00-1.04 times, 0.956 and -0.02 % with the grooves below). So the test
+/// first checks from the tables that its grooves open no path (but at the pocket's
+/// minimum, for one table interval per pitch) and seal no changing volume, then compares
+/// the delivery of the network with the kinematic delivery routed by those grooves
+/// (computed from the chamber volumes and port areas alone) and with the formula. The
+/// non-uniformity, a max - min, also depends on the table step: at 0.125 deg it is 0.1818,
+/// of which a zero-sum pair of samples at 23 deg into the pitch is +-0.35 % of the mean
+/// (0.1783 without it); the harmonics do not move (1.004, 1.010, 1.037 times the analytic).
 #[test]
 fn a_spur_pump_without_leakage_delivers_the_kinematic_ripple() {
     let mut pump = PumpDefinition::reference();
