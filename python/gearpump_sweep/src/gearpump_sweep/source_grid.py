@@ -199,11 +199,15 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--workers", type=int, metavar="N",
                    help="worker processes of the LocalCluster [default: one per core]")
     args = p.parse_args(argv)
+    # The package's module, not __main__: the tasks then name `run_node` by its module,
+    # which the workers import.
+    from gearpump_sweep import source_grid as module
+
     try:
         with cluster.connect(args.scheduler, args.workers) as client:
             print(cluster.describe(client), flush=True)
             start = time.perf_counter()
-            paths = source_grid(args.speeds, args.pressures, args.out,
+            paths = module.source_grid(args.speeds, args.pressures, args.out,
                                 gearpump=args.gearpump, pump=args.pump,
                                 harmonics=args.harmonics, p_in_bar=args.p_in,
                                 rtol=args.rtol, client=client, progress=True)
