@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="GearPump" guid="{42317790-bc23-5928-9c6c-6e679692b6ce}" description="External gear pump, lumped parameters per tooth-space volume: gearpump reference pump (helical, 14.5 cm3/rev) (z = 12)" version="0.1.0" generationTool="gearpump 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="GearPump" guid="{6cbb751c-5463-5a05-999d-e8fc19a5ba29}" description="External gear pump, lumped parameters per tooth-space volume: gearpump reference pump (helical, 14.5 cm3/rev nominal) (z = 12; nominal displacement 14.50 cm3/rev by the single-flank formula; in dual-flank contact the chambers carry more, the output `displacement`, against which eta_v is taken)" version="0.1.0" generationTool="gearpump 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="GearPump" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -48,6 +48,9 @@
     <Unit name="Pa.s/m3">
       <BaseUnit kg="1" m="-4" s="-1"/>
     </Unit>
+    <Unit name="K">
+      <BaseUnit K="1"/>
+    </Unit>
   </UnitDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Instantiation, parameters applied, tables built, revolutions"/>
@@ -73,6 +76,9 @@
     </ScalarVariable>
     <ScalarVariable name="outlet.Zc" valueReference="5" description="TLM characteristic impedance of the line at the outlet (used when outlet.tlm), &gt; 0" causality="input" variability="continuous">
       <Real unit="Pa.s/m3" start="12000000000.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="fluid.T" valueReference="6" description="Fluid temperature, read at every step: viscosity, density and bulk modulus follow (no heat balance of the pump is modelled)" causality="input" variability="continuous">
+      <Real unit="K" start="313.15"/>
     </ScalarVariable>
     <ScalarVariable name="outlet.Q" valueReference="10" description="Delivery flow into the outlet port at the communication point: volume delivered since the latest table sample at least one table step (solver.table_step of rotation) back, over that time (robust to the solver tolerance; the orifice flow itself with the shaft stopped)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m3/s" displayUnit="l/min"/>
@@ -254,7 +260,10 @@
     <ScalarVariable name="gas_release_span" valueReference="25" description="Longest shaft-angle span over which one chamber holds released gas, of the last completed revolution (0 before the first)" causality="output" variability="discrete" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <ScalarVariable name="displacement" valueReference="59" description="Geometric displacement per revolution of the surface tables (theoretical flow = displacement * shaft.w / (2 pi))" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="displacement" valueReference="59" description="Displacement per revolution carried by the chambers (surface tables; theoretical flow = displacement * shaft.w / (2 pi), the reference of eta_v)" causality="output" variability="discrete" initial="calculated">
+      <Real unit="m3" displayUnit="cm3"/>
+    </ScalarVariable>
+    <ScalarVariable name="displacement_nominal" valueReference="89" description="Nominal displacement of the single-flank formula 2 pi b (r_a^2 - r_w^2 - p_bt^2/12), the catalogue figure; smaller than `displacement` in dual-flank contact, whose chambers also carry the pocket behind the second contact" causality="output" variability="discrete" initial="calculated">
       <Real unit="m3" displayUnit="cm3"/>
     </ScalarVariable>
     <ScalarVariable name="G.bearing.F" valueReference="60" description="Mean load on each of the two journal bearings of the driving gear G, of the last completed revolution (0 before the first)" causality="output" variability="discrete" initial="calculated">
@@ -380,10 +389,15 @@
     <ScalarVariable name="pumpFile" valueReference="1" description="Pump definition file (TOML, path or file:// URI); empty = resources/pump.toml. Must have 12 teeth like the packaged pump" causality="parameter" variability="fixed" initial="exact">
       <String start=""/>
     </ScalarVariable>
+    <ScalarVariable name="fidelity" valueReference="2" description="Structural, set before initialisation: full = the tooth-resolved model; source = the Norton source of the source table (mean flows, torque and their ripple interpolated in speed and pressure, behind the source impedance; docs/source.md); mean = the same without ripple. A point outside the table is refused" causality="parameter" variability="fixed" initial="exact">
+      <String start="full"/>
+    </ScalarVariable>
+    <ScalarVariable name="sourceFile" valueReference="3" description="Source table of fidelity = source / mean (source.json of gearpump source; path or file:// URI); empty = resources/source.json" causality="parameter" variability="fixed" initial="exact">
+      <String start=""/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="6"/>
       <Unknown index="7"/>
       <Unknown index="8"/>
       <Unknown index="9"/>
@@ -466,9 +480,10 @@
       <Unknown index="86"/>
       <Unknown index="87"/>
       <Unknown index="88"/>
+      <Unknown index="89"/>
+      <Unknown index="90"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="6"/>
       <Unknown index="7"/>
       <Unknown index="8"/>
       <Unknown index="9"/>
@@ -551,6 +566,8 @@
       <Unknown index="86"/>
       <Unknown index="87"/>
       <Unknown index="88"/>
+      <Unknown index="89"/>
+      <Unknown index="90"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -171,10 +171,20 @@ fn mechanics_outputs_are_the_models_at_every_communication_point() {
     let dp = i.p_outlet - i.p_inlet;
     let (tau_b, tau_m) = (r[11], r[12]);
     assert!(tau_b > 0.0 && tau_m > 0.0, "{r:?}");
-    assert!((tau_p + tau_f + tau_b + tau_m - tau).abs() <= 1e-9 * tau);
-    assert!((eta_hm - dp * d / (TAU * tau)).abs() <= 1e-9);
-    // eta_total uses the revolution's own mean speed: the held input here.
-    assert!((eta_total - dp * q / (tau * OMEGA)).abs() <= 1e-6);
+    // The sum of the parts and the two efficiencies are definitions (RevolutionLoads); the
+    // FMU passes the model's figures through (compared above). The physics: by virtual
+    // work the pressure torque of a revolution is the indicator work over 2 pi, the swept
+    // volume D between the two port pressures, (p_out - p_in) D / (2 pi); what the chambers'
+    // compression and the throttling at the ports add is small (measured -0.16 %).
+    let virtual_work = dp * d / TAU;
+    eprintln!(
+        "T {tau} = pressure {tau_p} (virtual work {virtual_work}) + gap {tau_f} + bearings \
+         {tau_b} + mesh {tau_m} N m; eta_hm {eta_hm}, eta {eta_total}, Q {q}"
+    );
+    assert!(
+        (tau_p / virtual_work - 1.0).abs() < 5e-3,
+        "pressure torque {tau_p} against (p_out - p_in) D / (2 pi) = {virtual_work}"
+    );
     assert!(eta_hm > 0.9 && eta_hm < 1.0 && eta_total < eta_hm, "{r:?}");
     for (base, gear) in [(vr::G_BEARING, &l.drive), (vr::N_BEARING, &l.driven)] {
         let b = reals(
@@ -370,7 +380,7 @@ fn micromotion_converges_at_initialisation_and_follows_the_outlet_pressure() {
         t += H;
     }
     // A serialized state restarts the integrator: the same continuation to integration
-    // error (FMU README), here within 0.05 um of the in-memory one.
+    // error (docs/fmu.md), here within 0.05 um of the in-memory one.
     assert!(distance(&centres(&mut fresh), &history[1]) < 0.05e-6);
     inst.terminate().unwrap();
 }
@@ -388,38 +398,4 @@ fn micromotion_at_standstill_is_refused_at_initialisation() {
     inst.set_boolean(&[vr::MICROMOTION], &[1]).unwrap();
     inst.enter_initialization_mode().unwrap();
     assert!(inst.exit_initialization_mode().is_err());
-}
-
-const README_BEGIN: &str = "<!-- GearPump variables: generated from src/variables.rs -->\n";
-const README_END: &str = "<!-- end of the GearPump variables -->\n";
-
-/// The README's table of the FMU's variables is the one table of `variables.rs`, printed
-/// (`variables::variables_markdown` for the reference pump). Regenerate it with
-/// `GEARPUMP_BLESS=1 cargo test --release --test fmu_mechanics readme`.
-#[test]
-fn readme_variable_table_is_generated_from_the_variable_table() {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md");
-    let readme = std::fs::read_to_string(&path).unwrap();
-    let table = gearpump::variables::variables_markdown(&gearpump::variables::pump_model_info(
-        &PumpDefinition::reference(),
-    ));
-    let (before, rest) = readme
-        .split_once(README_BEGIN)
-        .expect("README.md has the begin marker of the variable table");
-    let (committed, after) = rest
-        .split_once(README_END)
-        .expect("README.md has the end marker of the variable table");
-    if committed != table && std::env::var_os("GEARPUMP_BLESS").is_some() {
-        std::fs::write(
-            &path,
-            format!("{before}{README_BEGIN}{table}{README_END}{after}"),
-        )
-        .unwrap();
-        return;
-    }
-    assert!(
-        committed == table,
-        "README.md's variable table differs from src/variables.rs: regenerate it with \
-         `GEARPUMP_BLESS=1 cargo test --release --test fmu_mechanics readme`"
-    );
 }

@@ -120,6 +120,7 @@ pub enum ViscositySpec {
 
 fn conflict(field: &str, value: String, allowed: &str) -> ConfigError {
     ConfigError::OutOfRange {
+        location: String::new(),
         field: field.to_string(),
         value,
         allowed: allowed.to_string(),

@@ -125,7 +125,7 @@ impl Gears {
 
     pub(crate) fn validate(&self) -> Result<(), ConfigError> {
         check_range("gears.teeth", self.teeth as f64, 6.0, 40.0)?;
-        // Physical ranges on every key (issue 15): a file that passes `check` simulates.
+        // Physical ranges on every key: a file that passes `check` simulates.
         // Modules of fine-pitch gears start at 0.1 mm.
         check_range("gears.normal_module_mm", self.normal_module_mm, 0.1, 50.0)?;
         check_range(
@@ -374,6 +374,7 @@ impl Groove {
         if self.dxf.is_some() {
             if let Some((k, v)) = keys.iter().find(|(_, v)| v.is_some()) {
                 return Err(ConfigError::OutOfRange {
+                    location: String::new(),
                     field: f(k),
                     value: format!("{}", v.unwrap_or_default()),
                     allowed: "a groove is either a drawing (`dxf`) or a rectangle \

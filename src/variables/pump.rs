@@ -6,7 +6,7 @@
 use super::{
     pump_outputs, real, Causality, Initial, ModelInfo, Start, VarType, Variability, Variable,
 };
-use crate::config::units::{BAR, DEG, PER_BAR, REV_PER_MIN, UM};
+use crate::config::units::{BAR, CM3, DEG, PER_BAR, REV_PER_MIN, UM};
 use crate::config::PumpDefinition;
 use crate::model::ModelParameters;
 
@@ -47,6 +47,9 @@ pub mod vr {
     pub const OUTLET_TLM: u32 = 3;
     /// String parameter `pumpFile`.
     pub const PUMP_FILE: u32 = 1;
+    /// String parameters `fidelity` (full, source, mean) and `sourceFile`.
+    pub const FIDELITY: u32 = 2;
+    pub const SOURCE_FILE: u32 = 3;
 
     // Mechanics outputs (Real): instantaneous, at the communication point.
     pub const G_FX: u32 = 30;
@@ -72,6 +75,7 @@ pub mod vr {
     pub const P_CHAMBER_MIN: u32 = 57;
     pub const MASS_BALANCE_ERROR: u32 = 58;
     pub const DISPLACEMENT: u32 = 59;
+    pub const DISPLACEMENT_NOMINAL: u32 = 89;
     pub const TAU_BEARING_MEAN: u32 = 80;
     pub const TAU_MESH_MEAN: u32 = 81;
     /// Bearing outputs of G: `G_BEARING + k`, of N: `N_BEARING + k`, k one of the
@@ -377,14 +381,44 @@ pub fn pump_model_info(pump: &PumpDefinition) -> ModelInfo {
             "Pump definition file (TOML, path or file:// URI); empty = resources/pump.toml. Must have {z} teeth like the packaged pump"
         ),
     });
+    v.push(Variable {
+        vr: vr::FIDELITY,
+        name: "fidelity".into(),
+        ty: VarType::String,
+        causality: Parameter,
+        variability: Fixed,
+        initial: Some(Initial::Exact),
+        start: Some(Start::String("full".into())),
+        unit: None,
+        display_unit: None,
+        description: "Structural, set before initialisation: full = the tooth-resolved model; source = the Norton source of the source table (mean flows, torque and their ripple interpolated in speed and pressure, behind the source impedance; docs/source.md); mean = the same without ripple. A point outside the table is refused".into(),
+    });
+    v.push(Variable {
+        vr: vr::SOURCE_FILE,
+        name: "sourceFile".into(),
+        ty: VarType::String,
+        causality: Parameter,
+        variability: Fixed,
+        initial: Some(Initial::Exact),
+        start: Some(Start::String(String::new())),
+        unit: None,
+        display_unit: None,
+        description: "Source table of fidelity = source / mean (source.json of gearpump source; path or file:// URI); empty = resources/source.json".into(),
+    });
     let version = env!("CARGO_PKG_VERSION");
     let guid = ModelInfo::compute_guid(PUMP_MODEL_IDENTIFIER, version, &v);
     ModelInfo {
         model_name: "GearPump",
         model_identifier: PUMP_MODEL_IDENTIFIER,
         description: format!(
-            "External gear pump, lumped parameters per tooth-space volume: {} (z = {z})",
-            pump.name
+            "External gear pump, lumped parameters per tooth-space volume: {} (z = {z}{})",
+            pump.name,
+            crate::geometry::layout(pump).map_or(String::new(), |lay| format!(
+                "; nominal displacement {:.2} cm3/rev by the single-flank formula; in \
+                 dual-flank contact the chambers carry more, the output `displacement`, \
+                 against which eta_v is taken",
+                CM3.from_si(lay.pair.displacement_single_flank_formula())
+            )),
         ),
         version,
         variables: v,
