@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="DeliveryLine" instantiationToken="{7d43c127-45f2-5339-bee7-a271ad2c0162}" description="Delivery line: method of characteristics with Zielke unsteady friction, flow boundary at the pump end, fixed orifice to tank at the far end, pressure tap" version="0.1.0" generationTool="gearpump 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="DeliveryLine" instantiationToken="{4770a65d-ccda-5800-939e-fdc8eb227149}" description="Delivery line: method of characteristics with Zielke unsteady friction, flow boundary at the pump end, fixed orifice to tank at the far end, pressure tap" version="0.1.0" generationTool="gearpump 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="DeliveryLine" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -36,11 +36,14 @@
     <Unit name="s">
       <BaseUnit s="1"/>
     </Unit>
+    <Unit name="K">
+    </Unit>
   </UnitDefinitions>
   <TypeDefinitions>
     <Float64Type name="s" unit="s"/>
     <Float64Type name="m3/s (l/min)" unit="m3/s" displayUnit="l/min"/>
     <Float64Type name="Pa (bar)" unit="Pa" displayUnit="bar"/>
+    <Float64Type name="K" unit="K"/>
     <Float64Type name="Pa.s/m3" unit="Pa.s/m3"/>
     <Float64Type name="m/s" unit="m/s"/>
     <Float64Type name="m" unit="m"/>
@@ -63,20 +66,22 @@
     <Float64 name="time" valueReference="0" description="Simulation time" causality="independent" variability="continuous" declaredType="s"/>
     <Float64 name="pump.Q" valueReference="1" description="Flow delivered by the pump into the line (held over a step); its value at initialisation sets the initial steady state" causality="input" variability="continuous" declaredType="m3/s (l/min)" start="0.0"/>
     <Float64 name="tank.p" valueReference="2" description="Pressure downstream of the orifice, absolute" causality="input" variability="continuous" declaredType="Pa (bar)" start="100000.0"/>
+    <Float64 name="fluid.T" valueReference="3" description="Fluid temperature, read at every step: density, bulk modulus (wave speed) and viscosity (friction) of the oil whose 40 deg C state are fluid.rho, fluid.mu, fluid.beta, by the default oil&apos;s laws (viscosity index 100)" causality="input" variability="continuous" declaredType="K" start="313.15"/>
     <Float64 name="pump.p" valueReference="10" description="Pressure at the pump end, absolute" causality="output" variability="continuous" initial="calculated" declaredType="Pa (bar)"/>
     <Float64 name="tap.p" valueReference="11" description="Pressure at the tap (tap.x from the pump end), absolute" causality="output" variability="continuous" initial="calculated" declaredType="Pa (bar)"/>
     <Float64 name="orifice.Q" valueReference="12" description="Flow through the far-end orifice" causality="output" variability="continuous" initial="calculated" declaredType="m3/s (l/min)"/>
     <Float64 name="pump.c" valueReference="13" description="TLM wave variable of the pump end over the next communication step (tlm.horizon): pump.p = pump.c + pump.Zc pump.Q" causality="output" variability="continuous" initial="calculated" declaredType="Pa (bar)"/>
     <Float64 name="pump.Zc" valueReference="14" description="TLM impedance of the pump end over the next communication step: rho a / A within the wave time, the line&apos;s step response beyond" causality="output" variability="continuous" initial="calculated" declaredType="Pa.s/m3"/>
-    <Float64 name="line.a" valueReference="20" description="Pressure-wave speed (Korteweg)" causality="calculatedParameter" variability="fixed" initial="calculated" declaredType="m/s"/>
-    <Float64 name="line.dt" valueReference="21" description="Time step of the characteristic grid, L / (reaches a)" causality="calculatedParameter" variability="fixed" initial="calculated" declaredType="s"/>
+    <Float64 name="line.a_T" valueReference="15" description="Pressure-wave speed (Korteweg) at the present fluid.T" causality="output" variability="continuous" initial="calculated" declaredType="m/s"/>
+    <Float64 name="line.a" valueReference="20" description="Pressure-wave speed (Korteweg) at fluid.T at initialisation" causality="calculatedParameter" variability="fixed" initial="calculated" declaredType="m/s"/>
+    <Float64 name="line.dt" valueReference="21" description="Time step of the characteristic grid, L / (reaches a), at fluid.T at initialisation" causality="calculatedParameter" variability="fixed" initial="calculated" declaredType="s"/>
     <Float64 name="line.length" valueReference="100" description="Line length L, (0, 1e4] m" causality="parameter" variability="fixed" initial="exact" declaredType="m" start="1.0"/>
     <Float64 name="line.diameter" valueReference="101" description="Inner (bore) diameter D, (0, 2] m" causality="parameter" variability="fixed" initial="exact" declaredType="m" start="0.01"/>
     <Float64 name="line.wallThickness" valueReference="102" description="Wall thickness e (Korteweg wave speed), (0, 1] m" causality="parameter" variability="fixed" initial="exact" declaredType="m" start="0.002"/>
     <Float64 name="line.E" valueReference="103" description="Young&apos;s modulus of the wall, [1e6, 1e13] Pa" causality="parameter" variability="fixed" initial="exact" declaredType="Pa" start="210000000000.0"/>
-    <Float64 name="fluid.rho" valueReference="104" description="Fluid density, [500, 2000] kg/m3" causality="parameter" variability="fixed" initial="exact" declaredType="kg/m3" start="851.0"/>
-    <Float64 name="fluid.mu" valueReference="105" description="Dynamic viscosity, (0, 10] Pa.s" causality="parameter" variability="fixed" initial="exact" declaredType="Pa.s" start="0.03763"/>
-    <Float64 name="fluid.beta" valueReference="106" description="Effective bulk modulus of the fluid, [1e7, 1e11] Pa" causality="parameter" variability="fixed" initial="exact" declaredType="Pa (bar)" start="1100000000.0"/>
+    <Float64 name="fluid.rho" valueReference="104" description="Fluid density at 40 deg C, [500, 2000] kg/m3" causality="parameter" variability="fixed" initial="exact" declaredType="kg/m3" start="851.0"/>
+    <Float64 name="fluid.mu" valueReference="105" description="Dynamic viscosity at 40 deg C, (0, 10] Pa.s" causality="parameter" variability="fixed" initial="exact" declaredType="Pa.s" start="0.03763"/>
+    <Float64 name="fluid.beta" valueReference="106" description="Effective bulk modulus of the fluid at 40 deg C, [1e7, 1e11] Pa" causality="parameter" variability="fixed" initial="exact" declaredType="Pa (bar)" start="1100000000.0"/>
     <Float64 name="orifice.d" valueReference="107" description="Diameter of the far-end orifice, (0, line.diameter] m" causality="parameter" variability="fixed" initial="exact" declaredType="m" start="0.00172"/>
     <Float64 name="orifice.Cd" valueReference="108" description="Discharge coefficient of the far-end orifice, [0.05, 1]" causality="parameter" variability="fixed" initial="exact" declaredType="1" start="0.7"/>
     <Float64 name="tap.x" valueReference="109" description="Distance of the pressure tap from the pump end, [0, line.length] m" causality="parameter" variability="fixed" initial="exact" declaredType="m" start="0.1"/>
@@ -91,11 +96,13 @@
     <Output valueReference="12"/>
     <Output valueReference="13"/>
     <Output valueReference="14"/>
+    <Output valueReference="15"/>
     <InitialUnknown valueReference="10"/>
     <InitialUnknown valueReference="11"/>
     <InitialUnknown valueReference="12"/>
     <InitialUnknown valueReference="13"/>
     <InitialUnknown valueReference="14"/>
+    <InitialUnknown valueReference="15"/>
     <InitialUnknown valueReference="20"/>
     <InitialUnknown valueReference="21"/>
   </ModelStructure>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="DeliveryLine" guid="{7d43c127-45f2-5339-bee7-a271ad2c0162}" description="Delivery line: method of characteristics with Zielke unsteady friction, flow boundary at the pump end, fixed orifice to tank at the far end, pressure tap" version="0.1.0" generationTool="gearpump 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="DeliveryLine" guid="{4770a65d-ccda-5800-939e-fdc8eb227149}" description="Delivery line: method of characteristics with Zielke unsteady friction, flow boundary at the pump end, fixed orifice to tank at the far end, pressure tap" version="0.1.0" generationTool="gearpump 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="DeliveryLine" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -36,6 +36,9 @@
     <Unit name="s">
       <BaseUnit s="1"/>
     </Unit>
+    <Unit name="K">
+      <BaseUnit K="1"/>
+    </Unit>
   </UnitDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Instantiation, parameters applied, tables built, revolutions"/>
@@ -53,6 +56,9 @@
     <ScalarVariable name="tank.p" valueReference="2" description="Pressure downstream of the orifice, absolute" causality="input" variability="continuous">
       <Real unit="Pa" displayUnit="bar" start="100000.0"/>
     </ScalarVariable>
+    <ScalarVariable name="fluid.T" valueReference="3" description="Fluid temperature, read at every step: density, bulk modulus (wave speed) and viscosity (friction) of the oil whose 40 deg C state are fluid.rho, fluid.mu, fluid.beta, by the default oil&apos;s laws (viscosity index 100)" causality="input" variability="continuous">
+      <Real unit="K" start="313.15"/>
+    </ScalarVariable>
     <ScalarVariable name="pump.p" valueReference="10" description="Pressure at the pump end, absolute" causality="output" variability="continuous" initial="calculated">
       <Real unit="Pa" displayUnit="bar"/>
     </ScalarVariable>
@@ -68,10 +74,13 @@
     <ScalarVariable name="pump.Zc" valueReference="14" description="TLM impedance of the pump end over the next communication step: rho a / A within the wave time, the line&apos;s step response beyond" causality="output" variability="continuous" initial="calculated">
       <Real unit="Pa.s/m3"/>
     </ScalarVariable>
-    <ScalarVariable name="line.a" valueReference="20" description="Pressure-wave speed (Korteweg)" causality="calculatedParameter" variability="fixed" initial="calculated">
+    <ScalarVariable name="line.a_T" valueReference="15" description="Pressure-wave speed (Korteweg) at the present fluid.T" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <ScalarVariable name="line.dt" valueReference="21" description="Time step of the characteristic grid, L / (reaches a)" causality="calculatedParameter" variability="fixed" initial="calculated">
+    <ScalarVariable name="line.a" valueReference="20" description="Pressure-wave speed (Korteweg) at fluid.T at initialisation" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="line.dt" valueReference="21" description="Time step of the characteristic grid, L / (reaches a), at fluid.T at initialisation" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="s"/>
     </ScalarVariable>
     <ScalarVariable name="line.length" valueReference="100" description="Line length L, (0, 1e4] m" causality="parameter" variability="fixed" initial="exact">
@@ -86,13 +95,13 @@
     <ScalarVariable name="line.E" valueReference="103" description="Young&apos;s modulus of the wall, [1e6, 1e13] Pa" causality="parameter" variability="fixed" initial="exact">
       <Real unit="Pa" start="210000000000.0"/>
     </ScalarVariable>
-    <ScalarVariable name="fluid.rho" valueReference="104" description="Fluid density, [500, 2000] kg/m3" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="fluid.rho" valueReference="104" description="Fluid density at 40 deg C, [500, 2000] kg/m3" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg/m3" start="851.0"/>
     </ScalarVariable>
-    <ScalarVariable name="fluid.mu" valueReference="105" description="Dynamic viscosity, (0, 10] Pa.s" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="fluid.mu" valueReference="105" description="Dynamic viscosity at 40 deg C, (0, 10] Pa.s" causality="parameter" variability="fixed" initial="exact">
       <Real unit="Pa.s" start="0.03763"/>
     </ScalarVariable>
-    <ScalarVariable name="fluid.beta" valueReference="106" description="Effective bulk modulus of the fluid, [1e7, 1e11] Pa" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="fluid.beta" valueReference="106" description="Effective bulk modulus of the fluid at 40 deg C, [1e7, 1e11] Pa" causality="parameter" variability="fixed" initial="exact">
       <Real unit="Pa" displayUnit="bar" start="1100000000.0"/>
     </ScalarVariable>
     <ScalarVariable name="orifice.d" valueReference="107" description="Diameter of the far-end orifice, (0, line.diameter] m" causality="parameter" variability="fixed" initial="exact">
@@ -119,20 +128,22 @@
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="3"/>
-      <Unknown index="4"/>
-      <Unknown index="5"/>
-      <Unknown index="6"/>
-      <Unknown index="7"/>
-    </Outputs>
-    <InitialUnknowns>
-      <Unknown index="3"/>
       <Unknown index="4"/>
       <Unknown index="5"/>
       <Unknown index="6"/>
       <Unknown index="7"/>
       <Unknown index="8"/>
       <Unknown index="9"/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="4"/>
+      <Unknown index="5"/>
+      <Unknown index="6"/>
+      <Unknown index="7"/>
+      <Unknown index="8"/>
+      <Unknown index="9"/>
+      <Unknown index="10"/>
+      <Unknown index="11"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,5 +1,8 @@
-//! The oil's temperature laws against published figures, and the pump's leakage against
-//! Poiseuille's law as the temperature moves the viscosity.
+//! The oil's temperature laws against published figures, the pump's leakage against
+//! Poiseuille's law as the temperature moves the viscosity, and the wave speed of
+//! DeliveryLine.fmu against the density and bulk-modulus laws.
+
+mod common;
 
 use gearpump::config::Fluid as FluidConfig;
 use gearpump::fluid::Fluid;
@@ -237,4 +240,106 @@ fn a_cold_start_runs() {
     );
     assert!(s.mass_balance_error.abs() < 1e-6);
     assert!(s.min_chamber_pressure > 0.0 && s.volumetric_efficiency < 1.0);
+}
+
+/// The Korteweg wave speed of the default line (1 m, 10 mm bore, 2 mm steel wall) with the
+/// fluid at `t_c` deg C by the laws' constants, written out here: the density by the
+/// thermal expansion alpha = 7e-4 1/K from 15 deg C through Table 4's 851 kg/m3 at 40 deg C,
+/// the bulk modulus 11000 bar exp(-6.5e-3 (T - 40 C)).
+fn korteweg_at(t_c: f64) -> f64 {
+    let alpha = 7e-4;
+    let rho_15 = 851.0 * (1.0 + alpha * 25.0);
+    let rho = rho_15 / (1.0 + alpha * (t_c - 15.0));
+    let beta = 1.1e9 * (-6.5e-3 * (t_c - 40.0)).exp();
+    let (d, e, young) = (0.010, 0.002, 2.1e11);
+    (beta / rho / (1.0 + beta * d / (young * e))).sqrt()
+}
+
+/// DeliveryLine.fmu's `fluid.T`: at 20, 40, 60 and 80 deg C set before initialisation, and
+/// 80 deg C set while running after an initialisation at 20 deg C, the wave speed the line
+/// reports is the one of the laws, and so is the wave's travel time: a flow step at the
+/// pump end of a line at rest first reaches the far-end orifice L / a later (measured on a
+/// 400-reach grid with 1 us communication steps: within 0.5 %; between 20 and 80 deg C the
+/// speed changes by some 20 %).
+#[test]
+fn the_line_fmu_wave_speed_follows_the_temperature() {
+    use fmi::fmi2::instance::{CoSimulation, Common};
+    use gearpump::variables::line_vr;
+    let imp: fmi::fmi2::import::Fmi2Import = fmi::import::from_path(common::line_fmu()).unwrap();
+    let reaches = 400;
+    let length = 1.0;
+    // (temperature at initialisation, temperature while the wave travels) [deg C]
+    let cases = [
+        (20.0, 20.0),
+        (40.0, 40.0),
+        (60.0, 60.0),
+        (80.0, 80.0),
+        (20.0, 80.0),
+    ];
+    let mut speeds = Vec::new();
+    for (k, &(t_init, t_run)) in cases.iter().enumerate() {
+        let mut inst = imp
+            .instantiate_cs(&format!("line{k}"), false, true)
+            .unwrap();
+        inst.setup_experiment(None, 0.0, None).unwrap();
+        inst.set_integer(&[line_vr::REACHES], &[reaches]).unwrap();
+        inst.set_real(
+            &[line_vr::PUMP_Q, line_vr::TANK_P, line_vr::FLUID_T],
+            &[0.0, 1e5, t_init + ZERO_C],
+        )
+        .unwrap();
+        inst.enter_initialization_mode().unwrap();
+        inst.exit_initialization_mode().unwrap();
+        let mut a = [0.0; 2];
+        inst.get_real(&[line_vr::WAVE_SPEED, line_vr::WAVE_SPEED_T], &mut a)
+            .unwrap();
+        let law_init = korteweg_at(t_init);
+        assert!(
+            (a[0] / law_init - 1.0).abs() < 1e-12,
+            "{t_init} C: line.a {}",
+            a[0]
+        );
+        assert!(
+            (a[1] / law_init - 1.0).abs() < 1e-12,
+            "{t_init} C: line.a_T {}",
+            a[1]
+        );
+        if t_run != t_init {
+            inst.set_real(&[line_vr::FLUID_T], &[t_run + ZERO_C])
+                .unwrap();
+            let mut a_t = [0.0];
+            inst.get_real(&[line_vr::WAVE_SPEED_T], &mut a_t).unwrap();
+            let mut a_0 = [0.0];
+            inst.get_real(&[line_vr::WAVE_SPEED], &mut a_0).unwrap();
+            assert!((a_t[0] / korteweg_at(t_run) - 1.0).abs() < 1e-12);
+            // `line.a` is a fixed calculated parameter: that of initialisation.
+            assert_eq!(a_0[0], a[0]);
+        }
+        let law = korteweg_at(t_run);
+        let h = 1e-6;
+        let (mut t, mut arrival) = (0.0, None);
+        inst.set_real(&[line_vr::PUMP_Q], &[4e-4]).unwrap();
+        while t < 3.0 * length / law {
+            inst.do_step(t, h, true).unwrap();
+            t += h;
+            let mut q = [0.0];
+            inst.get_real(&[line_vr::ORIFICE_Q], &mut q).unwrap();
+            if q[0] > 0.0 {
+                arrival = Some(t);
+                break;
+            }
+        }
+        let arrival = arrival.expect("the wave reached the far end");
+        let measured = length / arrival;
+        eprintln!(
+            "fluid.T {t_init} -> {t_run} C: a = {measured:.2} m/s from the travel time, {law:.2} m/s by the laws"
+        );
+        assert!(
+            (measured / law - 1.0).abs() < 5e-3,
+            "{t_run} C: {measured} vs {law}"
+        );
+        speeds.push(law);
+    }
+    // The laws move the wave speed: 20 deg C against 80 deg C.
+    assert!(speeds[0] / speeds[3] > 1.15, "{speeds:?}");
 }

@@ -117,10 +117,17 @@ fn line_description_parses_with_outputs_and_calculated_parameters_as_initial_unk
         .iter()
         .map(|u| u.index as usize)
         .collect();
-    let expected: Vec<usize> = ["pump.p", "tap.p", "orifice.Q", "pump.c", "pump.Zc"]
-        .iter()
-        .map(|n| index_of(n))
-        .collect();
+    let expected: Vec<usize> = [
+        "pump.p",
+        "tap.p",
+        "orifice.Q",
+        "pump.c",
+        "pump.Zc",
+        "line.a_T",
+    ]
+    .iter()
+    .map(|n| index_of(n))
+    .collect();
     assert_eq!(outputs, expected);
     let initial: Vec<usize> = md
         .model_structure

@@ -60,9 +60,12 @@ fn starved_chambers_release_gas_and_stay_above_the_vapour_pressure() {
         let liquid = (1.0 - a) * (1.0 + kl * (p_min - p_ref) / beta0).powf(-1.0 / kl);
         let air = a * ((p_ref - p_v) / p_g).powf(1.0 / 1.4);
         let m_l = f.density_kg_m3 * (1.0 - a);
-        let released =
-            m_l * f.dissolved_gas_mass_fraction * (1.0 - p_g / p_sat) * 287.05 * (f.temperature_c + 273.15)
-                / p_g;
+        let released = m_l
+            * f.dissolved_gas_mass_fraction
+            * (1.0 - p_g / p_sat)
+            * 287.05
+            * (f.temperature_c + 273.15)
+            / p_g;
         let by_hand = released / (liquid + air + released);
         eprintln!(
             "  released gas fraction at {:.4} bar: model {}, Henry's law by hand {by_hand}",

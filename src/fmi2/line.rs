@@ -49,12 +49,21 @@
 //!   the ripple within 0.03 % at 0.5 L / a, divergent at 2 L / a). Without it a Jacobi
 //!   master applies the flow one step late: measured divergent at 0.5 L / a, the ripple
 //!   15 % high at 2 L / a.
+//! * `fluid.T` (input, K, read at every step): the parameters `fluid.rho`, `fluid.mu` and
+//!   `fluid.beta` are the oil's state at 40 deg C; at `fluid.T` the line takes the state of
+//!   the temperature laws of the pump file's default oil ([`crate::fluid::ThermalLaw`]: the
+//!   Walther line of viscosity index 100 through `fluid.mu`, thermal expansion 7e-4 1/K,
+//!   bulk modulus exp(-6.5e-3 (T - 40 C))). A change takes effect from the next grid step
+//!   ([`DeliveryLine::set_fluid`]): the nodes stay, the grid step becomes dx / a at the new
+//!   wave speed (Courant number 1), pressures and flows carry over. `line.a` and `line.dt`
+//!   are those at initialisation; the output `line.a_T` is the present wave speed.
 //! * A step that would give a non-finite output is discarded (fmi2Discard): the line goes
 //!   back to the last communication point, where the outputs stay.
 #![forbid(unsafe_code)]
 
 use super::{FmiError, FmuModel, StepOutcome};
 use crate::line::{DeliveryLine, FarEnd, LineError, LineParams};
+use crate::model::{TEMPERATURE_RANGE_K, ZERO_CELSIUS};
 use crate::variables::{line_vr, ModelInfo, LINE_PARAMETERS};
 use serde::{Deserialize, Serialize};
 use std::any::Any;
@@ -77,6 +86,70 @@ struct InterfaceState {
     #[serde(default)]
     jacobi: bool,
     initialized: bool,
+    /// `fluid.T` \[K\]; None until set (then 40 deg C: the parameters' own state).
+    #[serde(default)]
+    temperature: Option<f64>,
+    /// `fluid.T` when initialisation was left (`line.a`, `line.dt` are of it).
+    #[serde(default)]
+    initial_temperature: Option<f64>,
+    /// The line's clock at the last change of its grid step (a change of `fluid.T`): time
+    /// since start \[s\] and grid steps; the clock is clock_base + (steps - steps_base) dt.
+    #[serde(default)]
+    clock_base: f64,
+    #[serde(default)]
+    steps_base: u64,
+}
+
+/// The temperature of the line parameters' fluid state \[K\] (40 deg C).
+const PARAMETER_TEMPERATURE: f64 = 40.0 + ZERO_CELSIUS;
+
+/// The line parameters `params` (fluid state at 40 deg C) with the fluid at `t` \[K\] by
+/// the default oil's temperature laws; at 40 deg C the parameters themselves, to the bit.
+fn params_at(params: &LineParams, t: Option<f64>) -> Result<LineParams, FmiError> {
+    let t = match t {
+        Some(t) if t != PARAMETER_TEMPERATURE => t,
+        _ => return Ok(params.clone()),
+    };
+    let fluid = crate::config::Fluid {
+        density_kg_m3: params.density_kg_m3,
+        viscosity_pa_s: params.viscosity_pa_s,
+        bulk_modulus_bar: crate::config::units::BAR.from_si(params.bulk_modulus_pa),
+        ..crate::config::Fluid::default()
+    };
+    fluid.validate().map_err(|e| {
+        FmiError::Invalid(format!(
+            "fluid.T = {t} K: the temperature laws cannot take the line's fluid \
+             (fluid.rho, fluid.mu, fluid.beta at 40 deg C): {e}"
+        ))
+    })?;
+    let law = crate::fluid::ThermalLaw::from_config(&fluid);
+    let out = LineParams {
+        density_kg_m3: law.density(t),
+        bulk_modulus_pa: law.bulk_modulus(t),
+        viscosity_pa_s: law.viscosity(t),
+        ..params.clone()
+    };
+    out.validate().map_err(|e| {
+        FmiError::Invalid(format!(
+            "fluid.T = {t} K puts the line's fluid out of range: {e}"
+        ))
+    })?;
+    Ok(out)
+}
+
+/// `fluid.T` within the temperatures the laws are used at.
+fn check_temperature(t: f64) -> Result<(), FmiError> {
+    let (lo, hi) = TEMPERATURE_RANGE_K;
+    if t.is_finite() && t >= lo && t <= hi {
+        Ok(())
+    } else {
+        Err(FmiError::Refused {
+            what: "input",
+            name: "fluid.T",
+            value: t,
+            allowed: format!("a fluid temperature in [{lo}, {hi}] K (-40 to 200 deg C)"),
+        })
+    }
 }
 
 type Snapshot = super::snapshot::Snapshot<InterfaceState, DeliveryLine>;
@@ -119,6 +192,10 @@ impl LineFmu {
             horizon: 0.0,
             jacobi: false,
             initialized: false,
+            temperature: None,
+            initial_temperature: None,
+            clock_base: 0.0,
+            steps_base: 0,
         };
         Self {
             info,
@@ -131,7 +208,7 @@ impl LineFmu {
 
     /// A line of the layer's parameters in the steady state of its inputs.
     fn steady_line(layer: &InterfaceState) -> Result<DeliveryLine, FmiError> {
-        let mut line = DeliveryLine::new(layer.params.clone())?;
+        let mut line = DeliveryLine::new(params_at(&layer.params, layer.temperature)?)?;
         line.set_steady_state(layer.q_in, layer.p_tank)?;
         Ok(line)
     }
@@ -143,7 +220,40 @@ impl LineFmu {
         Ok(self.line.as_mut().expect("built above"))
     }
 
+    /// `fluid.T`: before initialisation the line is rebuilt at it (the steady state of the
+    /// inputs); afterwards the running line takes the fluid at it from its next grid step.
+    fn set_temperature(&mut self, value: f64) -> Result<(), FmiError> {
+        check_temperature(value)?;
+        if self.layer.temperature == Some(value) {
+            return Ok(());
+        }
+        let params = params_at(&self.layer.params, Some(value))?;
+        if self.layer.initialized {
+            let line = self.line.as_mut().ok_or(FmiError::NotBuilt("line"))?;
+            let done = self.layer.steps - self.layer.steps_base;
+            self.layer.clock_base += done as f64 * line.time_step();
+            self.layer.steps_base = self.layer.steps;
+            line.set_fluid(
+                params.density_kg_m3,
+                params.bulk_modulus_pa,
+                params.viscosity_pa_s,
+            )?;
+        } else {
+            self.line = None;
+        }
+        self.layer.temperature = Some(value);
+        Ok(())
+    }
+
+    /// The value of `fluid.T` \[K\].
+    fn temperature(&self) -> f64 {
+        self.layer.temperature.unwrap_or(PARAMETER_TEMPERATURE)
+    }
+
     fn set_input(&mut self, vr: u32, value: f64) -> Result<(), FmiError> {
+        if vr == line_vr::FLUID_T {
+            return self.set_temperature(value);
+        }
         let (name, ok, allowed) = match vr {
             line_vr::PUMP_Q => (
                 "pump.Q",
@@ -208,18 +318,21 @@ impl LineFmu {
 
     /// Grid steps from the line's clock to the time `t` since the start (stepping while
     /// t_line + dt/2 <= t): the count in closed form, corrected by at most a step either way
-    /// for rounding (bounded work whatever t).
+    /// for rounding (bounded work whatever t). The clock counts from its last change of grid
+    /// step (`clock_base`, `steps_base`; both 0 while `fluid.T` has not changed).
     fn grid_steps_to(layer: &InterfaceState, dt: f64, t: f64) -> u64 {
+        let t = t - layer.clock_base;
+        let done = layer.steps - layer.steps_base;
         let reaches = |n: u64| (n as f64 + 0.5) * dt <= t;
         let estimate = ((t / dt - 0.5).floor().max(-1.0) + 1.0).min(u64::MAX as f64) as u64;
-        let mut total = estimate.max(layer.steps);
-        while total > layer.steps && !reaches(total - 1) {
+        let mut total = estimate.max(done);
+        while total > done && !reaches(total - 1) {
             total -= 1;
         }
         if reaches(total) {
             total += 1;
         }
-        total - layer.steps
+        total - done
     }
 
     /// `pump.c`, `pump.Zc`: see the module notes (`tlm.horizon`, `tlm.jacobi`). On copies
@@ -278,6 +391,7 @@ impl LineFmu {
             line_vr::PUMP_P => line.pump_end_pressure(),
             line_vr::TAP_P => line.tap_pressure(),
             line_vr::ORIFICE_Q => line.orifice_flow(),
+            line_vr::WAVE_SPEED_T => line.wave_speed(),
             _ => {
                 return Err(FmiError::NotA {
                     vr,
@@ -309,6 +423,12 @@ impl LineFmu {
     /// communication time.
     fn check_layer(layer: &InterfaceState) -> Result<(), FmiError> {
         layer.params.validate()?;
+        for t in [layer.temperature, layer.initial_temperature]
+            .into_iter()
+            .flatten()
+        {
+            check_temperature(t)?;
+        }
         let (t0, t) = (layer.start_time, layer.elapsed);
         if !(t0.is_finite() && t.is_finite() && (0.0..=1e9).contains(&t)) {
             return Err(FmiError::Invalid(format!(
@@ -324,11 +444,17 @@ impl LineFmu {
                 "pump.Q, tank.p or tlm.horizon out of range".into(),
             ));
         }
-        let p = &layer.params;
+        let p = params_at(&layer.params, layer.temperature)?;
         let dt = p.length_m / (p.reaches as f64 * p.wave_speed_m_s());
         // Within a grid step of the communication time; with tlm.jacobi up to a
         // communication step behind it.
-        let clock = layer.steps as f64 * dt;
+        if layer.steps < layer.steps_base || !(0.0..=1e9).contains(&layer.clock_base) {
+            return Err(FmiError::Invalid(format!(
+                "grid clock base {} s at step {} after {} steps",
+                layer.clock_base, layer.steps_base, layer.steps
+            )));
+        }
+        let clock = layer.clock_base + (layer.steps - layer.steps_base) as f64 * dt;
         let slack = dt + 1e-9 * t;
         if !(clock <= t + slack && (layer.jacobi || clock >= t - slack)) {
             return Err(FmiError::Invalid(format!(
@@ -354,13 +480,24 @@ impl FmuModel for LineFmu {
 
     fn get_real(&mut self, vr: u32) -> Result<f64, FmiError> {
         let params = &self.layer.params;
+        // The calculated parameters are fixed: those of fluid.T at initialisation.
+        let initial = || {
+            let t = if self.layer.initialized {
+                self.layer.initial_temperature
+            } else {
+                self.layer.temperature
+            };
+            params_at(params, t)
+        };
         match vr {
             line_vr::PUMP_Q => Ok(self.layer.q_in),
             line_vr::TANK_P => Ok(self.layer.p_tank),
+            line_vr::FLUID_T => Ok(self.temperature()),
             line_vr::TLM_HORIZON => Ok(self.layer.horizon),
-            line_vr::WAVE_SPEED => Ok(params.wave_speed_m_s()),
+            line_vr::WAVE_SPEED => Ok(initial()?.wave_speed_m_s()),
             line_vr::TIME_STEP => {
-                Ok(params.length_m / (params.reaches as f64 * params.wave_speed_m_s()))
+                let p = initial()?;
+                Ok(p.length_m / (p.reaches as f64 * p.wave_speed_m_s()))
             }
             _ => match LINE_PARAMETERS.iter().find(|p| p.vr == vr) {
                 Some(p) => Ok((p.get)(params)),
@@ -371,7 +508,7 @@ impl FmuModel for LineFmu {
 
     fn set_real(&mut self, vr: u32, value: f64) -> Result<(), FmiError> {
         match vr {
-            line_vr::PUMP_Q | line_vr::TANK_P => self.set_input(vr, value),
+            line_vr::PUMP_Q | line_vr::TANK_P | line_vr::FLUID_T => self.set_input(vr, value),
             line_vr::TLM_HORIZON => {
                 if !(value.is_finite() && (0.0..=1.0).contains(&value)) {
                     return Err(FmiError::OutOfRange {
@@ -458,7 +595,8 @@ impl FmuModel for LineFmu {
         }
         let line = Self::steady_line(&self.layer)?;
         self.events.push(format!(
-            "initialised: L = {} m, D = {} m, a = {:.1} m/s, wave time {:.4e} s, {} reaches of dt = {:.4e} s, Zc = {:.4e} Pa.s/m3; steady state of pump.Q = {} m3/s to tank.p = {} Pa: pump.p = {} Pa",
+            "initialised: fluid.T = {} K, L = {} m, D = {} m, a = {:.1} m/s, wave time {:.4e} s, {} reaches of dt = {:.4e} s, Zc = {:.4e} Pa.s/m3; steady state of pump.Q = {} m3/s to tank.p = {} Pa: pump.p = {} Pa",
+            self.temperature(),
             line.params().length_m,
             line.params().inner_diameter_m,
             line.wave_speed(),
@@ -472,8 +610,11 @@ impl FmuModel for LineFmu {
         ));
         self.line = Some(line);
         self.layer.initialized = true;
+        self.layer.initial_temperature = self.layer.temperature;
         self.layer.elapsed = 0.0;
         self.layer.steps = 0;
+        self.layer.clock_base = 0.0;
+        self.layer.steps_base = 0;
         Ok(())
     }
 
@@ -576,7 +717,8 @@ impl FmuModel for LineFmu {
         )?;
         Self::check_layer(&layer).map_err(|e| FmiError::Implausible(Box::new(e)))?;
         let line = if let Some(line_bytes) = line_bytes {
-            let mut line = DeliveryLine::new(layer.params.clone()).map_err(FmiError::LineState)?;
+            let params = params_at(&layer.params, layer.temperature)?;
+            let mut line = DeliveryLine::new(params).map_err(FmiError::LineState)?;
             line.restore_state(line_bytes)
                 .map_err(FmiError::LineState)?;
             if !Self::outputs_finite(&line) {

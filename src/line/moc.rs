@@ -81,32 +81,56 @@ pub struct DeliveryLine {
 
 const STATE_MAGIC: &[u8; 8] = b"GPLINE01";
 
-impl DeliveryLine {
-    /// Build a line at rest at `initial_pressure_pa`.
-    pub fn new(params: LineParams) -> Result<Self, LineError> {
-        params.validate()?;
-        let n = params.reaches;
-        let area = params.area_m2();
+/// What the grid takes from the fluid (density, bulk modulus, viscosity), for a reach dx.
+struct FluidTerms {
+    wave_speed: f64,
+    zc: f64,
+    dt: f64,
+    dtau: f64,
+    laminar_kernel: friction::KernelStep,
+    laminar_gradient: f64,
+    orifice_k: f64,
+}
+
+impl FluidTerms {
+    fn of(params: &LineParams, dx: f64) -> Self {
         let wave_speed = params.wave_speed_m_s();
-        let zc = params.characteristic_impedance();
-        let dx = params.length_m / n as f64;
         let dt = dx / wave_speed;
         let nu = params.viscosity_pa_s / params.density_kg_m3;
         let d = params.inner_diameter_m;
         let orifice_area = std::f64::consts::PI * 0.25 * params.orifice_diameter_m.powi(2);
-        let mut line = Self {
-            far_end: params.far_end,
-            area,
+        Self {
             wave_speed,
-            zc,
+            zc: params.characteristic_impedance(),
             dt,
-            dx,
             dtau: 4.0 * nu * dt / (d * d),
             laminar_kernel: friction::KernelStep::new(4.0 * nu * dt / (d * d), 0.0),
             laminar_gradient: 32.0 * params.viscosity_pa_s / (d * d),
             orifice_k: params.discharge_coefficient
                 * orifice_area
                 * (2.0 / params.density_kg_m3).sqrt(),
+        }
+    }
+}
+
+impl DeliveryLine {
+    /// Build a line at rest at `initial_pressure_pa`.
+    pub fn new(params: LineParams) -> Result<Self, LineError> {
+        params.validate()?;
+        let n = params.reaches;
+        let dx = params.length_m / n as f64;
+        let f = FluidTerms::of(&params, dx);
+        let mut line = Self {
+            far_end: params.far_end,
+            area: params.area_m2(),
+            wave_speed: f.wave_speed,
+            zc: f.zc,
+            dt: f.dt,
+            dx,
+            dtau: f.dtau,
+            laminar_kernel: f.laminar_kernel,
+            laminar_gradient: f.laminar_gradient,
+            orifice_k: f.orifice_k,
             p: vec![params.initial_pressure_pa; n + 1],
             q: vec![0.0; n + 1],
             v_node: vec![0.0; n + 1],
@@ -122,6 +146,42 @@ impl DeliveryLine {
         };
         line.update_losses();
         Ok(line)
+    }
+
+    /// Give the line another fluid state (density \[kg/m3\], bulk modulus \[Pa\], dynamic
+    /// viscosity \[Pa s\]; e.g. the oil at another temperature) from the next step on.
+    ///
+    /// The nodes stay where they are (dx = L / N) and the Courant number stays 1: the time
+    /// step becomes dx / a of the new wave speed. Node pressures, flows and the unsteady-friction
+    /// states carry over; the friction, the impedance and the orifice law take the new
+    /// fluid. The line is the same as one built with these values and given that state (the
+    /// terms are computed by the same code, to the bit). Not modelled: the thermal
+    /// expansion of the fluid in the line as a flow (the linear line has no mass of its
+    /// own to expand). Out-of-range values are refused and leave the line unchanged.
+    pub fn set_fluid(
+        &mut self,
+        density_kg_m3: f64,
+        bulk_modulus_pa: f64,
+        viscosity_pa_s: f64,
+    ) -> Result<(), LineError> {
+        let params = LineParams {
+            density_kg_m3,
+            bulk_modulus_pa,
+            viscosity_pa_s,
+            ..self.params.clone()
+        };
+        params.validate()?;
+        let f = FluidTerms::of(&params, self.dx);
+        self.wave_speed = f.wave_speed;
+        self.zc = f.zc;
+        self.dt = f.dt;
+        self.dtau = f.dtau;
+        self.laminar_kernel = f.laminar_kernel;
+        self.laminar_gradient = f.laminar_gradient;
+        self.orifice_k = f.orifice_k;
+        self.params = params;
+        self.update_losses();
+        Ok(())
     }
 
     /// The parameters the line was built with.

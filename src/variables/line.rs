@@ -11,12 +11,14 @@ pub mod line_vr {
     /// Real inputs.
     pub const PUMP_Q: u32 = 1;
     pub const TANK_P: u32 = 2;
+    pub const FLUID_T: u32 = 3;
     /// Real outputs.
     pub const PUMP_P: u32 = 10;
     pub const TAP_P: u32 = 11;
     pub const ORIFICE_Q: u32 = 12;
     pub const PUMP_C: u32 = 13;
     pub const PUMP_ZC: u32 = 14;
+    pub const WAVE_SPEED_T: u32 = 15;
     /// Real calculated parameters: wave speed and MOC time step.
     pub const WAVE_SPEED: u32 = 20;
     pub const TIME_STEP: u32 = 21;
@@ -89,7 +91,7 @@ pub const LINE_PARAMETERS: &[LineParameter] = &[
         name: "fluid.rho",
         unit: "kg/m3",
         display_unit: None,
-        description: "Fluid density, [500, 2000] kg/m3",
+        description: "Fluid density at 40 deg C, [500, 2000] kg/m3",
         field: "density_kg_m3",
         get: |l| l.density_kg_m3,
         set: |l, v| l.density_kg_m3 = v,
@@ -99,7 +101,7 @@ pub const LINE_PARAMETERS: &[LineParameter] = &[
         name: "fluid.mu",
         unit: "Pa.s",
         display_unit: None,
-        description: "Dynamic viscosity, (0, 10] Pa.s",
+        description: "Dynamic viscosity at 40 deg C, (0, 10] Pa.s",
         field: "viscosity_pa_s",
         get: |l| l.viscosity_pa_s,
         set: |l, v| l.viscosity_pa_s = v,
@@ -109,7 +111,7 @@ pub const LINE_PARAMETERS: &[LineParameter] = &[
         name: "fluid.beta",
         unit: "Pa",
         display_unit: Some(BAR.name),
-        description: "Effective bulk modulus of the fluid, [1e7, 1e11] Pa",
+        description: "Effective bulk modulus of the fluid at 40 deg C, [1e7, 1e11] Pa",
         field: "bulk_modulus_pa",
         get: |l| l.bulk_modulus_pa,
         set: |l, v| l.bulk_modulus_pa = v,
@@ -186,6 +188,14 @@ pub fn line_model_info() -> ModelInfo {
         1.0e5,
         "Pressure downstream of the orifice, absolute",
     ));
+    v.push(input(
+        line_vr::FLUID_T,
+        "fluid.T",
+        "K",
+        None,
+        313.15,
+        "Fluid temperature, read at every step: density, bulk modulus (wave speed) and viscosity (friction) of the oil whose 40 deg C state are fluid.rho, fluid.mu, fluid.beta, by the default oil's laws (viscosity index 100)",
+    ));
     let output = |vr, name: &str, unit, display, desc: &str| Variable {
         display_unit: display,
         ..real(vr, name, Output, Continuous, unit, desc)
@@ -225,6 +235,13 @@ pub fn line_model_info() -> ModelInfo {
         None,
         "TLM impedance of the pump end over the next communication step: rho a / A within the wave time, the line's step response beyond",
     ));
+    v.push(output(
+        line_vr::WAVE_SPEED_T,
+        "line.a_T",
+        "m/s",
+        None,
+        "Pressure-wave speed (Korteweg) at the present fluid.T",
+    ));
     let calculated = |vr, name: &str, unit, desc: &str| Variable {
         initial: Some(Initial::Calculated),
         ..real(vr, name, CalculatedParameter, Fixed, unit, desc)
@@ -233,13 +250,13 @@ pub fn line_model_info() -> ModelInfo {
         line_vr::WAVE_SPEED,
         "line.a",
         "m/s",
-        "Pressure-wave speed (Korteweg)",
+        "Pressure-wave speed (Korteweg) at fluid.T at initialisation",
     ));
     v.push(calculated(
         line_vr::TIME_STEP,
         "line.dt",
         "s",
-        "Time step of the characteristic grid, L / (reaches a)",
+        "Time step of the characteristic grid, L / (reaches a), at fluid.T at initialisation",
     ));
     for p in LINE_PARAMETERS {
         v.push(Variable {
