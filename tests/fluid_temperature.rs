@@ -97,6 +97,16 @@ fn run_at(
     p_out_bar: f64,
     revs: u64,
 ) -> RevolutionStats {
+    model_at(pump, t_c, p_in_bar, p_out_bar, revs).0
+}
+
+fn model_at(
+    pump: &PumpDefinition,
+    t_c: f64,
+    p_in_bar: f64,
+    p_out_bar: f64,
+    revs: u64,
+) -> (RevolutionStats, PumpModel) {
     let mut pump = pump.clone();
     pump.fluid.temperature_c = t_c;
     let parameters = ModelParameters::default();
@@ -108,7 +118,28 @@ fn run_at(
     };
     let mut m = PumpModel::with_tables(&pump, tables, parameters, inputs).unwrap();
     m.run_to_periodic_steady_state(revs, 1e-4).unwrap();
-    m.last_revolution().unwrap().clone()
+    (m.last_revolution().unwrap().clone(), m)
+}
+
+/// The side and radial leakage of the model at six instants of a tooth period against
+/// Poiseuille's law over the pump file's gaps at the model's own chamber pressures, with
+/// the viscosity `mu` (`common::Gaps`, written for 40 deg C, scaled by mu_40 / mu):
+/// (largest |model / Poiseuille - 1| of the side paths, of the radial paths).
+fn per_path_against_poiseuille(m: &mut PumpModel, pump: &PumpDefinition, mu: f64) -> (f64, f64) {
+    let mut gaps = common::Gaps::of(pump);
+    let scale = pump.fluid.viscosity_pa_s / mu;
+    gaps.side *= scale;
+    gaps.radial *= scale;
+    let period = m.last_revolution().unwrap().duration / gaps.teeth as f64;
+    let t0 = m.time();
+    let (mut side, mut radial) = (0.0f64, 0.0f64);
+    for i in 1..=6 {
+        let o = *m.step_to(t0 + i as f64 * period / 6.0).unwrap();
+        let (s, r) = gaps.at(&m.chamber_pressures());
+        side = side.max((o.side_leakage / s - 1.0).abs());
+        radial = radial.max((o.radial_leakage / r - 1.0).abs());
+    }
+    (side, radial)
 }
 
 /// Inlet pressure of the leakage test \[bar\]: boosted so that the chambers fill at every
@@ -122,7 +153,10 @@ const P_IN_BAR: f64 = 5.0;
 /// that the compression of the delivered fluid is no loss and the leakage is all that
 /// separates the flow from D n: Q_th - Q = Q_c + G / mu, with Q_c the tips' Couette flow
 /// (viscosity-free) and G the gaps' Poiseuille conductance times the pressure difference.
-/// Checked: the loss is linear in the fluidity 1/mu (fitted through 40 and 80 deg C, it
+/// Checked per path: at every temperature the side and radial leakage of the model are
+/// Poiseuille's law at that viscosity over the pump file's gaps at the model's own chamber
+/// pressures (`common::Gaps`, the oracle of tests/hydraulics_reference.rs at 40 deg C:
+/// within 1e-3 and 1e-6; measured 1.5e-4 and 1.7e-9 at each temperature). Checked overall: the loss is linear in the fluidity 1/mu (fitted through 40 and 80 deg C, it
 /// predicts 20 and 60 deg C within 5 % of the loss; measured 3.4 % and 0.6 %), and its slope G is within a factor 1.5 of the sum
 /// computed here from the pump file (the teeth of each sealing arc in series, the radial
 /// paths of the outlet chambers in parallel).
@@ -135,9 +169,30 @@ fn the_leakage_follows_the_viscosity() {
     pump.fluid.bulk_modulus_pressure_coefficient = 0.0;
     pump.fluid.air_volume_fraction = 1e-6;
     let temperatures = [20.0, 40.0, 60.0, 80.0];
+    let mu: Vec<f64> = temperatures
+        .iter()
+        .map(|t| {
+            Fluid::from_config(&pump.fluid)
+                .at_temperature(t + ZERO_C)
+                .mu_0
+        })
+        .collect();
     let stats: Vec<RevolutionStats> = temperatures
         .iter()
-        .map(|&t| run_at(&pump, t, P_IN_BAR, 200.0, 6))
+        .zip(&mu)
+        .map(|(&t, &mu)| {
+            let (stats, mut m) = model_at(&pump, t, P_IN_BAR, 200.0, 6);
+            // Per path: the side and radial gaps are Poiseuille's law at each viscosity.
+            let (side, radial) = per_path_against_poiseuille(&mut m, &pump, mu);
+            eprintln!(
+                "{t} C: side paths within {side:.1e}, radial within {radial:.1e} of Poiseuille"
+            );
+            assert!(
+                side < 1e-3 && radial < 1e-6,
+                "{t} C: side {side}, radial {radial}"
+            );
+            stats
+        })
         .collect();
     let tables = build_tables(&pump, ModelParameters::default().table_step).unwrap();
     let q_th = tables.displacement_m3 * 1500.0 / 60.0;
@@ -175,14 +230,6 @@ fn the_leakage_follows_the_viscosity() {
     };
     let poiseuille = arcs[0] + arcs[1] + radial(&tables.drive) + radial(&tables.driven);
     let couette = 2.0 * b * h_tip * 1500.0 / 60.0 * TAU * tables.summary.tip_radius_m / 2.0;
-    let mu: Vec<f64> = temperatures
-        .iter()
-        .map(|t| {
-            Fluid::from_config(&pump.fluid)
-                .at_temperature(t + ZERO_C)
-                .mu_0
-        })
-        .collect();
     // The model's loss against the fluidity: slope and intercept through 40 and 80 deg C.
     let (f40, f80) = (1.0 / mu[1], 1.0 / mu[3]);
     let slope = (loss(&stats[3]) - loss(&stats[1])) / (f80 - f40);

@@ -97,3 +97,27 @@ def test_a_refused_point_is_a_status_row_and_the_sweep_goes_on(fmu, client, tmp_
     on_disk = pd.read_csv(out).sort_values("point")  # in the order the points finished
     assert list(on_disk["status"]) == ["converged", "refused", "refused"]
     assert on_disk["volumetric_efficiency"].isna().sum() == 2
+
+
+def test_fluid_temperature_is_a_sweep_parameter(fmu, gearpump, client, tmp_path):
+    """`fluid.T` [K] as a column of the points: 1500 rev/min and 200 bar at 20 and 80 deg C
+    give the eta_v, mean flow and torque of `gearpump map --temperatures 20,80` (the model
+    run by the Rust CLI at the pump file's temperature) to 1e-6 relative, and the warmer,
+    thinner oil leaks more."""
+    points = pd.DataFrame([{"speed_rpm": 1500.0, "p_out_bar": 200.0, "fluid.T": t + 273.15}
+                           for t in (20.0, 80.0)])
+    rows = sweep(fmu, points, client=client)
+    assert (rows["status"] == "converged").all(), rows[["status", "message"]]
+    subprocess.run([str(gearpump), "map", "--speeds", "1500", "--pressures", "200",
+                    "--temperatures", "20,80", "--out", str(tmp_path)],
+                   check=True, capture_output=True)
+    ref = pd.read_csv(tmp_path / "map.csv")
+    rows = rows.assign(temperature_c=(rows["fluid.T"] - 273.15).round(6))
+    merged = rows.merge(ref.assign(temperature_c=ref["temperature_c"].round(6)),
+                        on="temperature_c", suffixes=("", "_map"))
+    assert len(merged) == 2
+    for key in ["mean_delivery_flow_l_min", "volumetric_efficiency", "mean_torque_n_m"]:
+        a, b = merged[key].to_numpy(float), merged[f"{key}_map"].to_numpy(float)
+        assert np.all(np.abs(a - b) <= 1e-6 * np.abs(b)), (key, a, b)
+    eta = merged.sort_values("temperature_c")["volumetric_efficiency"].to_numpy()
+    assert eta[1] < eta[0]

@@ -31,7 +31,7 @@ def _floats(text: str) -> list[float]:
 def _param(text: str) -> tuple[str, list[str]]:
     name, sep, values = text.partition("=")
     if not sep or not name or not values:
-        raise argparse.ArgumentTypeError(f"`{text}`: expected NAME=V1[,V2...] (an FMU parameter)")
+        raise argparse.ArgumentTypeError(f"`{text}`: expected NAME=V1[,V2...] (an FMU parameter or input, e.g. fluid.T)")
     return name.strip(), [v.strip() for v in values.split(",")]
 
 
@@ -76,7 +76,7 @@ def parser() -> argparse.ArgumentParser:
     m.add_argument("--p-in", type=float, default=worker.DEFAULT_P_IN_BAR,
                    help="inlet pressure, bar absolute [default: %(default)s]")
     m.add_argument("--param", type=_param, action="append", default=[], metavar="NAME=V1,V2",
-                   help="an FMU parameter by its FMU name and its values (SI; a path for "
+                   help="an FMU parameter (or input, e.g. fluid.T in K) by its FMU name and its values (SI; a path for "
                         "pumpFile); repeatable: the grid is the product of all")
     _common(m, "out/sweep/map.csv")
     t = sub.add_parser("tolerance", help="a Monte Carlo study of parameter spreads",

@@ -41,8 +41,9 @@ def _python(value):
 
 def prepare_points(points: pd.DataFrame, description) -> pd.DataFrame:
     """Check the point table against the FMU: `speed_rpm` and `p_out_bar` are required,
-    `p_in_bar` defaults to 1.12 bar, every other column is a parameter of the FMU by its
-    FMU name. Adds the `point` column (0..n-1) when there is none."""
+    `p_in_bar` defaults to 1.12 bar, every other column is a parameter or another input
+    of the FMU by its FMU name (e.g. `fluid.T` [K], held over the point's run). Adds the
+    `point` column (0..n-1) when there is none."""
     if not isinstance(points, pd.DataFrame):
         points = pd.DataFrame(points)
     points = points.copy()
@@ -52,11 +53,14 @@ def prepare_points(points: pd.DataFrame, description) -> pd.DataFrame:
                              "speed_rpm [rev/min], p_in_bar and p_out_bar [bar, absolute])")
     if "p_in_bar" not in points.columns:
         points["p_in_bar"] = worker.DEFAULT_P_IN_BAR
-    parameters = {v.name for v in description.modelVariables if v.causality == "parameter"}
+    driven = {worker.INPUTS[c][0] for c in worker.INPUTS}
+    parameters = {v.name for v in description.modelVariables
+                  if v.causality == "parameter"
+                  or (v.causality == "input" and v.name not in driven)}
     for c in points.columns:
         if c not in worker.INPUTS and c != "point" and c not in parameters:
             raise ValueError(
-                f"points: column `{c}` is not a parameter of {description.modelName} "
+                f"points: column `{c}` is not a parameter or input of {description.modelName} "
                 f"(its parameters: {', '.join(sorted(parameters))}; inputs: "
                 f"{', '.join(worker.INPUTS)})"
             )
