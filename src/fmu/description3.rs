@@ -96,7 +96,7 @@ fn write_description(info: &ModelInfo) -> std::io::Result<String> {
                 .iter()
                 .filter_map(|v| v.first.unit)
                 .collect();
-            write_units(w, &used)?;
+            write_units(w, &used, true)?;
             let mut types: Vec<(String, &str, Option<&str>)> = Vec::new();
             for v in &catalogue.variables {
                 if let (Some(name), Some(unit)) = (declared_type(v), v.first.unit) {
