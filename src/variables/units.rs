@@ -70,4 +70,18 @@ pub const UNITS: &[UnitDefinition] = &[
     unit("Pa.s/m3", 1, -4, -1, 0, &[]),
     unit("m/s", 0, 1, -1, 0, &[]),
     unit("s", 0, 0, 1, 0, &[]),
+    UnitDefinition {
+        name: "K",
+        base: [
+            ("kg", 0),
+            ("m", 0),
+            ("s", 0),
+            ("A", 0),
+            ("K", 1),
+            ("mol", 0),
+            ("cd", 0),
+            ("rad", 0),
+        ],
+        display: &[],
+    },
 ];

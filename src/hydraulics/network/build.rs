@@ -3,7 +3,7 @@
 //! the connections that can carry flow there.
 #![forbid(unsafe_code)]
 
-use super::super::eos::PressureTable;
+use super::super::eos_thermal::ThermalEos;
 use super::super::leakage::{radial_leakage_conductance, side_leakage_conductance};
 use super::super::orifice::OrificeLaw;
 use super::smooth::{SmoothOrifice, SmoothTable, SmoothTip};
@@ -45,7 +45,8 @@ impl Network {
             compiled,
             tips,
             tables,
-            eos: PressureTable::shared(&fluid),
+            eos: ThermalEos::new(&fluid),
+            mu_ref: fluid.mu_0,
             fluid,
             law,
             connections,
