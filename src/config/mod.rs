@@ -10,6 +10,7 @@
 //! gives the unit-carrying keys in SI units (module `si`), and every other module reads
 //! those; the file itself stays in engineering units.
 
+pub mod keys;
 mod sections;
 mod si;
 pub mod units;
@@ -137,16 +138,17 @@ impl PumpDefinition {
 
     /// Check every value against its allowed range.
     pub fn validate(&self) -> Result<(), ConfigError> {
-        self.gears.validate()?;
-        self.housing.validate()?;
-        self.ports.validate()?;
+        self.gears.check_keys("gears")?;
+        self.housing.check_keys("housing")?;
+        self.ports.check_keys("ports")?;
         for (index, groove) in self.grooves.iter().enumerate() {
-            groove.validate(index)?;
+            groove.check_shape(index)?;
+            groove.check_keys(&format!("grooves[{index}]"))?;
         }
-        self.bearings.validate()?;
+        self.bearings.check_keys("bearings")?;
         self.fluid.validate()?;
-        self.orifice.validate()?;
-        self.leakage.validate()?;
+        self.orifice.check_keys("orifice")?;
+        self.leakage.check_keys("leakage")?;
         Ok(())
     }
 }
