@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="GearPump" guid="{f2bc253f-ae81-5c1d-948a-a5ae613e6554}" description="External gear pump, lumped parameters per tooth-space volume: gearpump reference pump (helical, 14.5 cm3/rev nominal) (z = 12; nominal displacement 14.50 cm3/rev by the single-flank formula; in dual-flank contact the chambers carry more, the output `displacement`, against which eta_v is taken)" version="0.1.0" generationTool="gearpump 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="GearPump" guid="{df682d16-21e7-5d2e-986e-a5418f0d4f27}" description="External gear pump, lumped parameters per tooth-space volume: gearpump reference pump (helical, 14.5 cm3/rev nominal) (z = 12; nominal displacement 14.50 cm3/rev by the single-flank formula; in dual-flank contact the chambers carry more, the output `displacement`, against which eta_v is taken)" version="0.1.0" generationTool="gearpump 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="GearPump" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -353,16 +353,16 @@
     <ScalarVariable name="fluid.p_gas_sat" valueReference="108" description="Gas saturation pressure (dissolved-gas reference pressure), absolute" causality="parameter" variability="fixed" initial="exact">
       <Real unit="Pa" displayUnit="bar" start="25000.0"/>
     </ScalarVariable>
-    <ScalarVariable name="gap.tip" valueReference="110" description="Radial gap between tooth tips and housing bore, gears centred" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="gap.tip" valueReference="110" description="Radial gap between the tooth tips and the housing bore, gears centred" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" displayUnit="um" start="1.9999999999999998e-5"/>
     </ScalarVariable>
-    <ScalarVariable name="gap.lateral" valueReference="111" description="Axial gap between gear side faces and each wear plate" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="gap.lateral" valueReference="111" description="Axial gap between the gear side faces and each wear plate" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" displayUnit="um" start="9.999999999999999e-6"/>
     </ScalarVariable>
-    <ScalarVariable name="orifice.Cd_max" valueReference="120" description="Maximum discharge coefficient of the orifice law (Eq. 3)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="orifice.Cd_max" valueReference="120" description="Maximum discharge coefficient of the orifice law, C_d,max (Eq. 3)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" start="0.7"/>
     </ScalarVariable>
-    <ScalarVariable name="orifice.lambda_crit" valueReference="121" description="Critical flow number of the orifice law (Eq. 3)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="orifice.lambda_crit" valueReference="121" description="Critical flow number of the orifice law, lambda_crit (Eq. 3; 1000 is Amesim&apos;s default)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" start="1000.0"/>
     </ScalarVariable>
     <ScalarVariable name="solver.rtol" valueReference="130" description="Relative tolerance of the chamber pressures (BDF error control)" causality="parameter" variability="fixed" initial="exact">
@@ -370,6 +370,9 @@
     </ScalarVariable>
     <ScalarVariable name="solver.table_step" valueReference="131" description="Shaft-angle spacing of the surface tables" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" displayUnit="deg" start="0.004363323129985824"/>
+    </ScalarVariable>
+    <ScalarVariable name="gears.flank_roughness" valueReference="140" description="RMS surface roughness of the tooth flanks: the roughness factor C_R = 50 / (50 - S) of Benedict &amp; Kelley&apos;s contact friction (S in micro-inch; 1.27 um is its pole) scales the friction coefficient. 0 = smooth flanks (C_R = 1); a ground finish of 0.4 um raises the friction by 1.46" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="um" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="inputs.linear" valueReference="1" description="false: inputs are held over a communication step; true: they move linearly from their previous values to the new ones over the step (one-step lag)" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="false"/>

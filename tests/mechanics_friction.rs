@@ -237,3 +237,47 @@ fn teeth_friction_power_is_mu_f_v_over_the_mesh_cycle() {
         assert!(worst < 1e-3 * scale, "{worst} vs {scale}");
     }
 }
+
+/// `gears.flank_roughness_um` acts through Benedict & Kelley's roughness factor
+/// C_R = 50 / (50 - S), S the rms roughness in micro-inch (25.4 nm): every contact's
+/// friction coefficient off the clamp is C_R times the smooth flanks' one, so the power the
+/// contact friction dissipates over a mesh cycle is C_R times as large, less only where the
+/// coefficient is at its clamp (`MAX_FRICTION_COEFFICIENT`, near the pitch point where the
+/// sliding and with it the dissipation vanish). The default (0) is the smooth flanks' model
+/// exactly.
+#[test]
+fn flank_roughness_scales_the_contact_friction_by_benedict_kelleys_factor() {
+    let smooth = PumpDefinition::reference();
+    assert_eq!(smooth.gears.flank_roughness_um, 0.0);
+    let mut rough = smooth.clone();
+    rough.gears.flank_roughness_um = 0.4;
+    // The estimate, by hand: 0.4 um = 15.75 micro-inch.
+    let c_r: f64 = 50.0 / (50.0 - 0.4e-6 / 25.4e-9);
+    assert!((c_r - 1.4598).abs() < 1e-4, "{c_r}");
+    let text = gearpump::config::REFERENCE_PUMP_TOML
+        .replace("[gears]", "[gears]\nflank_roughness_um = 0.4");
+    assert_eq!(PumpDefinition::from_toml_str(&text).unwrap(), rough);
+    let (mesh_smooth, mesh_rough) = (
+        MeshFriction::new(&smooth).unwrap(),
+        MeshFriction::new(&rough).unwrap(),
+    );
+    let pitch = TAU / smooth.gears.teeth as f64;
+    // The reference point: 1500 rev/min, a transverse contact force of 2 kN, Table 4's oil.
+    let (omega, f_t, viscosity) = (157.08, 2000.0, 0.03763);
+    let (mut p_smooth, mut p_rough) = (0.0, 0.0);
+    for i in 0..400 {
+        let phi = i as f64 * pitch / 400.0;
+        p_smooth += mesh_smooth.dissipation(phi, f_t, omega, viscosity);
+        p_rough += mesh_rough.dissipation(phi, f_t, omega, viscosity);
+    }
+    let ratio = p_rough / p_smooth;
+    eprintln!(
+        "mean contact dissipation {:.3} W smooth, {:.3} W at 0.4 um: ratio {ratio:.4}, C_R {c_r:.4}",
+        p_smooth / 400.0,
+        p_rough / 400.0
+    );
+    assert!(
+        ratio <= c_r * (1.0 + 1e-12) && ratio >= c_r * 0.995,
+        "{ratio} against C_R = {c_r}"
+    );
+}

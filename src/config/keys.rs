@@ -160,6 +160,8 @@ pub struct KeyDoc {
     /// The section as written in the file, `[housing]` or `[[grooves]]`.
     pub section: &'static str,
     pub key: &'static str,
+    /// How an absent key is read: "default", "required" or "optional".
+    pub kind: &'static str,
     /// The unit of the value in the file (`-`: a number without unit, or not a number).
     pub unit: &'static str,
     /// The default in the file's units, `required`, or what an absent optional key means.
@@ -184,6 +186,34 @@ pub struct FmuKey {
     /// The value \[SI\] in a definition, and how to write it.
     pub get: fn(&PumpDefinition) -> f64,
     pub set: fn(&mut PumpDefinition, f64),
+}
+
+/// The key table of `docs/pump-file.md`: one row per declared key, the section named on its
+/// first key.
+pub fn keys_markdown(keys: &[KeyDoc]) -> String {
+    let cell = |s: &str| s.replace('|', "\\|");
+    let mut out = String::from(
+        "| section | key | unit | default | allowed | meaning |\n|---|---|---|---|---|---|\n",
+    );
+    let mut section = "";
+    for k in keys {
+        let shown = if k.section == section { "" } else { k.section };
+        section = k.section;
+        let section_cell = if shown.is_empty() {
+            "| |".to_string()
+        } else {
+            format!("| `{shown}` |")
+        };
+        out += &format!(
+            "{section_cell} `{}` | {} | {} | {} | {} |\n",
+            k.key,
+            cell(k.unit),
+            cell(&k.default),
+            cell(&k.range),
+            cell(&k.doc)
+        );
+    }
+    out
 }
 
 /// A doc comment (the lines of `///`) as one line of text.
@@ -285,6 +315,7 @@ macro_rules! pump_section {
                         crate::config::keys::KeyDoc {
                             section: $written,
                             key: stringify!($field),
+                            kind: stringify!($kind),
                             unit: {
                                 #[allow(unused_variables)]
                                 let unit = "-";

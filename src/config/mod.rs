@@ -136,6 +136,37 @@ impl PumpDefinition {
         toml::to_string_pretty(self).expect("a pump definition always serialises")
     }
 
+    /// Every declared key, section by section in the order of the file (`[fluid]` is not
+    /// declared yet: its keys are written out in `sections.rs` and `docs/pump-file.md`).
+    pub fn declared_keys() -> Vec<keys::KeyDoc> {
+        [
+            Gears::keys(),
+            Housing::keys(),
+            Ports::keys(),
+            Groove::keys(),
+            Bearings::keys(),
+            Orifice::keys(),
+            Leakage::keys(),
+        ]
+        .concat()
+    }
+
+    /// The declared keys that are Real parameters of GearPump.fmu.
+    pub fn fmu_keys() -> Vec<keys::FmuKey> {
+        [
+            Gears::fmu_keys(),
+            Housing::fmu_keys(),
+            Ports::fmu_keys(),
+            Groove::fmu_keys(),
+            Bearings::fmu_keys(),
+            Orifice::fmu_keys(),
+            Leakage::fmu_keys(),
+        ]
+        .into_iter()
+        .flatten()
+        .collect()
+    }
+
     /// Check every value against its allowed range.
     pub fn validate(&self) -> Result<(), ConfigError> {
         self.gears.check_keys("gears")?;
@@ -311,6 +342,63 @@ mod tests {
         let pump = PumpDefinition::reference();
         assert_eq!(pump.gears.teeth, 12);
         assert!((pump.gears.face_width_mm - 17.47).abs() < 1e-12);
+    }
+
+    /// The reference file is written by hand (its comments explain the design); wherever it
+    /// sets a key that has a declared default, it sets that default: the file with those
+    /// keys left out reads the same.
+    #[test]
+    fn reference_file_agrees_with_the_declared_defaults() {
+        let reference: toml::Table = toml::from_str(REFERENCE_PUMP_TOML).unwrap();
+        let declared = PumpDefinition::declared_keys();
+        let defaulted = |section: &str, key: &str| {
+            declared.iter().any(|k| {
+                k.section.trim_matches(|c| c == '[' || c == ']') == section
+                    && k.key == key
+                    && k.kind == "default"
+            })
+        };
+        let tables = |table: &toml::Table| -> Vec<(String, toml::Table)> {
+            let mut out = Vec::new();
+            for (name, value) in table {
+                match value {
+                    toml::Value::Table(t) => out.push((name.clone(), t.clone())),
+                    toml::Value::Array(a) => out.extend(
+                        a.iter()
+                            .filter_map(toml::Value::as_table)
+                            .map(|t| (name.clone(), t.clone())),
+                    ),
+                    _ => {}
+                }
+            }
+            out
+        };
+        let mut minimal = reference.clone();
+        for (name, value) in minimal.iter_mut() {
+            let keep = |t: &mut toml::Table| t.retain(|k, _| !defaulted(name, k));
+            match value {
+                toml::Value::Table(t) => keep(t),
+                toml::Value::Array(a) => a.iter_mut().filter_map(toml::Value::as_table_mut).for_each(keep),
+                _ => {}
+            }
+        }
+        let filled: PumpDefinition = toml::from_str(&toml::to_string(&minimal).unwrap()).unwrap();
+        let filled: toml::Table = toml::from_str(&filled.to_toml_string()).unwrap();
+        let (set, read) = (tables(&reference), tables(&filled));
+        assert_eq!(
+            set.iter().map(|t| &t.0).collect::<Vec<_>>(),
+            read.iter().map(|t| &t.0).collect::<Vec<_>>()
+        );
+        let mut compared = 0;
+        for ((name, set), (_, read)) in set.iter().zip(read.iter()) {
+            for (key, value) in set.iter().filter(|(k, _)| defaulted(name, k)) {
+                assert_eq!(Some(value), read.get(key), "{name}.{key}");
+                compared += 1;
+            }
+        }
+        assert!(compared >= 15, "{compared}");
+        // And its grooves are the default grooves.
+        assert_eq!(PumpDefinition::reference().grooves, default_grooves());
     }
 
     #[test]

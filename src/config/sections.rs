@@ -41,6 +41,12 @@ pump_section! {
         /// Circumferential backlash on the working pitch circle; 0 = dual-flank contact.
         backlash_mm: f64 [default = 0.0], unit MM => backlash,
             range Depends(|g| (0.0, 0.5 * g.normal_module_mm), "0 .. 0.5 normal_module_mm");
+        /// RMS surface roughness of the tooth flanks: the roughness factor C_R = 50 / (50 -
+        /// S) of Benedict & Kelley's contact friction (S in micro-inch; 1.27 um is its
+        /// pole) scales the friction coefficient. 0 = smooth flanks (C_R = 1); a ground
+        /// finish of 0.4 um raises the friction by 1.46.
+        flank_roughness_um: f64 [default = 0.0], unit UM => flank_roughness,
+            range Within(0.0, 1.0), fmu 140 "gears.flank_roughness";
         /// Working centre distance; computed from the profile shift (and backlash) when
         /// absent.
         center_distance_mm: Option<f64> [optional = "from the profile shift"],
@@ -74,7 +80,7 @@ pump_section! {
         profile_layer: Option<String> [optional = "none"];
         /// Unit of `profile_dxf`'s coordinates (um, mm, cm, m, in); overrides the drawing's
         /// `$INSUNITS` (needed when the drawing is unitless).
-        profile_unit: Option<DrawingUnit> [optional = "the drawing's"];
+        profile_unit: Option<DrawingUnit> [optional = "the drawing's $INSUNITS"];
     }
 }
 
@@ -223,7 +229,7 @@ pump_section! {
         layer: Option<String> [optional = "none"];
         /// Unit of `dxf`'s coordinates (um, mm, cm, m, in); overrides the drawing's
         /// `$INSUNITS`.
-        unit: Option<DrawingUnit> [optional = "the drawing's"];
+        unit: Option<DrawingUnit> [optional = "the drawing's $INSUNITS"];
     }
 }
 

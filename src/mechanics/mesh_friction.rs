@@ -42,9 +42,9 @@
 //! per unit face width [lbf/in], nu the oil's absolute viscosity at the inlet temperature
 //! \[cP\], v_s, v_sum the sliding and sum speeds [in/s]. In SI (W [N/m], speeds [m/s],
 //! viscosity [mPa s]) the constant is 3.17e8 / (175.127 x 39.37^3) = 29.66. The roughness
-//! factor C_R = 50 / (50 - S) (S the mean rms roughness of the flanks in micro-inch) is 1
-//! here: smooth flanks, the pump definition having no roughness (a ground finish of
-//! 0.4 um = 16 micro-inch would raise mu by 1.47). The correlation diverges as v_s -> 0
+//! factor C_R = 50 / (50 - S) (S the mean rms roughness of the flanks in micro-inch) is
+//! [`roughness_factor`] of `gears.flank_roughness_um`: 1 for smooth flanks (the default), 1.46
+//! for a ground finish of 0.4 um = 15.7 micro-inch. The correlation diverges as v_s -> 0
 //! at the pitch point; mu is limited to [`MAX_FRICTION_COEFFICIENT`] (boundary friction of
 //! lubricated steel) and to >= 0. The dissipation mu F v_s vanishes at the pitch point all
 //! the same.
@@ -80,10 +80,24 @@ pub const MAX_FRICTION_COEFFICIENT: f64 = 0.1;
 /// Slices over the face width of a helical pair (one for spur gears).
 pub const HELICAL_SLICES: usize = 16;
 
-/// Benedict & Kelley's friction coefficient at normal load per unit face width `w` [N/m],
-/// sliding speed `v_s` and sum speed `v_sum` [m/s], viscosity `viscosity` [Pa s], within
-/// [0, [`MAX_FRICTION_COEFFICIENT`]].
+/// Metres per micro-inch, the unit of Benedict & Kelley's roughness S.
+pub const MICRO_INCH: f64 = 25.4e-9;
+
+/// Benedict & Kelley's roughness factor C_R = 50 / (50 - S) of the rms flank roughness
+/// `roughness` \[m\] (S in micro-inch): 1 for smooth flanks.
+pub fn roughness_factor(roughness: f64) -> f64 {
+    50.0 / (50.0 - roughness / MICRO_INCH)
+}
+
+/// Benedict & Kelley's friction coefficient of smooth flanks (C_R = 1) at normal load per
+/// unit face width `w` [N/m], sliding speed `v_s` and sum speed `v_sum` [m/s], viscosity
+/// `viscosity` [Pa s], within [0, [`MAX_FRICTION_COEFFICIENT`]].
 pub fn benedict_kelley(w: f64, v_s: f64, v_sum: f64, viscosity: f64) -> f64 {
+    benedict_kelley_rough(w, v_s, v_sum, viscosity, 1.0)
+}
+
+/// [`benedict_kelley`] of flanks of roughness factor `c_r` ([`roughness_factor`]).
+pub fn benedict_kelley_rough(w: f64, v_s: f64, v_sum: f64, viscosity: f64, c_r: f64) -> f64 {
     let denominator = viscosity * 1e3 * v_s.abs() * v_sum * v_sum;
     if w.is_nan() || w <= 0.0 {
         return 0.0;
@@ -92,7 +106,7 @@ pub fn benedict_kelley(w: f64, v_s: f64, v_sum: f64, viscosity: f64) -> f64 {
         return MAX_FRICTION_COEFFICIENT;
     }
     let arg = BENEDICT_KELLEY_SI * w / denominator;
-    (BENEDICT_KELLEY_SLOPE * arg.log10()).clamp(0.0, MAX_FRICTION_COEFFICIENT)
+    (BENEDICT_KELLEY_SLOPE * c_r * arg.log10()).clamp(0.0, MAX_FRICTION_COEFFICIENT)
 }
 
 /// `y.round()` (halves away from zero) by truncation: the baseline x86-64 target has no
@@ -239,6 +253,8 @@ pub struct MeshFriction {
     face_width: f64,
     cos_base_helix: f64,
     slices: usize,
+    /// Benedict & Kelley's roughness factor C_R of the flanks.
+    roughness_factor: f64,
     /// Shaft-angle shift of slice k's section, (k + 1/2) / n Delta [rad] (the first
     /// `slices` entries): a constant of the geometry, not recomputed per contact search.
     slice_shifts: [f64; HELICAL_SLICES],
@@ -275,6 +291,7 @@ impl MeshFriction {
             face_width: pair.face_width,
             cos_base_helix: base_helix.cos(),
             slices,
+            roughness_factor: roughness_factor(pump.gears.si().flank_roughness),
             slice_shifts,
         })
     }
@@ -403,7 +420,13 @@ impl MeshFriction {
         for &s in contacts.distances() {
             let (rho_drive, rho_driven) = self.radii(contacts.flank, s);
             let diff = rho_drive - rho_driven;
-            let mu = benedict_kelley(line_load, omega.abs() * diff.abs(), v_sum, viscosity);
+            let mu = benedict_kelley_rough(
+                line_load,
+                omega.abs() * diff.abs(),
+                v_sum,
+                viscosity,
+                self.roughness_factor,
+            );
             let per = mu * share / self.cos_base_helix * diff.signum();
             m.on_drive += per * rho_drive;
             m.on_driven += per * rho_driven;
@@ -435,11 +458,12 @@ impl MeshFriction {
             let v_n = [-omega * y, omega * (x - a)];
             let v_s = (v_g[0] - v_n[0]).hypot(v_g[1] - v_n[1]);
             let diff = c.rho_drive - c.rho_driven;
-            let mu = benedict_kelley(
+            let mu = benedict_kelley_rough(
                 self.line_load(c.share, f_t),
                 omega.abs() * diff.abs(),
                 v_sum,
                 viscosity,
+                self.roughness_factor,
             );
             power += mu * c.share * f_t.abs() / self.cos_base_helix * v_s;
         });

@@ -6,7 +6,7 @@
 use super::{
     pump_outputs, real, Causality, Initial, ModelInfo, Start, VarType, Variability, Variable,
 };
-use crate::config::units::{BAR, CM3, DEG, PER_BAR, REV_PER_MIN, UM};
+use crate::config::units::{BAR, CM3, DEG, PER_BAR, REV_PER_MIN};
 use crate::config::PumpDefinition;
 use crate::model::ModelParameters;
 
@@ -107,152 +107,184 @@ pub struct PumpParameter {
     pub name: &'static str,
     pub unit: &'static str,
     pub display_unit: Option<&'static str>,
-    pub description: &'static str,
+    pub description: String,
     /// The value \[SI\] in a definition and model parameters.
-    pub get: fn(&PumpDefinition, &ModelParameters) -> f64,
+    pub get: Box<dyn Fn(&PumpDefinition, &ModelParameters) -> f64 + Send + Sync>,
     /// Write the value \[SI\] into them.
-    pub set: fn(&mut PumpDefinition, &mut ModelParameters, f64),
+    pub set: Box<dyn Fn(&mut PumpDefinition, &mut ModelParameters, f64) + Send + Sync>,
 }
 
-/// The Real parameters of the GearPump model, in one place: name, unit, description and
-/// the mapping to the pump definition (whose defaults are the start values).
-pub const PUMP_PARAMETERS: &[PumpParameter] = &[
-    PumpParameter {
-        vr: 100,
-        name: "fluid.rho",
-        unit: "kg/m3",
-        display_unit: None,
-        description: "Liquid density at atmospheric pressure",
-        get: |d, _| d.fluid.density_kg_m3,
-        set: |d, _, v| d.fluid.density_kg_m3 = v,
-    },
-    PumpParameter {
-        vr: 101,
-        name: "fluid.mu",
-        unit: "Pa.s",
-        display_unit: None,
-        description: "Dynamic viscosity at atmospheric pressure",
-        get: |d, _| d.fluid.viscosity_pa_s,
-        set: |d, _, v| d.fluid.viscosity_pa_s = v,
-    },
-    PumpParameter {
-        vr: 102,
-        name: "fluid.beta0",
-        unit: "Pa",
-        display_unit: Some(BAR.name),
-        description: "Liquid bulk modulus at zero gauge pressure",
-        get: |d, _| BAR.to_si(d.fluid.bulk_modulus_bar),
-        set: |d, _, v| d.fluid.bulk_modulus_bar = BAR.from_si(v),
-    },
-    PumpParameter {
-        vr: 103,
-        name: "fluid.K_beta",
-        unit: "1",
-        display_unit: None,
-        description: "Bulk-modulus pressure coefficient (beta = beta0 + K_beta p)",
-        get: |d, _| d.fluid.bulk_modulus_pressure_coefficient,
-        set: |d, _, v| d.fluid.bulk_modulus_pressure_coefficient = v,
-    },
-    PumpParameter {
-        vr: 104,
-        name: "fluid.air_fraction",
-        unit: "1",
-        display_unit: None,
-        description: "Volume fraction of undissolved air at atmospheric pressure",
-        get: |d, _| d.fluid.air_volume_fraction,
-        set: |d, _, v| d.fluid.air_volume_fraction = v,
-    },
-    PumpParameter {
-        vr: 105,
-        name: "fluid.p_vapour",
-        unit: "Pa",
-        display_unit: Some(BAR.name),
-        description: "Vapour (saturation) pressure, absolute",
-        get: |d, _| BAR.to_si(d.fluid.vapour_pressure_bar),
-        set: |d, _, v| d.fluid.vapour_pressure_bar = BAR.from_si(v),
-    },
-    PumpParameter {
-        vr: 106,
-        name: "fluid.alpha_mu",
-        unit: "1/Pa",
-        display_unit: Some(PER_BAR.name),
-        description: "Viscosity-pressure coefficient of the Barus law mu = mu0 exp(alpha p)",
-        get: |d, _| PER_BAR.to_si(d.fluid.viscosity_pressure_coefficient_per_bar),
-        set: |d, _, v| d.fluid.viscosity_pressure_coefficient_per_bar = PER_BAR.from_si(v),
-    },
-    PumpParameter {
-        vr: 107,
-        name: "fluid.gas_fraction",
-        unit: "1",
-        display_unit: None,
-        description: "Mass of gas dissolved per mass of oil at saturation, released in equilibrium (Henry's law) below fluid.p_gas_sat",
-        get: |d, _| d.fluid.dissolved_gas_mass_fraction,
-        set: |d, _, v| d.fluid.dissolved_gas_mass_fraction = v,
-    },
-    PumpParameter {
-        vr: 108,
-        name: "fluid.p_gas_sat",
-        unit: "Pa",
-        display_unit: Some(BAR.name),
-        description: "Gas saturation pressure (dissolved-gas reference pressure), absolute",
-        get: |d, _| BAR.to_si(d.fluid.dissolved_gas_reference_pressure_bar),
-        set: |d, _, v| d.fluid.dissolved_gas_reference_pressure_bar = BAR.from_si(v),
-    },
-    PumpParameter {
-        vr: 110,
-        name: "gap.tip",
-        unit: "m",
-        display_unit: Some(UM.name),
-        description: "Radial gap between tooth tips and housing bore, gears centred",
-        get: |d, _| UM.to_si(d.housing.tip_gap_um),
-        set: |d, _, v| d.housing.tip_gap_um = UM.from_si(v),
-    },
-    PumpParameter {
-        vr: 111,
-        name: "gap.lateral",
-        unit: "m",
-        display_unit: Some(UM.name),
-        description: "Axial gap between gear side faces and each wear plate",
-        get: |d, _| UM.to_si(d.housing.lateral_gap_um),
-        set: |d, _, v| d.housing.lateral_gap_um = UM.from_si(v),
-    },
-    PumpParameter {
-        vr: 120,
-        name: "orifice.Cd_max",
-        unit: "1",
-        display_unit: None,
-        description: "Maximum discharge coefficient of the orifice law (Eq. 3)",
-        get: |d, _| d.orifice.discharge_coefficient_max,
-        set: |d, _, v| d.orifice.discharge_coefficient_max = v,
-    },
-    PumpParameter {
-        vr: 121,
-        name: "orifice.lambda_crit",
-        unit: "1",
-        display_unit: None,
-        description: "Critical flow number of the orifice law (Eq. 3)",
-        get: |d, _| d.orifice.critical_flow_number,
-        set: |d, _, v| d.orifice.critical_flow_number = v,
-    },
-    PumpParameter {
-        vr: 130,
-        name: "solver.rtol",
-        unit: "1",
-        display_unit: None,
-        description: "Relative tolerance of the chamber pressures (BDF error control)",
-        get: |_, p| p.rtol,
-        set: |_, p, v| p.rtol = v,
-    },
-    PumpParameter {
-        vr: 131,
-        name: "solver.table_step",
-        unit: "rad",
-        display_unit: Some(DEG.name),
-        description: "Shaft-angle spacing of the surface tables",
-        get: |_, p| p.table_step,
-        set: |_, p, v| p.table_step = v,
-    },
-];
+/// The Real parameters of the GearPump model, in the order of their value references:
+/// every pump-file key declared with an FMU name (`config::keys`: name, unit and
+/// description come from the key's declaration), the `[fluid]` keys (written below until
+/// their section is declared) and the solver's parameters. Iterate it (`for p in
+/// PUMP_PARAMETERS`) or use it as a slice.
+pub const PUMP_PARAMETERS: PumpParameters = PumpParameters;
+
+/// The list behind [`PUMP_PARAMETERS`], built once.
+#[derive(Debug, Clone, Copy)]
+pub struct PumpParameters;
+
+static PUMP_PARAMETER_LIST: std::sync::LazyLock<Vec<PumpParameter>> =
+    std::sync::LazyLock::new(pump_parameters);
+
+impl std::ops::Deref for PumpParameters {
+    type Target = [PumpParameter];
+    fn deref(&self) -> &[PumpParameter] {
+        &PUMP_PARAMETER_LIST
+    }
+}
+
+impl IntoIterator for PumpParameters {
+    type Item = &'static PumpParameter;
+    type IntoIter = std::slice::Iter<'static, PumpParameter>;
+    fn into_iter(self) -> Self::IntoIter {
+        PUMP_PARAMETER_LIST.iter()
+    }
+}
+
+impl std::fmt::Debug for PumpParameter {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("PumpParameter")
+            .field("vr", &self.vr)
+            .field("name", &self.name)
+            .finish_non_exhaustive()
+    }
+}
+
+fn pump_parameters() -> Vec<PumpParameter> {
+    type Get = fn(&PumpDefinition, &ModelParameters) -> f64;
+    type Set = fn(&mut PumpDefinition, &mut ModelParameters, f64);
+    let written = |vr, name, unit, display_unit, description: &str, get: Get, set: Set| {
+        PumpParameter {
+            vr,
+            name,
+            unit,
+            display_unit,
+            description: description.to_string(),
+            get: Box::new(get),
+            set: Box::new(set),
+        }
+    };
+    let mut list: Vec<PumpParameter> = PumpDefinition::fmu_keys()
+        .into_iter()
+        .map(|k| {
+            let (get, set) = (k.get, k.set);
+            PumpParameter {
+                vr: k.vr,
+                name: k.name,
+                unit: k.unit,
+                display_unit: k.display_unit,
+                description: k.description,
+                get: Box::new(move |d, _| get(d)),
+                set: Box::new(move |d, _, v| set(d, v)),
+            }
+        })
+        .collect();
+    list.extend([
+        written(
+            100,
+            "fluid.rho",
+            "kg/m3",
+            None,
+            "Liquid density at atmospheric pressure",
+            |d, _| d.fluid.density_kg_m3,
+            |d, _, v| d.fluid.density_kg_m3 = v,
+        ),
+        written(
+            101,
+            "fluid.mu",
+            "Pa.s",
+            None,
+            "Dynamic viscosity at atmospheric pressure",
+            |d, _| d.fluid.viscosity_pa_s,
+            |d, _, v| d.fluid.viscosity_pa_s = v,
+        ),
+        written(
+            102,
+            "fluid.beta0",
+            "Pa",
+            Some(BAR.name),
+            "Liquid bulk modulus at zero gauge pressure",
+            |d, _| BAR.to_si(d.fluid.bulk_modulus_bar),
+            |d, _, v| d.fluid.bulk_modulus_bar = BAR.from_si(v),
+        ),
+        written(
+            103,
+            "fluid.K_beta",
+            "1",
+            None,
+            "Bulk-modulus pressure coefficient (beta = beta0 + K_beta p)",
+            |d, _| d.fluid.bulk_modulus_pressure_coefficient,
+            |d, _, v| d.fluid.bulk_modulus_pressure_coefficient = v,
+        ),
+        written(
+            104,
+            "fluid.air_fraction",
+            "1",
+            None,
+            "Volume fraction of undissolved air at atmospheric pressure",
+            |d, _| d.fluid.air_volume_fraction,
+            |d, _, v| d.fluid.air_volume_fraction = v,
+        ),
+        written(
+            105,
+            "fluid.p_vapour",
+            "Pa",
+            Some(BAR.name),
+            "Vapour (saturation) pressure, absolute",
+            |d, _| BAR.to_si(d.fluid.vapour_pressure_bar),
+            |d, _, v| d.fluid.vapour_pressure_bar = BAR.from_si(v),
+        ),
+        written(
+            106,
+            "fluid.alpha_mu",
+            "1/Pa",
+            Some(PER_BAR.name),
+            "Viscosity-pressure coefficient of the Barus law mu = mu0 exp(alpha p)",
+            |d, _| PER_BAR.to_si(d.fluid.viscosity_pressure_coefficient_per_bar),
+            |d, _, v| d.fluid.viscosity_pressure_coefficient_per_bar = PER_BAR.from_si(v),
+        ),
+        written(
+            107,
+            "fluid.gas_fraction",
+            "1",
+            None,
+            "Mass of gas dissolved per mass of oil at saturation, released in equilibrium (Henry's law) below fluid.p_gas_sat",
+            |d, _| d.fluid.dissolved_gas_mass_fraction,
+            |d, _, v| d.fluid.dissolved_gas_mass_fraction = v,
+        ),
+        written(
+            108,
+            "fluid.p_gas_sat",
+            "Pa",
+            Some(BAR.name),
+            "Gas saturation pressure (dissolved-gas reference pressure), absolute",
+            |d, _| BAR.to_si(d.fluid.dissolved_gas_reference_pressure_bar),
+            |d, _, v| d.fluid.dissolved_gas_reference_pressure_bar = BAR.from_si(v),
+        ),
+        written(
+            130,
+            "solver.rtol",
+            "1",
+            None,
+            "Relative tolerance of the chamber pressures (BDF error control)",
+            |_, p| p.rtol,
+            |_, p, v| p.rtol = v,
+        ),
+        written(
+            131,
+            "solver.table_step",
+            "rad",
+            Some(DEG.name),
+            "Shaft-angle spacing of the surface tables",
+            |_, p| p.table_step,
+            |_, p, v| p.table_step = v,
+        ),
+    ]);
+    list.sort_by_key(|p| p.vr);
+    list
+}
 
 /// Model identifier of the pump FMU (the shared library is `GearPump.so`).
 pub const PUMP_MODEL_IDENTIFIER: &str = "GearPump";
@@ -317,7 +349,7 @@ pub fn pump_model_info(pump: &PumpDefinition) -> ModelInfo {
         v.push(Variable {
             start: Some(Start::Real((p.get)(pump, &parameters))),
             display_unit: p.display_unit,
-            ..real(p.vr, p.name, Parameter, Fixed, p.unit, p.description)
+            ..real(p.vr, p.name, Parameter, Fixed, p.unit, p.description.as_str())
         });
     }
     v.push(Variable {
