@@ -57,7 +57,10 @@ fn pump_file_key_table_is_the_generated_one() {
         "| `[housing]` | `tip_gap_um` | um | 20 | 0 (sealed) or 0.1 .. 500 |",
         "| | `flank_roughness_um` | um | 0 | 0 .. 1 |",
     ] {
-        assert!(table.contains(row), "{row} missing from the generated table:\n{table}");
+        assert!(
+            table.contains(row),
+            "{row} missing from the generated table:\n{table}"
+        );
     }
     check_generated_table_in(
         "docs/pump-file.md",

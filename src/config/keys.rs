@@ -453,9 +453,15 @@ pub(crate) use file_type;
 
 /// A key's value from the file form.
 macro_rules! resolve {
-    (default, $v:expr, $default:expr) => { $v.unwrap_or_else(|| $default) };
-    (required, $v:expr) => { $v };
-    (optional, $v:expr, $meaning:expr) => { $v };
+    (default, $v:expr, $default:expr) => {
+        $v.unwrap_or_else(|| $default)
+    };
+    (required, $v:expr) => {
+        $v
+    };
+    (optional, $v:expr, $meaning:expr) => {
+        $v
+    };
 }
 pub(crate) use resolve;
 
@@ -465,7 +471,11 @@ macro_rules! default_text {
         let d: $ty = $default;
         crate::config::keys::KeyValue::text(&d)
     }};
-    (required, $ty:ty) => { "required".to_string() };
-    (optional, $ty:ty, $meaning:expr) => { $meaning.to_string() };
+    (required, $ty:ty) => {
+        "required".to_string()
+    };
+    (optional, $ty:ty, $meaning:expr) => {
+        $meaning.to_string()
+    };
 }
 pub(crate) use default_text;

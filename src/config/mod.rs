@@ -378,7 +378,10 @@ mod tests {
             let keep = |t: &mut toml::Table| t.retain(|k, _| !defaulted(name, k));
             match value {
                 toml::Value::Table(t) => keep(t),
-                toml::Value::Array(a) => a.iter_mut().filter_map(toml::Value::as_table_mut).for_each(keep),
+                toml::Value::Array(a) => a
+                    .iter_mut()
+                    .filter_map(toml::Value::as_table_mut)
+                    .for_each(keep),
                 _ => {}
             }
         }

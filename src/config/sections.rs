@@ -3,9 +3,9 @@
 //! here and nowhere else. Rules that tie several keys together (a groove is a drawing or a
 //! rectangle) follow their section.
 
+use super::check_range;
 use super::keys::{key_value_by_name, pump_section, Range::Depends, Range::Within, Range::ZeroOr};
 use super::units::{BAR, CM3, DEG, MM, UM};
-use super::check_range;
 use crate::error::ConfigError;
 use serde::{Deserialize, Serialize};
 

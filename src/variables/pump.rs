@@ -155,8 +155,8 @@ impl std::fmt::Debug for PumpParameter {
 fn pump_parameters() -> Vec<PumpParameter> {
     type Get = fn(&PumpDefinition, &ModelParameters) -> f64;
     type Set = fn(&mut PumpDefinition, &mut ModelParameters, f64);
-    let written = |vr, name, unit, display_unit, description: &str, get: Get, set: Set| {
-        PumpParameter {
+    let written =
+        |vr, name, unit, display_unit, description: &str, get: Get, set: Set| PumpParameter {
             vr,
             name,
             unit,
@@ -164,8 +164,7 @@ fn pump_parameters() -> Vec<PumpParameter> {
             description: description.to_string(),
             get: Box::new(get),
             set: Box::new(set),
-        }
-    };
+        };
     let mut list: Vec<PumpParameter> = PumpDefinition::fmu_keys()
         .into_iter()
         .map(|k| {
@@ -349,7 +348,14 @@ pub fn pump_model_info(pump: &PumpDefinition) -> ModelInfo {
         v.push(Variable {
             start: Some(Start::Real((p.get)(pump, &parameters))),
             display_unit: p.display_unit,
-            ..real(p.vr, p.name, Parameter, Fixed, p.unit, p.description.as_str())
+            ..real(
+                p.vr,
+                p.name,
+                Parameter,
+                Fixed,
+                p.unit,
+                p.description.as_str(),
+            )
         });
     }
     v.push(Variable {
