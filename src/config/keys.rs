@@ -365,7 +365,6 @@ macro_rules! pump_section {
                     keys
                 }
             }
-
         }
 
         crate::config::keys::si_view! {

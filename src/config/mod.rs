@@ -443,6 +443,32 @@ mod tests {
         assert_eq!(field_line("[a]\nx = 1\n", "a.y"), None);
     }
 
+    /// A declared key's range is checked with the file's line: the new key as an example,
+    /// and a range that follows from another key (`Depends`).
+    #[test]
+    fn declared_ranges_name_the_key_its_line_and_range() {
+        let text = REFERENCE_PUMP_TOML.replace("[gears]", "[gears]\nflank_roughness_um = 2.0");
+        let line = text.lines().position(|l| l.starts_with("flank_")).unwrap() + 1;
+        let err = PumpDefinition::from_toml_str(&text)
+            .unwrap_err()
+            .to_string();
+        assert_eq!(
+            err,
+            format!(
+                "pump file (line {line}): `gears.flank_roughness_um` = 2 is out of range: \
+                 allowed range is [0, 1]"
+            )
+        );
+        let text = REFERENCE_PUMP_TOML.replace("backlash_mm = 0.0", "backlash_mm = 2.0");
+        let err = PumpDefinition::from_toml_str(&text)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("`gears.backlash_mm` = 2 is out of range: allowed range is [0, 1.625]"),
+            "{err}"
+        );
+    }
+
     #[test]
     fn unknown_key_is_named() {
         let text = REFERENCE_PUMP_TOML.replace("[gears]", "[gears]\nteeth_count = 3");

@@ -100,6 +100,11 @@ pub mod vr {
     pub const FLOWS_WINDOWED: u32 = 33;
 }
 
+/// How a Real parameter is read: its value \[SI\] in a definition and model parameters.
+pub type ParameterGet = Box<dyn Fn(&PumpDefinition, &ModelParameters) -> f64 + Send + Sync>;
+/// How a Real parameter is written: the value \[SI\] into them.
+pub type ParameterSet = Box<dyn Fn(&mut PumpDefinition, &mut ModelParameters, f64) + Send + Sync>;
+
 /// What a Real parameter of the GearPump model sets: the pump definition (engineering
 /// units, converted here) or the model parameters (SI).
 pub struct PumpParameter {
@@ -109,9 +114,9 @@ pub struct PumpParameter {
     pub display_unit: Option<&'static str>,
     pub description: String,
     /// The value \[SI\] in a definition and model parameters.
-    pub get: Box<dyn Fn(&PumpDefinition, &ModelParameters) -> f64 + Send + Sync>,
+    pub get: ParameterGet,
     /// Write the value \[SI\] into them.
-    pub set: Box<dyn Fn(&mut PumpDefinition, &mut ModelParameters, f64) + Send + Sync>,
+    pub set: ParameterSet,
 }
 
 /// The Real parameters of the GearPump model, in the order of their value references:
