@@ -10,11 +10,13 @@
 //! gives the unit-carrying keys in SI units (module `si`), and every other module reads
 //! those; the file itself stays in engineering units.
 
+mod fluid;
 pub mod keys;
 mod sections;
 mod si;
 pub mod units;
 
+pub use fluid::*;
 pub use sections::*;
 pub use si::*;
 
@@ -137,7 +139,7 @@ impl PumpDefinition {
     }
 
     /// Every declared key, section by section in the order of the file (`[fluid]` is not
-    /// declared yet: its keys are written out in `sections.rs` and `docs/pump-file.md`).
+    /// declared yet: its keys are written out in `fluid.rs` and `docs/pump-file.md`).
     pub fn declared_keys() -> Vec<keys::KeyDoc> {
         [
             Gears::keys(),

@@ -3,7 +3,6 @@
 //! here and nowhere else. Rules that tie several keys together (a groove is a drawing or a
 //! rectangle) follow their section.
 
-use super::check_range;
 use super::keys::{key_value_by_name, pump_section, Range::Depends, Range::Within, Range::ZeroOr};
 use super::units::{BAR, CM3, DEG, MM, UM};
 use crate::error::ConfigError;
@@ -312,103 +311,6 @@ pump_section! {
         /// Radial clearance c of the journal bearings.
         radial_clearance_um: f64 [default = 25.0], unit UM => radial_clearance,
             range Within(1.0, 1000.0);
-    }
-}
-
-/// `[fluid]`: the working fluid (defaults: thesis Table 4, ISO VG 46 at 40 C).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct Fluid {
-    /// Liquid density at atmospheric pressure [kg/m3]. Default 851.
-    pub density_kg_m3: f64,
-    /// Dynamic viscosity [Pa s]. Default 0.03763.
-    pub viscosity_pa_s: f64,
-    /// Liquid bulk modulus at zero gauge pressure, beta_0 \[bar\]. Default 11000.
-    pub bulk_modulus_bar: f64,
-    /// Linear bulk-modulus pressure coefficient K_l (beta = beta_0 + K_l p) [-]. Default 9.
-    pub bulk_modulus_pressure_coefficient: f64,
-    /// Volume fraction of undissolved air at atmospheric pressure [-]. Default 1e-3.
-    pub air_volume_fraction: f64,
-    /// Vapour (saturation) pressure, absolute \[bar\]. Default 1e-6 (Table 4). The gas
-    /// bubbles hold saturated vapour: the mixture pressure stays above it (`fluid.rs`).
-    pub vapour_pressure_bar: f64,
-    /// Mass of gas dissolved in the oil per mass of oil when saturated [-]. Default 2.94e-5
-    /// (Table 4); released in equilibrium below the saturation pressure (Henry's law).
-    pub dissolved_gas_mass_fraction: f64,
-    /// Gas saturation pressure: the absolute pressure at which that gas content is the
-    /// equilibrium one (Table 4's dissolved-gas reference pressure) \[bar\]. Default 0.25.
-    pub dissolved_gas_reference_pressure_bar: f64,
-    /// Fluid temperature \[K\], of the released gas (ideal gas, isothermal). Default 313.15
-    /// (Table 4).
-    pub temperature_k: f64,
-    /// Viscosity-pressure coefficient alpha of the Barus law mu = mu_0 exp(alpha p) [1/bar].
-    /// Default 0 (Table 4 gives a constant viscosity).
-    pub viscosity_pressure_coefficient_per_bar: f64,
-}
-
-impl Default for Fluid {
-    fn default() -> Self {
-        Self {
-            density_kg_m3: 851.0,
-            viscosity_pa_s: 0.03763,
-            bulk_modulus_bar: 11000.0,
-            bulk_modulus_pressure_coefficient: 9.0,
-            air_volume_fraction: 1e-3,
-            vapour_pressure_bar: 1e-6,
-            dissolved_gas_mass_fraction: 2.94e-5,
-            dissolved_gas_reference_pressure_bar: 0.25,
-            temperature_k: 313.15,
-            viscosity_pressure_coefficient_per_bar: 0.0,
-        }
-    }
-}
-
-impl Fluid {
-    pub(crate) fn validate(&self) -> Result<(), ConfigError> {
-        check_range("fluid.density_kg_m3", self.density_kg_m3, 500.0, 2000.0)?;
-        // From light fuels (0.5 mPa s) to heavy gear oils.
-        check_range("fluid.viscosity_pa_s", self.viscosity_pa_s, 1e-4, 10.0)?;
-        check_range("fluid.bulk_modulus_bar", self.bulk_modulus_bar, 1000.0, 1e6)?;
-        check_range(
-            "fluid.bulk_modulus_pressure_coefficient",
-            self.bulk_modulus_pressure_coefficient,
-            0.0,
-            20.0,
-        )?;
-        check_range(
-            "fluid.air_volume_fraction",
-            self.air_volume_fraction,
-            0.0,
-            0.2,
-        )?;
-        check_range(
-            "fluid.vapour_pressure_bar",
-            self.vapour_pressure_bar,
-            0.0,
-            0.5,
-        )?;
-        check_range(
-            "fluid.dissolved_gas_mass_fraction",
-            self.dissolved_gas_mass_fraction,
-            0.0,
-            1e-2,
-        )?;
-        // Above the vapour pressure, so that the gas comes out of solution before the
-        // liquid boils.
-        check_range(
-            "fluid.dissolved_gas_reference_pressure_bar",
-            self.dissolved_gas_reference_pressure_bar,
-            self.vapour_pressure_bar,
-            50.0,
-        )?;
-        check_range("fluid.temperature_k", self.temperature_k, 200.0, 500.0)?;
-        check_range(
-            "fluid.viscosity_pressure_coefficient_per_bar",
-            self.viscosity_pressure_coefficient_per_bar,
-            0.0,
-            0.01,
-        )?;
-        Ok(())
     }
 }
 

@@ -95,7 +95,18 @@ impl Network {
     /// inverse of the fluid's density law, `eos`).
     #[inline(always)]
     pub fn pressure_at_density(&self, rho: f64) -> (f64, DensityState) {
-        self.eos.pressure_at_density(&self.fluid, rho)
+        self.eos.pressure_at_density(rho)
+    }
+
+    /// Move the fluid to temperature `t` \[K\]: the viscosity of every flow law, the density
+    /// law and its inverse follow (the pressures of the chambers follow their masses through
+    /// it). The gaps do not change with temperature (no thermal expansion of the parts).
+    pub fn set_temperature(&mut self, t: f64) {
+        if t == self.fluid.temperature {
+            return;
+        }
+        self.fluid.set_temperature(t);
+        self.eos.set_temperature(&self.fluid);
     }
 
     /// Chamber pressures from chamber masses at the volumes in `scratch`: p = rho^-1(m / V);
@@ -220,12 +231,12 @@ impl Network {
                     (q, dq)
                 }
                 OpenLaw::Side(conductance) => {
-                    let g = conductance * self.fluid.mu_0 / mu; // Eq. 7
+                    let g = conductance * self.mu_ref / mu; // Eq. 7
                     flows.side_leakage += (g * dp).abs();
                     (g * dp, g)
                 }
                 OpenLaw::Radial(conductance) => {
-                    let g = conductance * self.fluid.mu_0 / mu; // Eq. 8
+                    let g = conductance * self.mu_ref / mu; // Eq. 8
                     flows.radial_leakage += g * dp;
                     (g * dp, g)
                 }
@@ -279,7 +290,7 @@ impl Network {
                     tip_leakage(s.face_width_m, gap, seal, land, mu, tip_speed, dp).0
                     // Eq. 6
                 }
-                Kind::Side(g) | Kind::Radial(g) => g * self.fluid.mu_0 / mu * dp, // Eq. 7, 8
+                Kind::Side(g) | Kind::Radial(g) => g * self.mu_ref / mu * dp, // Eq. 7, 8
             };
         }
     }
