@@ -262,13 +262,13 @@ fn converged_centres(child: std::process::Child) -> ([[f64; 2]; 2], u64) {
     let o = child.wait_with_output().unwrap();
     assert!(o.status.success());
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
-    let c = |key: &str| {
-        let a = v[key].as_array().unwrap();
-        [a[0].as_f64().unwrap() * 1e-6, a[1].as_f64().unwrap() * 1e-6]
+    let c = |gear: &str| {
+        let um = |axis: &str| v[format!("{gear}_centre_offset_{axis}_um")].as_f64().unwrap();
+        [um("x") * 1e-6, um("y") * 1e-6]
     };
     assert_eq!(v["micromotion_converged"], true);
     (
-        [c("drive_centre_offset_um"), c("driven_centre_offset_um")],
+        [c("drive"), c("driven")],
         v["micromotion_iterations"].as_u64().unwrap(),
     )
 }

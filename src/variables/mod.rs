@@ -22,14 +22,16 @@ mod output_values;
 mod pump;
 mod pump_outputs;
 mod pump_view;
+mod report;
 mod units;
 
 pub use line::*;
 pub use markdown::variables_markdown;
-pub use output_values::OutputValues;
+pub use output_values::*;
 pub use pump::*;
 pub use pump_outputs::pump_outputs;
 pub use pump_view::*;
+pub use report::*;
 pub use units::*;
 
 /// FMI 2.0 base types of a variable.

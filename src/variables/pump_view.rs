@@ -2,7 +2,7 @@
 //! from ([`PumpView`]) and the reader of each output ([`Read`]).
 #![forbid(unsafe_code)]
 
-use super::Variable;
+use super::{Report, Variable};
 use crate::mechanics::micromotion::MicromotionReport;
 use crate::model::{GearMeanLoads, PumpModel, RevolutionStats};
 use crate::solver::SolverStatistics;
@@ -50,6 +50,8 @@ pub enum Value {
 pub struct PumpOutput {
     pub variable: Variable,
     pub read: Read,
+    /// How it appears in the summary of an operating point (`None`: it does not).
+    pub report: Option<Report>,
 }
 
 impl PumpOutput {

@@ -1,13 +1,15 @@
 //! `gearpump map`: a grid of operating points in parallel, each run as `simulate` runs one;
-//! writes map.csv and a plot of volumetric efficiency against delivery pressure.
+//! writes map.csv and a plot of volumetric efficiency against delivery pressure. A row of
+//! map.csv is the point's entry of `simulate --json` (`PointReport::entries`) without its
+//! texts: every reported output of the catalogue is a column.
 
 use crate::plot::{line_chart, Series};
 use crate::simulate::{operating_inputs, run_point, PointReport, SolverArgs};
 use clap::Args;
 use gearpump::geometry::surface_tables;
+use gearpump::variables::{ETA_HM, ETA_V, FLOW_NONUNIFORMITY, Q_MEAN, TAU_MEAN};
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
-use std::io::Write;
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::Instant;
@@ -94,39 +96,8 @@ pub fn map(args: MapArgs) -> Result<(), String> {
     std::fs::create_dir_all(&args.out)
         .map_err(|e| format!("cannot create `{}`: {e}", args.out.display()))?;
     let csv_path = args.out.join("map.csv");
-    let mut csv = std::fs::File::create(&csv_path).map_err(|e| e.to_string())?;
-    writeln!(
-        csv,
-        "speed_rpm,p_in_bar,p_out_bar,mean_delivery_flow_l_min,theoretical_flow_l_min,volumetric_efficiency,flow_nonuniformity,max_chamber_pressure_bar,min_chamber_pressure_bar,mean_torque_n_m,revolutions,steps,wall_time_s,hydromechanical_efficiency,mean_pressure_torque_n_m,mean_friction_torque_n_m,mean_bearing_friction_torque_n_m,mean_mesh_friction_torque_n_m"
-    )
-    .map_err(|e| e.to_string())?;
-    for r in &reports {
-        writeln!(
-            csv,
-            "{},{},{},{:.6},{:.6},{:.6},{:.6},{:.4},{:.5},{:.5},{},{},{:.3},{},{:.5},{:.5},{:.5},{:.5}",
-            r.speed_rpm,
-            r.p_in_bar,
-            r.p_out_bar,
-            r.mean_delivery_flow_l_min,
-            r.theoretical_flow_l_min,
-            r.volumetric_efficiency,
-            r.flow_nonuniformity,
-            r.max_chamber_pressure_bar,
-            r.min_chamber_pressure_bar,
-            r.mean_torque_n_m,
-            r.revolutions,
-            r.steps,
-            r.wall_time_s,
-            // Empty where the machine is not pumping (p_out <= p_in): no efficiency.
-            r.hydromechanical_efficiency
-                .map_or(String::new(), |e| format!("{e:.6}")),
-            r.mean_pressure_torque_n_m,
-            r.mean_friction_torque_n_m,
-            r.mean_bearing_friction_torque_n_m,
-            r.mean_mesh_friction_torque_n_m
-        )
-        .map_err(|e| e.to_string())?;
-    }
+    std::fs::write(&csv_path, map_csv(&reports))
+        .map_err(|e| format!("cannot write `{}`: {e}", csv_path.display()))?;
     let series: Vec<Series> = args
         .speeds
         .iter()
@@ -135,7 +106,7 @@ pub fn map(args: MapArgs) -> Result<(), String> {
             points: reports
                 .iter()
                 .filter(|r| (r.speed_rpm - s).abs() < 1e-6)
-                .map(|r| (r.p_out_bar, r.volumetric_efficiency))
+                .filter_map(|r| Some((r.p_out_bar, r.real(ETA_V)?)))
                 .collect(),
         })
         .collect();
@@ -151,17 +122,20 @@ pub fn map(args: MapArgs) -> Result<(), String> {
         "{:>8} {:>8} {:>12} {:>8} {:>10} {:>10} {:>8}",
         "rev/min", "bar", "Q [L/min]", "eta_v", "(max-min)/mean", "T [N m]", "eta_hm"
     );
+    let figure = |r: &PointReport, o, digits: usize| {
+        r.real(o)
+            .map_or("-".to_string(), |x| format!("{x:.digits$}"))
+    };
     for r in &reports {
         println!(
-            "{:8.0} {:8.1} {:12.4} {:8.5} {:10.4} {:10.3} {:>8}",
+            "{:8.0} {:8.1} {:>12} {:>8} {:>10} {:>10} {:>8}",
             r.speed_rpm,
             r.p_out_bar,
-            r.mean_delivery_flow_l_min,
-            r.volumetric_efficiency,
-            r.flow_nonuniformity,
-            r.mean_torque_n_m,
-            r.hydromechanical_efficiency
-                .map_or("-".to_string(), |e| format!("{e:.5}"))
+            figure(r, Q_MEAN, 4),
+            figure(r, ETA_V, 5),
+            figure(r, FLOW_NONUNIFORMITY, 4),
+            figure(r, TAU_MEAN, 3),
+            figure(r, ETA_HM, 5),
         );
     }
     println!(
@@ -173,4 +147,22 @@ pub fn map(args: MapArgs) -> Result<(), String> {
         png.display()
     );
     Ok(())
+}
+
+/// map.csv: a header of the keys of `simulate --json` that are numbers or flags, and one row
+/// per point (every digit; empty where a value is none, as `null` in the JSON).
+fn map_csv(reports: &[PointReport]) -> String {
+    let mut text = String::new();
+    for (i, r) in reports.iter().enumerate() {
+        let entries: Vec<_> = r.entries().into_iter().filter(|e| e.csv).collect();
+        if i == 0 {
+            let keys: Vec<&str> = entries.iter().map(|e| e.key.as_str()).collect();
+            text.push_str(&keys.join(","));
+            text.push('\n');
+        }
+        let cells: Vec<String> = entries.iter().map(|e| e.value.cell()).collect();
+        text.push_str(&cells.join(","));
+        text.push('\n');
+    }
+    text
 }

@@ -1,13 +1,20 @@
 //! The result of one operating point ([`PointReport`]): from a model run to its periodic
 //! steady state or from a run of the packaged FMU, both from the outputs of the catalogue.
+//! Its JSON object (`simulate --json`, `fmu --run --json`) and its row of map.csv are the
+//! point's own facts and every reported output of the catalogue (`variables::Report`), in
+//! the catalogue's order and under its keys: an output reported there is here without a
+//! line of this file.
 
-use gearpump::config::units::{BAR, CM3, L_PER_MIN, REV_PER_MIN, UM};
+use gearpump::config::units::{BAR, REV_PER_MIN};
 use gearpump::fmu::RunSummary;
 use gearpump::mechanics::micromotion::{MicromotionMode, MicromotionReport};
 use gearpump::model::{Inputs, ModelParameters, PumpModel, RevolutionStats, SteadyState};
 use gearpump::solver::SolverStatistics;
-use gearpump::variables::{OutputValues, PumpView};
-use serde::Serialize;
+use gearpump::variables::{
+    reported, OutputName, OutputValues, PumpView, ReportConditions, Reported, Value,
+    BEARING_CARRIED, BEARING_LOAD, DISPLACEMENT, REVOLUTIONS, SOLVER_RHS, SOLVER_STEPS,
+};
+use serde::ser::{Serialize, SerializeMap, Serializer};
 
 /// The terms of the shaft torque that the model leaves out (Eq. 12; `mechanics::loads`).
 pub const TORQUE_TERMS_NEGLECTED: &str = "churning losses (Eq. 12: no published drag model \
@@ -17,93 +24,84 @@ pub const TORQUE_TERMS_NEGLECTED: &str = "churning losses (Eq. 12: no published 
 /// The result of one operating point, as printed by `simulate --json` and one row of `map`;
 /// `fmu --run` fills it from the FMU's outputs ([`PointReport::from_fmu`]) and prints it
 /// with the same printer.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone)]
 pub struct PointReport {
     pub speed_rpm: f64,
     pub p_in_bar: f64,
     pub p_out_bar: f64,
-    pub mean_delivery_flow_l_min: f64,
-    pub mean_suction_flow_l_min: f64,
+    /// The reported outputs of the catalogue, in its order, in their reported units.
+    pub outputs: Vec<Reported>,
+    /// D n: the displacement carried by the chambers times the speed [L/min].
     pub theoretical_flow_l_min: f64,
-    pub volumetric_efficiency: f64,
-    pub flow_nonuniformity: f64,
-    pub max_chamber_pressure_bar: f64,
-    pub min_chamber_pressure_bar: f64,
-    /// Largest volume fraction of released gas (and vapour) of any chamber, and the longest
-    /// shaft-angle span over which one chamber holds released gas (`fluid.rs`).
-    pub max_released_gas_fraction: f64,
-    pub released_gas_span_deg: f64,
-    /// Mean shaft torque (Eq. 12-13): pressure, gap friction (tip, side and radial), bearing
-    /// and teeth-contact friction.
-    pub mean_torque_n_m: f64,
-    pub mean_pressure_torque_n_m: f64,
-    pub mean_friction_torque_n_m: f64,
-    /// M_bear and M_EHL of Eq. 12, revolution means [N m].
-    pub mean_bearing_friction_torque_n_m: f64,
-    pub mean_mesh_friction_torque_n_m: f64,
-    /// M_churn of Eq. 12: not modelled, always null (see `torque_terms_neglected`).
-    pub mean_churning_torque_n_m: Option<f64>,
-    /// (p_out - p_in) D / (2 pi T); None (null) when p_out <= p_in: the machine is then not
-    /// pumping and the ratio is no efficiency.
-    pub hydromechanical_efficiency: Option<f64>,
-    /// (p_out - p_in) Q / (T omega); None as above.
-    pub total_efficiency: Option<f64>,
-    /// Mean contact force along the line of action [N].
-    pub mean_contact_force_n: f64,
-    /// Mean load on each of the two journal bearings of G [N], and its direction [deg].
-    pub drive_bearing_load_n: f64,
-    pub drive_bearing_load_angle_deg: f64,
-    pub drive_eccentricity_ratio: Option<f64>,
-    pub drive_attitude_angle_deg: Option<f64>,
-    pub drive_min_film_thickness_um: Option<f64>,
-    /// Mean axial force on G [N] (+ towards the rear plate).
-    pub drive_axial_force_n: f64,
-    pub driven_bearing_load_n: f64,
-    pub driven_bearing_load_angle_deg: f64,
-    pub driven_eccentricity_ratio: Option<f64>,
-    pub driven_attitude_angle_deg: Option<f64>,
-    pub driven_min_film_thickness_um: Option<f64>,
-    pub driven_axial_force_n: f64,
-    /// Gear-centre offsets from the bore centres [um] (x, y).
-    pub drive_centre_offset_um: [f64; 2],
-    pub driven_centre_offset_um: [f64; 2],
+    pub steps_per_revolution: f64,
+    pub rhs_per_step: f64,
     /// "fixed_centres" or "converged".
     pub micromotion: &'static str,
-    /// Centre updates of the micromotion loop (0 with fixed centres).
-    pub micromotion_iterations: u32,
-    /// None (null) when the micromotion loop was not run (fixed centres).
-    pub micromotion_converged: Option<bool>,
     /// Why a bearing operating point is missing (the load exceeds what the film carries).
     pub bearing_error: Option<String>,
-    pub mass_balance_error: f64,
-    pub revolutions: u64,
     pub converged: bool,
-    pub steps: u64,
-    pub steps_per_revolution: f64,
-    pub rhs_evaluations: u64,
-    pub rhs_per_step: f64,
-    pub jacobian_evaluations: u64,
-    pub error_test_failures: u64,
-    /// Displacement carried by the chambers (the tables), the reference of eta_v.
-    pub displacement_cm3: f64,
-    /// Nominal displacement of the single-flank formula (the catalogue figure).
-    pub displacement_nominal_cm3: f64,
     pub wall_time_s: f64,
     /// Relative tolerance the integrator ran at: `--rtol`, or [`super::LOW_SPEED_RTOL`] below
     /// [`super::LOW_SPEED_RPM`]; for `fmu --run` the FMU's `solver.rtol` (not tightened).
     pub rtol: f64,
-    pub torque_terms_neglected: &'static str,
+}
+
+/// A value of the JSON object and the CSV row.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Field {
+    Number(f64),
+    Integer(i64),
+    Boolean(bool),
+    Text(String),
+    Null,
+}
+
+impl Field {
+    fn of(value: Option<Value>) -> Self {
+        match value {
+            Some(Value::Real(x)) => Field::Number(x),
+            Some(Value::Integer(x)) => Field::Integer(x.into()),
+            Some(Value::Boolean(x)) => Field::Boolean(x),
+            None => Field::Null,
+        }
+    }
+
+    /// The CSV cell: every digit of a number, empty for none.
+    pub fn cell(&self) -> String {
+        match self {
+            Field::Number(x) if x.is_finite() => x.to_string(),
+            Field::Number(_) | Field::Null => String::new(),
+            Field::Integer(x) => x.to_string(),
+            Field::Boolean(x) => x.to_string(),
+            Field::Text(t) => t.clone(),
+        }
+    }
+}
+
+impl Serialize for Field {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        match self {
+            Field::Number(x) if x.is_finite() => s.serialize_f64(*x),
+            Field::Number(_) | Field::Null => s.serialize_none(),
+            Field::Integer(x) => s.serialize_i64(*x),
+            Field::Boolean(x) => s.serialize_bool(*x),
+            Field::Text(t) => s.serialize_str(t),
+        }
+    }
+}
+
+/// One key of the JSON object; `csv`: also a column of map.csv (the texts and the constant
+/// null are not).
+pub struct Entry {
+    pub key: String,
+    pub value: Field,
+    pub csv: bool,
 }
 
 /// A value derived from the one given (rev/min from rad/s, bar from Pa) as given: rounded to
 /// 12 significant digits, so that `--speed 1000` reports 1000 and not 999.9999999999999.
 fn as_given(x: f64) -> f64 {
     format!("{x:.11e}").parse().unwrap_or(x)
-}
-
-/// An efficiency only where the machine pumps (p_out > p_in).
-fn pumping(inputs_p_in: f64, inputs_p_out: f64, efficiency: f64) -> Option<f64> {
-    (inputs_p_out > inputs_p_in && efficiency.is_finite()).then_some(efficiency)
 }
 
 fn micromotion_name(on: bool) -> &'static str {
@@ -124,7 +122,6 @@ pub(super) struct RunFacts {
     /// Centres placed by the micromotion loop (false: fixed at the bore centres).
     micromotion: bool,
     bearing_error: Option<String>,
-    revolutions: u64,
     converged: bool,
     wall: f64,
 }
@@ -158,7 +155,6 @@ impl PointReport {
                 rtol: parameters.rtol,
                 micromotion: parameters.micromotion == MicromotionMode::Converged,
                 bearing_error: rev.loads.bearing_error.clone(),
-                revolutions: steady.revolutions,
                 converged: steady.converged,
                 wall,
             },
@@ -171,8 +167,7 @@ impl PointReport {
     pub fn from_fmu(run: &RunSummary, steady_tolerance: f64, wall: f64) -> Result<Self, String> {
         let e = &run.end;
         let o = &e.outputs;
-        let revolutions = o.integer("revolutions");
-        if revolutions < 1 {
+        if o.get(REVOLUTIONS) < 1 {
             return Err(
                 "the FMU completed no revolution: run it longer (--duration-s) for the per-revolution summary"
                     .into(),
@@ -182,15 +177,13 @@ impl PointReport {
             [.., a, b] => ((b - a) / b).abs() < steady_tolerance,
             _ => false,
         };
-        let mut bearing_error = None;
-        for gear in ["G", "N"] {
-            if !o.boolean(&format!("{gear}.bearing.carried")) && bearing_error.is_none() {
-                bearing_error = Some(format!(
-                    "journal bearings of gear {gear}: no film carries the mean load of {:.1} N per bearing (eccentricity ratio beyond 0.995)",
-                    o.real(&format!("{gear}.bearing.F"))
-                ));
-            }
-        }
+        let bearing_error = (0..2).find(|&g| !o.get(BEARING_CARRIED[g])).map(|g| {
+            format!(
+                "journal bearings of gear {}: no film carries the mean load of {:.1} N per bearing (eccentricity ratio beyond 0.995)",
+                ["G", "N"][g],
+                o.get(BEARING_LOAD[g])
+            )
+        });
         Ok(Self::from_outputs(
             o,
             RunFacts {
@@ -200,85 +193,114 @@ impl PointReport {
                 rtol: e.rtol,
                 micromotion: e.micromotion,
                 bearing_error,
-                revolutions: revolutions as u64,
                 converged,
                 wall,
             },
         ))
     }
 
-    /// The one body of both summaries: the outputs by their names of the catalogue.
+    /// The one body of both summaries: the reported outputs of the catalogue and the run's
+    /// facts.
     fn from_outputs(o: &OutputValues, run: RunFacts) -> Self {
         let rpm = as_given(REV_PER_MIN.from_si(run.omega));
-        let revs = run.revolutions;
-        let (p_in, p_out) = (run.p_inlet, run.p_outlet);
-        // The bearing operating point of gear G or N where a film carries the load.
-        let film = |gear: &str, name: &str, scale: fn(f64) -> f64| {
-            o.boolean(&format!("{gear}.bearing.carried"))
-                .then(|| scale(o.real(&format!("{gear}.{name}"))))
+        let conditions = ReportConditions {
+            pumping: run.p_outlet > run.p_inlet,
+            micromotion: run.micromotion,
         };
-        let um = |gear: &str| {
-            [
-                UM.from_si(o.real(&format!("{gear}.centre.x"))),
-                UM.from_si(o.real(&format!("{gear}.centre.y"))),
-            ]
-        };
-        let count = |name: &str| o.integer(name).max(0) as u64;
-        let (steps, rhs) = (count("solver.steps"), count("solver.rhs_evaluations"));
+        let count = |name: OutputName<i32>| o.get(name).max(0) as f64;
+        let (revs, steps) = (count(REVOLUTIONS), count(SOLVER_STEPS));
         PointReport {
             speed_rpm: rpm,
-            p_in_bar: as_given(BAR.from_si(p_in)),
-            p_out_bar: as_given(BAR.from_si(p_out)),
-            mean_delivery_flow_l_min: L_PER_MIN.from_si(o.real("Q_mean")),
-            mean_suction_flow_l_min: L_PER_MIN.from_si(o.real("Q_suction_mean")),
-            theoretical_flow_l_min: o.real("displacement") * rpm * 1e3,
-            volumetric_efficiency: o.real("eta_v"),
-            flow_nonuniformity: o.real("flow_nonuniformity"),
-            max_chamber_pressure_bar: BAR.from_si(o.real("p_chamber_max")),
-            min_chamber_pressure_bar: BAR.from_si(o.real("p_chamber_min")),
-            max_released_gas_fraction: o.real("gas_fraction_max"),
-            released_gas_span_deg: o.real("gas_release_span").to_degrees(),
-            mean_torque_n_m: o.real("tau_mean"),
-            mean_pressure_torque_n_m: o.real("tau_pressure_mean"),
-            mean_friction_torque_n_m: o.real("tau_friction_mean"),
-            mean_bearing_friction_torque_n_m: o.real("tau_bearing_mean"),
-            mean_mesh_friction_torque_n_m: o.real("tau_mesh_mean"),
-            mean_churning_torque_n_m: None,
-            hydromechanical_efficiency: pumping(p_in, p_out, o.real("eta_hm")),
-            total_efficiency: pumping(p_in, p_out, o.real("eta_total")),
-            mean_contact_force_n: o.real("contact.F_mean"),
-            drive_bearing_load_n: o.real("G.bearing.F"),
-            drive_bearing_load_angle_deg: o.real("G.bearing.angle").to_degrees(),
-            drive_eccentricity_ratio: film("G", "bearing.eccentricity", |x| x),
-            drive_attitude_angle_deg: film("G", "bearing.attitude", f64::to_degrees),
-            drive_min_film_thickness_um: film("G", "bearing.h_min", |x| UM.from_si(x)),
-            drive_axial_force_n: o.real("G.F_z_mean"),
-            driven_bearing_load_n: o.real("N.bearing.F"),
-            driven_bearing_load_angle_deg: o.real("N.bearing.angle").to_degrees(),
-            driven_eccentricity_ratio: film("N", "bearing.eccentricity", |x| x),
-            driven_attitude_angle_deg: film("N", "bearing.attitude", f64::to_degrees),
-            driven_min_film_thickness_um: film("N", "bearing.h_min", |x| UM.from_si(x)),
-            driven_axial_force_n: o.real("N.F_z_mean"),
-            drive_centre_offset_um: um("G"),
-            driven_centre_offset_um: um("N"),
+            p_in_bar: as_given(BAR.from_si(run.p_inlet)),
+            p_out_bar: as_given(BAR.from_si(run.p_outlet)),
+            outputs: reported(o, conditions),
+            theoretical_flow_l_min: o.get(DISPLACEMENT) * rpm * 1e3,
+            steps_per_revolution: steps / revs,
+            rhs_per_step: count(SOLVER_RHS) / steps.max(1.0),
             micromotion: micromotion_name(run.micromotion),
-            micromotion_iterations: o.integer("micromotion.iterations").max(0) as u32,
-            micromotion_converged: run.micromotion.then(|| o.boolean("micromotion.converged")),
             bearing_error: run.bearing_error,
-            mass_balance_error: o.real("mass_balance_error"),
-            revolutions: revs,
             converged: run.converged,
-            steps,
-            steps_per_revolution: steps as f64 / revs as f64,
-            rhs_evaluations: rhs,
-            rhs_per_step: rhs as f64 / steps.max(1) as f64,
-            jacobian_evaluations: count("solver.jacobian_evaluations"),
-            error_test_failures: count("solver.error_test_failures"),
-            displacement_cm3: CM3.from_si(o.real("displacement")),
-            displacement_nominal_cm3: CM3.from_si(o.real("displacement_nominal")),
             wall_time_s: run.wall,
             rtol: run.rtol,
-            torque_terms_neglected: TORQUE_TERMS_NEGLECTED,
         }
+    }
+
+    /// The reported value of an output of the catalogue, in its reported unit (`None`: not
+    /// a figure of the pump at this point).
+    pub fn value<T>(&self, output: OutputName<T>) -> Option<Value> {
+        self.outputs
+            .iter()
+            .find(|r| r.name == output.name)
+            .unwrap_or_else(|| panic!("`{}` is not a reported output", output.name))
+            .value
+    }
+
+    /// The reported value of a Real output.
+    pub fn real(&self, output: OutputName<f64>) -> Option<f64> {
+        match self.value(output) {
+            Some(Value::Real(x)) => Some(x),
+            _ => None,
+        }
+    }
+
+    /// The keys of the JSON object in order, with their values: the operating point, the
+    /// theoretical flow, the reported outputs of the catalogue, then the run's own.
+    pub fn entries(&self) -> Vec<Entry> {
+        let entry = |key: &str, value, csv| Entry {
+            key: key.to_string(),
+            value,
+            csv,
+        };
+        let mut v = vec![
+            entry("speed_rpm", Field::Number(self.speed_rpm), true),
+            entry("p_in_bar", Field::Number(self.p_in_bar), true),
+            entry("p_out_bar", Field::Number(self.p_out_bar), true),
+            entry(
+                "theoretical_flow_l_min",
+                Field::Number(self.theoretical_flow_l_min),
+                true,
+            ),
+        ];
+        v.extend(self.outputs.iter().map(|r| Entry {
+            key: r.report.key.clone(),
+            value: Field::of(r.value),
+            csv: true,
+        }));
+        v.extend([
+            entry(
+                "steps_per_revolution",
+                Field::Number(self.steps_per_revolution),
+                true,
+            ),
+            entry("rhs_per_step", Field::Number(self.rhs_per_step), true),
+            entry("converged", Field::Boolean(self.converged), true),
+            entry("wall_time_s", Field::Number(self.wall_time_s), true),
+            entry("rtol", Field::Number(self.rtol), true),
+            // M_churn of Eq. 12: not modelled, always null (see `torque_terms_neglected`).
+            entry("mean_churning_torque_n_m", Field::Null, false),
+            entry("micromotion", Field::Text(self.micromotion.into()), false),
+            entry(
+                "bearing_error",
+                self.bearing_error.clone().map_or(Field::Null, Field::Text),
+                false,
+            ),
+            entry(
+                "torque_terms_neglected",
+                Field::Text(TORQUE_TERMS_NEGLECTED.into()),
+                false,
+            ),
+        ]);
+        v
+    }
+}
+
+impl Serialize for PointReport {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let entries = self.entries();
+        let mut map = s.serialize_map(Some(entries.len()))?;
+        for e in &entries {
+            map.serialize_entry(&e.key, &e.value)?;
+        }
+        map.end()
     }
 }

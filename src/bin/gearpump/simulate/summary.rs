@@ -1,6 +1,64 @@
-//! The human summary of an operating point, printed by `simulate` and `fmu --run`.
+//! The human summary of an operating point, printed by `simulate` and `fmu --run`: one line
+//! per reported output of the catalogue (`variables::Report`: label, value, unit), by
+//! section, the outputs of the two gears side by side, and the run's own lines.
 
+use super::report::TORQUE_TERMS_NEGLECTED;
 use super::{PointReport, LOW_SPEED_RPM, LOW_SPEED_RTOL};
+use gearpump::variables::{Format, Reported, Section, Value};
+
+/// Width of the label column.
+const LABEL: usize = 40;
+/// Width of the value column (two values for the lines of G and N).
+const VALUE: usize = 17;
+
+/// A reported value as printed (`None`: the reason it is none).
+fn shown(r: &Reported) -> String {
+    match r.value {
+        Some(Value::Real(x)) => match r.report.format {
+            Format::Fixed(n) => format!("{x:.n$}"),
+            Format::Exp(n) => format!("{x:.n$e}"),
+        },
+        Some(Value::Integer(x)) => x.to_string(),
+        Some(Value::Boolean(x)) => if x { "yes" } else { "no" }.to_string(),
+        None => r.report.shown.why_none().to_string(),
+    }
+}
+
+/// The lines of the reported outputs of `section`: label, value and unit; the outputs of G
+/// with the same label as one of N on one line, G's value first.
+fn section_lines(r: &PointReport, section: Section) -> Vec<String> {
+    let of_section: Vec<&Reported> = r
+        .outputs
+        .iter()
+        .filter(|o| o.report.section == section)
+        .collect();
+    let mut lines = Vec::new();
+    for o in &of_section {
+        let value = match o.gear {
+            Some(1)
+                if of_section
+                    .iter()
+                    .any(|g| g.gear == Some(0) && g.report.label == o.report.label) =>
+            {
+                continue
+            }
+            Some(0) => match of_section
+                .iter()
+                .find(|n| n.gear == Some(1) && n.report.label == o.report.label)
+            {
+                Some(n) => format!("{} / {}", shown(o), shown(n)),
+                None => shown(o),
+            },
+            _ => shown(o),
+        };
+        let unit = if o.value.is_some() { o.unit } else { "" };
+        lines.push(format!(
+            "{:<LABEL$} {value:>VALUE$} {unit}",
+            o.report.label.to_string()
+        ));
+    }
+    lines
+}
 
 pub fn print_human(r: &PointReport) {
     println!(
@@ -14,135 +72,50 @@ pub fn print_human(r: &PointReport) {
              do not apply"
         );
     }
-    println!(
-        "  displacement (chambers)    {:10.4} cm3/rev  (the reference of eta_v; dual-flank contact)",
-        r.displacement_cm3
-    );
-    println!(
-        "  displacement (nominal)     {:10.4} cm3/rev  (single-flank formula: the volume between \
-         the driving contacts only)",
-        r.displacement_nominal_cm3
-    );
-    println!(
-        "  mean delivery flow         {:10.4} L/min",
-        r.mean_delivery_flow_l_min
-    );
-    println!(
-        "  theoretical flow (D n)     {:10.4} L/min",
-        r.theoretical_flow_l_min
-    );
-    println!(
-        "  volumetric efficiency      {:10.5}",
-        r.volumetric_efficiency
-    );
-    println!(
-        "  flow non-uniformity        {:10.5}  ((max-min)/mean, last revolution)",
-        r.flow_nonuniformity
-    );
-    println!(
-        "  chamber pressure max/min   {:10.2} / {:.3} bar",
-        r.max_chamber_pressure_bar, r.min_chamber_pressure_bar
-    );
-    println!(
-        "  released gas               {:10.5}  (largest volume fraction of a chamber, for {:.2} deg of shaft angle)",
-        r.max_released_gas_fraction, r.released_gas_span_deg
-    );
-    println!(
-        "  mean shaft torque          {:10.3} N m  (Eq. 12-13)",
-        r.mean_torque_n_m
-    );
-    let share = |t: f64| 100.0 * t / r.mean_torque_n_m;
-    for (what, t) in [
-        ("pressure          ", r.mean_pressure_torque_n_m),
-        ("gap friction      ", r.mean_friction_torque_n_m),
-        ("bearing friction  ", r.mean_bearing_friction_torque_n_m),
-        ("teeth friction    ", r.mean_mesh_friction_torque_n_m),
-    ] {
-        println!("    {what}       {t:10.3} N m  ({:.2} %)", share(t));
-    }
-    println!("    (gap friction: tip, side and radial gaps, Eq. 29-41; bearing friction: four");
-    println!("    journal bearings, Reynolds film; teeth friction: Benedict-Kelley EHL contact)");
-    println!("    neglected: {}", r.torque_terms_neglected);
-    match (r.hydromechanical_efficiency, r.total_efficiency) {
-        (Some(hm), Some(total)) => {
-            println!("  efficiency hydromech./total {hm:9.4} / {total:.4}")
+    for section in Section::ALL {
+        println!("  {}:", section.title());
+        for line in section_lines(r, section) {
+            println!("    {}", line.trim_end());
         }
-        _ => println!(
-            "  efficiency                 none: p_out <= p_in, the machine is not pumping (driven by the pressure difference)"
-        ),
-    }
-    println!(
-        "  mean contact force         {:10.1} N  (along the line of action, Eq. 63)",
-        r.mean_contact_force_n
-    );
-    for (name, load, angle, e, h, axial, offset) in [
-        (
-            "G",
-            r.drive_bearing_load_n,
-            r.drive_bearing_load_angle_deg,
-            r.drive_eccentricity_ratio,
-            r.drive_min_film_thickness_um,
-            r.drive_axial_force_n,
-            r.drive_centre_offset_um,
-        ),
-        (
-            "N",
-            r.driven_bearing_load_n,
-            r.driven_bearing_load_angle_deg,
-            r.driven_eccentricity_ratio,
-            r.driven_min_film_thickness_um,
-            r.driven_axial_force_n,
-            r.driven_centre_offset_um,
-        ),
-    ] {
-        let film = match (e, h) {
-            (Some(e), Some(h)) => format!("eccentricity {e:.4}, h_min {h:.2} um"),
-            _ => "no film carries this load".to_string(),
-        };
-        println!(
-            "  gear {name}: bearing load {load:8.1} N at {angle:7.1} deg (each of 2), {film}, \
-             axial {axial:.1} N, centre ({:.2}, {:.2}) um",
-            offset[0], offset[1]
-        );
-    }
-    println!(
-        "  gear centres               {}",
-        match r.micromotion_converged {
-            Some(converged) => format!(
-                "where the bearings carry the mean loads, after {} micromotion iterations{}",
-                r.micromotion_iterations,
-                if converged { "" } else { " (not converged)" }
+        match section {
+            Section::Flow => println!(
+                "    {:<LABEL$} {:>VALUE$.4} l/min",
+                "theoretical flow (D n)", r.theoretical_flow_l_min
             ),
-            None => "fixed at the bore centres (no --micromotion)".to_string(),
+            Section::Torque => println!("    neglected: {TORQUE_TERMS_NEGLECTED}"),
+            Section::Bearings => {
+                println!(
+                    "    gear centres: {}",
+                    if r.micromotion == "converged" {
+                        "where the bearings carry the mean loads (micromotion loop)"
+                    } else {
+                        "fixed at the bore centres (no --micromotion)"
+                    }
+                );
+                if let Some(e) = &r.bearing_error {
+                    println!("    warning: {e}");
+                }
+            }
+            Section::Pressure => {}
+            Section::Solver => println!(
+                "    {} ({:.0} steps/rev, {:.2} RHS/step), wall {:.2} s{}",
+                if r.converged {
+                    "periodic steady state"
+                } else {
+                    "not yet periodic: run longer"
+                },
+                r.steps_per_revolution,
+                r.rhs_per_step,
+                r.wall_time_s,
+                if r.speed_rpm < LOW_SPEED_RPM && r.rtol <= LOW_SPEED_RTOL {
+                    format!(
+                        ", rtol {:e} (at most {LOW_SPEED_RTOL:e} below {LOW_SPEED_RPM} rev/min)",
+                        r.rtol
+                    )
+                } else {
+                    format!(", rtol {:e}", r.rtol)
+                }
+            ),
         }
-    );
-    if let Some(e) = &r.bearing_error {
-        println!("  warning: {e}");
     }
-    println!(
-        "  mass balance error         {:10.2e}  (per revolution, of the throughput)",
-        r.mass_balance_error
-    );
-    println!(
-        "  revolutions {} ({}), steps {} ({:.0}/rev), RHS {} ({:.2}/step), wall {:.2} s{}",
-        r.revolutions,
-        if r.converged {
-            "periodic steady state"
-        } else {
-            "not yet periodic: run longer"
-        },
-        r.steps,
-        r.steps_per_revolution,
-        r.rhs_evaluations,
-        r.rhs_per_step,
-        r.wall_time_s,
-        if r.speed_rpm < LOW_SPEED_RPM && r.rtol <= LOW_SPEED_RTOL {
-            format!(
-                ", rtol {:e} (at most {LOW_SPEED_RTOL:e} below {LOW_SPEED_RPM} rev/min)",
-                r.rtol
-            )
-        } else {
-            format!(", rtol {:e}", r.rtol)
-        }
-    );
 }
