@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="GearPump" instantiationToken="{f2bc253f-ae81-5c1d-948a-a5ae613e6554}" description="External gear pump, lumped parameters per tooth-space volume: gearpump reference pump (helical, 14.5 cm3/rev nominal) (z = 12; nominal displacement 14.50 cm3/rev by the single-flank formula; in dual-flank contact the chambers carry more, the output `displacement`, against which eta_v is taken)" version="0.1.0" generationTool="gearpump 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="GearPump" instantiationToken="{056482b4-fe1e-5f75-8c28-337e2dca3939}" description="External gear pump, lumped parameters per tooth-space volume: gearpump reference pump (helical, 14.5 cm3/rev nominal) (z = 12; nominal displacement 14.50 cm3/rev by the single-flank formula; in dual-flank contact the chambers carry more, the output `displacement`, against which eta_v is taken)" version="0.1.0" generationTool="gearpump 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="GearPump" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -125,6 +125,7 @@
     <Float64 name="p_chamber_min" valueReference="57" description="Lowest chamber pressure, of the last completed revolution (0 before the first)" causality="output" variability="discrete" initial="calculated" declaredType="Pa (bar)"/>
     <Float64 name="mass_balance_error" valueReference="58" description="Mass balance (m_in - m_out - m_drain - change of stored mass) / m_out, of the last completed revolution (0 before the first)" causality="output" variability="discrete" initial="calculated" declaredType="1"/>
     <Float64 name="gas_fraction_max" valueReference="24" description="Largest volume fraction of released gas (dissolved gas out of solution below its saturation pressure, with the vapour in its bubbles) of any chamber, of the last completed revolution (0 before the first)" causality="output" variability="discrete" initial="calculated" declaredType="1"/>
+    <Float64 name="dp_suction_mean" valueReference="90" description="Mean pressure loss of the suction between the inlet port and the chambers: the power dissipated in the openings that join them (port and inlet-side grooves, Eq. 2-5) over the flow through them, of the last completed revolution (0 before the first)" causality="output" variability="discrete" initial="calculated" declaredType="Pa (bar)"/>
     <Float64 name="gas_release_span" valueReference="25" description="Longest shaft-angle span over which one chamber holds released gas, of the last completed revolution (0 before the first)" causality="output" variability="discrete" initial="calculated" declaredType="rad (deg)"/>
     <Float64 name="displacement" valueReference="59" description="Displacement per revolution carried by the chambers (surface tables; theoretical flow = displacement * shaft.w / (2 pi), the reference of eta_v)" causality="output" variability="discrete" initial="calculated" declaredType="m3 (cm3)"/>
     <Float64 name="displacement_nominal" valueReference="89" description="Nominal displacement of the single-flank formula 2 pi b (r_a^2 - r_w^2 - p_bt^2/12), the catalogue figure; smaller than `displacement` in dual-flank contact, whose chambers also carry the pocket behind the second contact" causality="output" variability="discrete" initial="calculated" declaredType="m3 (cm3)"/>
@@ -216,6 +217,7 @@
     <Output valueReference="57"/>
     <Output valueReference="58"/>
     <Output valueReference="24"/>
+    <Output valueReference="90"/>
     <Output valueReference="25"/>
     <Output valueReference="59"/>
     <Output valueReference="89"/>
@@ -278,6 +280,7 @@
     <InitialUnknown valueReference="57"/>
     <InitialUnknown valueReference="58"/>
     <InitialUnknown valueReference="24"/>
+    <InitialUnknown valueReference="90"/>
     <InitialUnknown valueReference="25"/>
     <InitialUnknown valueReference="59"/>
     <InitialUnknown valueReference="89"/>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="GearPump" guid="{f2bc253f-ae81-5c1d-948a-a5ae613e6554}" description="External gear pump, lumped parameters per tooth-space volume: gearpump reference pump (helical, 14.5 cm3/rev nominal) (z = 12; nominal displacement 14.50 cm3/rev by the single-flank formula; in dual-flank contact the chambers carry more, the output `displacement`, against which eta_v is taken)" version="0.1.0" generationTool="gearpump 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="GearPump" guid="{056482b4-fe1e-5f75-8c28-337e2dca3939}" description="External gear pump, lumped parameters per tooth-space volume: gearpump reference pump (helical, 14.5 cm3/rev nominal) (z = 12; nominal displacement 14.50 cm3/rev by the single-flank formula; in dual-flank contact the chambers carry more, the output `displacement`, against which eta_v is taken)" version="0.1.0" generationTool="gearpump 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="GearPump" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -251,6 +251,9 @@
     <ScalarVariable name="gas_fraction_max" valueReference="24" description="Largest volume fraction of released gas (dissolved gas out of solution below its saturation pressure, with the vapour in its bubbles) of any chamber, of the last completed revolution (0 before the first)" causality="output" variability="discrete" initial="calculated">
       <Real unit="1"/>
     </ScalarVariable>
+    <ScalarVariable name="dp_suction_mean" valueReference="90" description="Mean pressure loss of the suction between the inlet port and the chambers: the power dissipated in the openings that join them (port and inlet-side grooves, Eq. 2-5) over the flow through them, of the last completed revolution (0 before the first)" causality="output" variability="discrete" initial="calculated">
+      <Real unit="Pa" displayUnit="bar"/>
+    </ScalarVariable>
     <ScalarVariable name="gas_release_span" valueReference="25" description="Longest shaft-angle span over which one chamber holds released gas, of the last completed revolution (0 before the first)" causality="output" variability="discrete" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
@@ -476,6 +479,7 @@
       <Unknown index="87"/>
       <Unknown index="88"/>
       <Unknown index="89"/>
+      <Unknown index="90"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="6"/>
@@ -562,6 +566,7 @@
       <Unknown index="87"/>
       <Unknown index="88"/>
       <Unknown index="89"/>
+      <Unknown index="90"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

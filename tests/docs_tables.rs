@@ -6,8 +6,7 @@
 //! `GEARPUMP_BLESS=1 cargo test --release --test docs_tables`; the run that rewrites the
 //! page still fails, so that a rewrite is never a pass: review the diff and run again.
 use gearpump::variables::{
-    line_model_info, pump_model_info, reported_markdown, sweep_columns_python,
-    variables_markdown,
+    line_model_info, pump_model_info, reported_markdown, sweep_columns_python, variables_markdown,
 };
 use gearpump::PumpDefinition;
 use std::path::PathBuf;
@@ -70,8 +69,15 @@ fn gearpump_variable_table_is_the_generated_one() {
 #[test]
 fn reported_outputs_table_is_the_generated_one() {
     let table = reported_markdown();
-    for key in ["`mean_delivery_flow_l_min`", "`hydromechanical_efficiency`", "`driven_min_film_thickness_um`"] {
-        assert!(table.contains(key), "{key} missing from the generated table");
+    for key in [
+        "`mean_delivery_flow_l_min`",
+        "`hydromechanical_efficiency`",
+        "`driven_min_film_thickness_um`",
+    ] {
+        assert!(
+            table.contains(key),
+            "{key} missing from the generated table"
+        );
     }
     check_generated_text(
         "docs/model.md",
@@ -87,7 +93,10 @@ fn reported_outputs_table_is_the_generated_one() {
 #[test]
 fn sweep_catalogue_is_the_generated_one() {
     let text = sweep_columns_python();
-    assert!(text.contains("(\"volumetric_efficiency\", \"eta_v\", 1.0, \"Real\", \"always\", \"\")"), "{text}");
+    assert!(
+        text.contains("(\"volumetric_efficiency\", \"eta_v\", 1.0, \"Real\", \"always\", \"\")"),
+        "{text}"
+    );
     check_generated_text(
         "python/gearpump_sweep/src/gearpump_sweep/catalogue.py",
         "sweep catalogue",

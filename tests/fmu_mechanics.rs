@@ -263,7 +263,11 @@ fn converged_centres(child: std::process::Child) -> ([[f64; 2]; 2], u64) {
     assert!(o.status.success());
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     let c = |gear: &str| {
-        let um = |axis: &str| v[format!("{gear}_centre_offset_{axis}_um")].as_f64().unwrap();
+        let um = |axis: &str| {
+            v[format!("{gear}_centre_offset_{axis}_um")]
+                .as_f64()
+                .unwrap()
+        };
         [um("x") * 1e-6, um("y") * 1e-6]
     };
     assert_eq!(v["micromotion_converged"], true);

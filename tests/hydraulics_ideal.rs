@@ -201,3 +201,65 @@ fn a_spur_pump_without_leakage_delivers_the_kinematic_ripple() {
         );
     }
 }
+
+/// The suction pressure loss (`dp_suction_mean`) of the analytic machine against the
+/// orifice law evaluated here: a chamber of phase theta in (0, pi) grows at
+/// omega dV sin(theta) / 2 through an inlet opening of area A0 sin(theta), so without
+/// leakage every opening passes the same velocity u = omega dV / (2 A0) and loses the same
+/// pressure, the root of u = C_d,max tanh(2 lambda / lambda_crit) s with s = sqrt(2 dp / rho)
+/// and lambda = D_h s / nu (Eq. 2-4). At 1000 and 2000 rev/min (0.113 and 0.243 bar: the
+/// law is between its laminar and turbulent limits here, the loss grows 2.15 times for
+/// twice the speed, so a loss proportional to u or to u^2 fails) the loss is that root to
+/// 0.1 % (measured 3e-5 and 1.7e-4). The outlet at 5 bar and no air: the decompression of
+/// the smallest volume as it opens to the inlet dissipates < 0.3 % of the suction loss;
+/// rtol 1e-8 keeps the chamber pressures' integration error (rtol x beta = 15 Pa) below
+/// 0.2 % of it.
+#[test]
+fn suction_pressure_loss_is_the_orifice_law_of_the_analytic_machine() {
+    let mut pump = PumpDefinition::reference();
+    pump.housing.tip_gap_um = 0.0;
+    pump.housing.lateral_gap_um = 0.0;
+    pump.fluid.air_volume_fraction = 0.0;
+    pump.fluid.dissolved_gas_mass_fraction = 0.0;
+    pump.fluid.viscosity_pressure_coefficient_per_bar = 0.0;
+    let parameters = ModelParameters {
+        rtol: 1e-8,
+        ..ModelParameters::default()
+    };
+    let (port_area, dh) = (2e-5, 2e-3); // of common::ideal_pump_tables
+    let rho = pump.fluid.density_kg_m3;
+    let nu = pump.fluid.viscosity_pa_s / rho;
+    let (cd, lambda_crit) = (
+        pump.orifice.discharge_coefficient_max,
+        pump.orifice.critical_flow_number,
+    );
+    for rpm in [1000.0, 2000.0] {
+        let inputs = rig(5.0, rpm);
+        let mut m = model_with(&pump, inputs, parameters.clone());
+        m.run_to_periodic_steady_state(6, 1e-6).unwrap();
+        let loss = m.last_revolution().unwrap().suction_pressure_loss;
+        let u = inputs.omega * DV / (2.0 * port_area);
+        // u(s) = cd tanh(2 dh s / (nu lambda_crit)) s rises with s: bisection.
+        let velocity = |s: f64| cd * (2.0 * dh * s / (nu * lambda_crit)).tanh() * s;
+        let (mut lo, mut hi) = (0.0, 1e3);
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if velocity(mid) < u {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        let s = 0.5 * (lo + hi);
+        let expected = rho * s * s / 2.0;
+        eprintln!(
+            "{rpm} rev/min: suction pressure loss {loss:.2} Pa, orifice law {expected:.2} Pa, \
+             ratio {:.5}",
+            loss / expected
+        );
+        assert!(
+            (loss / expected - 1.0).abs() < 1e-3,
+            "{loss} against {expected}"
+        );
+    }
+}

@@ -95,7 +95,11 @@ fn simulate_micromotion_converges_and_moves_the_centres() {
     let iterations = json["micromotion_iterations"].as_u64().unwrap();
     assert!((1..10).contains(&iterations), "{iterations}");
     let e = json["drive_eccentricity_ratio"].as_f64().unwrap();
-    let offset = |axis: &str| json[format!("drive_centre_offset_{axis}_um")].as_f64().unwrap();
+    let offset = |axis: &str| {
+        json[format!("drive_centre_offset_{axis}_um")]
+            .as_f64()
+            .unwrap()
+    };
     let r = offset("x").hypot(offset("y"));
     // The centre sits where the bearing puts the journal: e c with c = 25 um.
     assert!((r - 25.0 * e).abs() < 0.2, "offset {r} um, e {e}");

@@ -105,8 +105,15 @@ impl PumpModel {
     /// uniform-angle sample, with its chamber pressures into `p` (the samples of a
     /// revolution reuse one vector): the pressures alone decide the loads, so the
     /// connection flows of a full evaluation (two thirds of its cost) are not computed.
-    pub(super) fn sample_loads(&self, y: &[f64], t: f64, p: &mut Vec<f64>) -> (PumpLoads, f64) {
-        let (inputs, p_outlet) = {
+    /// Also the suction of the sample: the flow from the inlet port into the chambers and
+    /// the power dissipated in the openings between them (`Network::suction_dissipation`).
+    pub(super) fn sample_loads(
+        &self,
+        y: &[f64],
+        t: f64,
+        p: &mut Vec<f64>,
+    ) -> (PumpLoads, f64, [f64; 2]) {
+        let (inputs, p_outlet, suction) = {
             let mut guard = lock(&self.shared);
             let s = &mut *guard;
             // In the output scratch, as in point_outputs.
@@ -114,14 +121,15 @@ impl PumpModel {
             let p_outlet = s.pressures(y, t);
             p.clear();
             p.extend_from_slice(&s.pressure);
-            let result = (s.ramp.at(t), p_outlet);
+            let inputs = s.ramp.at(t);
+            let suction = (s.network).suction_dissipation(p, &inputs.operating(), &s.scratch);
             s.swap_scratch();
-            result
+            (inputs, p_outlet, suction)
         };
         let mut op = inputs.operating();
         op.p_outlet = p_outlet;
         let loads = self.loads.evaluate(&self.network, y[0], p, &op);
-        (loads, p_outlet)
+        (loads, p_outlet, suction)
     }
 
     pub(super) fn instantaneous_outputs(&mut self) -> StepOutputs {

@@ -30,6 +30,11 @@ pub struct RevolutionStats {
     pub max_released_gas_fraction: f64,
     #[serde(default)]
     pub released_gas_span: f64,
+    /// Mean pressure loss of the suction \[Pa\]: the power dissipated in the openings
+    /// between the inlet port and the chambers over the flow through them (uniform-angle
+    /// means; see [`crate::hydraulics::network::Network::suction_dissipation`]).
+    #[serde(default)]
+    pub suction_pressure_loss: f64,
     /// Mean shaft torque [N m].
     pub mean_torque: f64,
     /// Mass balance: (m_in - m_out - m_drain - change of stored mass) / m_out [-].
@@ -117,6 +122,10 @@ pub struct RevolutionTrace {
     pub bearing_friction_torque: Vec<f64>,
     #[serde(default)]
     pub mesh_friction_torque: Vec<f64>,
+    /// Volume flow from the inlet port into the chambers [m3/s] and the power dissipated in
+    /// the openings between them \[W\], at the sample.
+    #[serde(default)]
+    pub suction: Vec<[f64; 2]>,
 }
 
 /// Buffers of the uniform-angle samples, reused from step to step: the interpolated
@@ -240,23 +249,25 @@ impl PumpModel {
                 phi: buf[0],
                 volumes: [buf[q0], buf[q0 + 1]],
             };
-            let (loads, p_outlet, [delivery, suction]) = match self.tracker.recent[1] {
+            let (loads, p_outlet, [delivery, suction], inlet) = match self.tracker.recent[1] {
                 Some(prev) if ts > prev.t => {
-                    let (loads, p_outlet) = self.sample_loads(buf, ts, pressures);
+                    let (loads, p_outlet, inlet) = self.sample_loads(buf, ts, pressures);
                     let flows =
                         [0, 1].map(|i| (sample.volumes[i] - prev.volumes[i]) / (ts - prev.t));
-                    (loads, p_outlet, flows)
+                    (loads, p_outlet, flows, inlet)
                 }
                 _ => {
                     // No window behind this sample: the flows at the instant.
                     let point = self.point_outputs(buf, ts, dbuf);
                     let b = point.boundary;
                     *pressures = point.pressures;
-                    (point.loads, b.p_outlet, [b.delivery, b.suction])
+                    let inlet = self.sample_suction(buf, ts);
+                    (point.loads, b.p_outlet, [b.delivery, b.suction], inlet)
                 }
             };
             self.tracker.recent = [self.tracker.recent[1], Some(sample)];
             let tr = &mut self.tracker.trace;
+            tr.suction.push(inlet);
             tr.angle.push(k as f64 * dphi_sample);
             tr.time.push(ts);
             tr.delivery_flow.push(delivery);
@@ -290,6 +301,20 @@ impl PumpModel {
             self.close_mass_balance();
         }
         Ok(())
+    }
+
+    /// The suction flow and the power dissipated in the inlet openings at the state `y` at
+    /// time `t`, for a sample without a window behind it (`sample_loads` gives them for the
+    /// others), in the output scratch as there.
+    fn sample_suction(&self, y: &[f64], t: f64) -> [f64; 2] {
+        let mut guard = super::lock(&self.shared);
+        let s = &mut *guard;
+        s.swap_scratch();
+        s.pressures(y, t);
+        let op = s.ramp.at(t).operating();
+        let suction = s.network.suction_dissipation(&s.pressure, &op, &s.scratch);
+        s.swap_scratch();
+        suction
     }
 
     /// Mass balance from the previous anchor to the present accepted step:
@@ -328,6 +353,10 @@ impl PumpModel {
             .fold((f64::NEG_INFINITY, f64::INFINITY), |(a, b), &v| {
                 (a.max(v), b.min(v))
             });
+        let [suction_flow, suction_power] = tr
+            .suction
+            .iter()
+            .fold([0.0; 2], |[q, w], s| [q + s[0], w + s[1]]);
         let mean_torque = if tr.torque.is_empty() {
             0.0
         } else {
@@ -344,6 +373,11 @@ impl PumpModel {
             min_chamber_pressure: s.min_p,
             max_released_gas_fraction: max_gas,
             released_gas_span: gas_span,
+            suction_pressure_loss: if suction_flow > 0.0 {
+                suction_power / suction_flow
+            } else {
+                0.0
+            },
             mean_torque,
             // Closed at the first accepted step of the next revolution (see after_step).
             mass_balance_error: f64::NAN,

@@ -108,7 +108,14 @@ mod tests {
 
     #[test]
     fn names_are_outputs_of_their_type() {
-        for o in [Q_MEAN, ETA_V, FLOW_NONUNIFORMITY, TAU_MEAN, ETA_HM, DISPLACEMENT] {
+        for o in [
+            Q_MEAN,
+            ETA_V,
+            FLOW_NONUNIFORMITY,
+            TAU_MEAN,
+            ETA_HM,
+            DISPLACEMENT,
+        ] {
             check(o);
         }
         for o in BEARING_LOAD {

@@ -23,9 +23,9 @@ use super::{real, vr, Causality, Initial, PumpOutput, PumpView, Read, VarType, V
 use super::{Variable, BEARING_CARRIED, BEARING_LOAD, DISPLACEMENT, ETA_HM, ETA_V};
 use super::{FLOW_NONUNIFORMITY, Q_MEAN, REVOLUTIONS, SOLVER_RHS, SOLVER_STEPS, TAU_MEAN};
 use crate::config::units::{BAR, CM3, DEG, L_PER_MIN, UM};
+use crate::mechanics::micromotion::BEARINGS_PER_GEAR;
 use Format::{Exp, Fixed};
 use Section::{Bearings, Flow, Pressure, Solver, Torque};
-use crate::mechanics::micromotion::BEARINGS_PER_GEAR;
 use Variability::{Continuous, Discrete};
 
 /// The frame of the force and position components.
@@ -316,12 +316,36 @@ fn force_outputs() -> Vec<PumpOutput> {
 fn centre_outputs() -> Vec<PumpOutput> {
     let mut v = Vec::new();
     for (g, gear, cx, cy, long, key) in [
-        (0, "G", vr::G_CENTRE_X, vr::G_CENTRE_Y, "driving gear G", "drive"),
-        (1, "N", vr::N_CENTRE_X, vr::N_CENTRE_Y, "driven gear N", "driven"),
+        (
+            0,
+            "G",
+            vr::G_CENTRE_X,
+            vr::G_CENTRE_Y,
+            "driving gear G",
+            "drive",
+        ),
+        (
+            1,
+            "N",
+            vr::N_CENTRE_X,
+            vr::N_CENTRE_Y,
+            "driven gear N",
+            "driven",
+        ),
     ] {
         let components: [(u32, &str, GearRead, &'static str); 2] = [
-            (cx, "x", |v, g| v.model.centre_offsets()[g][0], "centre offset from the bore, x"),
-            (cy, "y", |v, g| v.model.centre_offsets()[g][1], "centre offset from the bore, y"),
+            (
+                cx,
+                "x",
+                |v, g| v.model.centre_offsets()[g][0],
+                "centre offset from the bore, x",
+            ),
+            (
+                cy,
+                "y",
+                |v, g| v.model.centre_offsets()[g][1],
+                "centre offset from the bore, y",
+            ),
         ];
         for (vr, axis, read, label) in components {
             let key = format!("{key}_centre_offset_{axis}_um");
@@ -356,7 +380,7 @@ fn revolution_outputs() -> Vec<PumpOutput> {
         read,
         report,
     };
-    let revolution: [OutputRow<&str, ModelRead>; 13] = [
+    let revolution: [OutputRow<&str, ModelRead>; 14] = [
         row(vr::TAU_MEAN, TAU_MEAN.name, "N.m", None, "Mean shaft torque (Eq. 12-13: pressure, gap, bearing and teeth-contact friction; neglected: churning, gear inertia)", |v| per_rev(v, |r| r.mean_torque),
             report("mean_torque_n_m", "mean shaft torque (Eq. 12-13)", None, Fixed(3), Torque)),
         row(vr::TAU_PRESSURE_MEAN, "tau_pressure_mean", "N.m", None, "Mean pressure part of the shaft torque", |v| per_rev(v, |r| r.loads.mean_pressure_torque),
@@ -381,6 +405,8 @@ fn revolution_outputs() -> Vec<PumpOutput> {
             report("mass_balance_error", "mass balance error (of the throughput)", None, Exp(2), Solver)),
         row(vr::GAS_FRACTION_MAX, "gas_fraction_max", "1", None, "Largest volume fraction of released gas (dissolved gas out of solution below its saturation pressure, with the vapour in its bubbles) of any chamber", |v| per_rev(v, |r| r.max_released_gas_fraction),
             report("max_released_gas_fraction", "largest released-gas fraction", None, Fixed(5), Pressure)),
+        row(90, "dp_suction_mean", "Pa", Some(BAR.name), "Mean pressure loss of the suction between the inlet port and the chambers: the power dissipated in the openings that join them (port and inlet-side grooves, Eq. 2-5) over the flow through them", |v| per_rev(v, |r| r.suction_pressure_loss),
+            report("mean_suction_pressure_loss_bar", "suction pressure loss (port to chambers)", Some(BAR), Fixed(4), Pressure)),
         row(vr::GAS_RELEASE_SPAN, "gas_release_span", "rad", Some(DEG.name), "Longest shaft-angle span over which one chamber holds released gas", |v| per_rev(v, |r| r.released_gas_span),
             report("released_gas_span_deg", "longest span holding released gas", Some(DEG), Fixed(2), Pressure)),
     ];

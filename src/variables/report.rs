@@ -179,9 +179,7 @@ pub fn reported(outputs: &OutputValues, conditions: ReportConditions) -> Vec<Rep
                 }
             };
             let value = shown.then(|| match outputs.value(&name) {
-                Value::Real(x) => {
-                    Value::Real(report.unit.map_or(x, |u: DisplayUnit| u.from_si(x)))
-                }
+                Value::Real(x) => Value::Real(report.unit.map_or(x, |u: DisplayUnit| u.from_si(x))),
                 other => other,
             });
             let unit = match (report.unit, o.variable.unit) {

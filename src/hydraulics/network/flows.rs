@@ -240,6 +240,40 @@ impl Network {
         }
     }
 
+    /// The suction at chamber pressures `p` (the volumes and densities in `scratch` as for
+    /// [`Network::connection_flows`]): the volume flow from the inlet port into the chambers
+    /// through the openings that join them (the port and the grooves on the inlet side,
+    /// Eq. 2-5) [m3/s], and the power dissipated in those openings, sum Q (p_a - p_b) \[W\]:
+    /// positive whichever way an opening flows. Their ratio is the pressure the suction
+    /// loses between the port and the chambers.
+    pub fn suction_dissipation(&self, p: &[f64], op: &Operating, scratch: &Scratch) -> [f64; 2] {
+        let inlet = self.chambers() as u32;
+        let rho_inlet = self.fluid.density(op.p_inlet).rho;
+        let (mut flow, mut power) = (0.0, 0.0);
+        for c in &self.compiled {
+            let Kind::Orifice(t) = c.kind else { continue };
+            // Every orifice to a port runs from a chamber (a) to the port (b).
+            if c.b != inlet {
+                continue;
+            }
+            let loc = scratch.loc[c.phase as usize];
+            let table = &self.orifices[t as usize];
+            let area = table.area.at(loc);
+            if area <= 0.0 {
+                continue;
+            }
+            let chamber = c.a as usize;
+            let (pa, pb) = (p[chamber], op.p_inlet);
+            let (dp, rho) = (pa - pb, 0.5 * (scratch.rho[chamber] + rho_inlet));
+            let mu = self.fluid.viscosity(0.5 * (pa + pb));
+            let dh = table.hydraulic_diameter.at(loc);
+            let q = self.law.flow(area, dh, dp, rho, mu / rho).0;
+            flow -= q;
+            power += q * dp;
+        }
+        [flow, power]
+    }
+
     /// Volume flow of every connection [m3/s], positive from `a` to `b`, in the order of
     /// `connections`, at chamber pressures `p` and the volumes, located phases, tip gaps and
     /// chamber densities left in `scratch` by [`Network::prepare_volumes`] and

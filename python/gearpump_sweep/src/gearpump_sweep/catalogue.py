@@ -29,6 +29,7 @@ REPORTED = (
     ("min_chamber_pressure_bar", "p_chamber_min", 1e-5, "Real", "always", ""),
     ("mass_balance_error", "mass_balance_error", 1.0, "Real", "always", ""),
     ("max_released_gas_fraction", "gas_fraction_max", 1.0, "Real", "always", ""),
+    ("mean_suction_pressure_loss_bar", "dp_suction_mean", 1e-5, "Real", "always", ""),
     ("released_gas_span_deg", "gas_release_span", 57.29577951308232, "Real", "always", ""),
     ("displacement_cm3", "displacement", 1000000.0, "Real", "always", ""),
     ("displacement_nominal_cm3", "displacement_nominal", 1000000.0, "Real", "always", ""),
