@@ -5,8 +5,9 @@
 //!
 //! Parameters ([`PUMP_PARAMETERS`], [`LINE_PARAMETERS`]) carry how they are read from and
 //! written to the definition; outputs ([`pump_outputs`]) carry how they are read from the
-//! model ([`PumpView`]): the FMU's getters, `gearpump simulate`'s summary and the runs of
-//! the packaged FMU all read them from there.
+//! model ([`PumpView`]) and how they are reported ([`Report`]): the FMU's getters,
+//! `gearpump simulate`'s summary, `--json` and `map.csv`, the sweep's columns and the runs
+//! of the packaged FMU all read them from there.
 //!
 //! The GearPump table is built from the packaged pump definition: the chamber-pressure
 //! arrays `pG[1..z]`, `pN[1..z]` are sized by its tooth count `z`, and the parameters' start

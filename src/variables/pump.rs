@@ -10,7 +10,10 @@ use crate::config::units::{BAR, CM3, DEG, PER_BAR, REV_PER_MIN, UM};
 use crate::config::PumpDefinition;
 use crate::model::ModelParameters;
 
-// Value references of the GearPump model (per type).
+/// Value references of the GearPump model (per type) that code outside the catalogue names
+/// (the FFI layer, the importer, the tests); an output that none names takes its number in
+/// its entry of `pump_outputs.rs`, and `value_references_and_names_are_unique` holds them
+/// all apart.
 pub mod vr {
     pub const INLET_P: u32 = 1;
     pub const OUTLET_P: u32 = 2;
