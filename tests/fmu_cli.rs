@@ -83,7 +83,8 @@ fn json_of(args: &[&str]) -> serde_json::Value {
 /// index gives the same difference). The extremes of the revolution (flow non-uniformity,
 /// peak chamber pressure) depend on how the solver's steps fall on the mesh spikes, which
 /// the communication points every 1e-4 s change: within 10 % and 1 % (measured 0.44 %,
-/// 4.2e-3). The human summary has the same lines.
+/// 4.2e-3); the suction pressure loss, from the orifice flows at the chamber pressures,
+/// within 2e-3 (measured 5.2e-4). The human summary has the same lines.
 #[test]
 fn fmu_run_prints_the_summary_of_simulate_from_the_fmu_outputs() {
     let lib = default_library().unwrap();
@@ -118,6 +119,10 @@ fn fmu_run_prints_the_summary_of_simulate_from_the_fmu_outputs() {
         let tolerance = match key.as_str() {
             "flow_nonuniformity" => 0.1,
             "max_chamber_pressure_bar" => 1e-2,
+            // A mean of the orifice flows at the sampled chamber pressures, which carry the
+            // integration error (rtol x beta, about 1.5 kPa against a 75 kPa loss) where
+            // the steps fall: measured 5.2e-4.
+            "mean_suction_pressure_loss_bar" => 2e-3,
             _ => 1e-4,
         };
         match (expected.as_f64(), got.as_f64()) {

@@ -54,10 +54,7 @@ def test_eight_points_agree_with_gearpump_map(fmu, gearpump, client, tmp_path):
     compared = 0
     for o in OUTPUTS:
         key = o.key
-        if key.endswith(("_x_um", "_y_um")):
-            expected = sim[key.replace("_x_um", "_um").replace("_y_um", "_um")][key.endswith("_y_um")]
-        else:
-            expected = sim[key]
+        expected = sim[key]
         got = row[key]
         if key in ("rhs_evaluations", "jacobian_evaluations"):
             assert 0 <= expected - got <= 5, (key, got, expected)

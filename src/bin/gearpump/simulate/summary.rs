@@ -98,15 +98,15 @@ pub fn print_human(r: &PointReport) {
             }
             Section::Pressure => {}
             Section::Solver => println!(
-                "    {} ({:.0} steps/rev, {:.2} RHS/step), wall {:.2} s{}",
+                "    steps per revolution {:.0}, {:.2} RHS per step, wall {:.2} s ({}){}",
+                r.steps_per_revolution,
+                r.rhs_per_step,
+                r.wall_time_s,
                 if r.converged {
                     "periodic steady state"
                 } else {
                     "not yet periodic: run longer"
                 },
-                r.steps_per_revolution,
-                r.rhs_per_step,
-                r.wall_time_s,
                 if r.speed_rpm < LOW_SPEED_RPM && r.rtol <= LOW_SPEED_RTOL {
                     format!(
                         ", rtol {:e} (at most {LOW_SPEED_RTOL:e} below {LOW_SPEED_RPM} rev/min)",
