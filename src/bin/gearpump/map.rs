@@ -28,6 +28,10 @@ pub struct MapArgs {
     /// Inlet pressure, absolute [bar].
     #[arg(long = "p-in", default_value_t = 1.12)]
     pub p_in_bar: f64,
+    /// Fluid temperatures [deg C], comma separated: a third dimension of the map (default:
+    /// the one of --temperature-c, else the pump file's).
+    #[arg(long, value_delimiter = ',')]
+    pub temperatures: Vec<f64>,
     /// Largest number of revolutions per point.
     #[arg(long, default_value_t = 30)]
     pub revs: u64,
@@ -58,10 +62,29 @@ pub fn map(args: MapArgs) -> Result<(), String> {
     for &p in &args.pressures {
         crate::simulate::check_flag("--pressures", p, 0.05, 1000.0, "bar (absolute)")?;
     }
+    if !args.temperatures.is_empty() && args.solver.temperature_c.is_some() {
+        return Err("give either `--temperatures` or `--temperature-c`".into());
+    }
+    let temperatures: Vec<Option<f64>> = if args.temperatures.is_empty() {
+        vec![args.solver.temperature_c]
+    } else {
+        args.temperatures.iter().map(|&t| Some(t)).collect()
+    };
+    let mut pumps = Vec::new();
+    for &t in &temperatures {
+        let name = if args.temperatures.is_empty() {
+            "temperature-c"
+        } else {
+            "temperatures"
+        };
+        pumps.push(crate::simulate::at_temperature(pump.clone(), name, t)?);
+    }
     let mut points = Vec::new();
-    for &s in &args.speeds {
-        for &p in &args.pressures {
-            points.push((s, p, operating_inputs(s, args.p_in_bar, p)?));
+    for (k, _) in temperatures.iter().enumerate() {
+        for &s in &args.speeds {
+            for &p in &args.pressures {
+                points.push((k, s, p, operating_inputs(s, args.p_in_bar, p)?));
+            }
         }
     }
     let tables = Arc::new(surface_tables(&pump, parameters.table_step).map_err(|e| e.to_string())?);
@@ -75,9 +98,10 @@ pub fn map(args: MapArgs) -> Result<(), String> {
     let start = Instant::now();
     let results: Vec<Result<PointReport, String>> = points
         .par_iter()
-        .map(|(s, p, inputs)| {
+        .map(|(k, s, p, inputs)| {
+            // The surface tables are geometry: one set for every temperature.
             let r = run_point(
-                &pump,
+                &pumps[*k],
                 tables.clone(),
                 &parameters,
                 *inputs,
@@ -98,14 +122,23 @@ pub fn map(args: MapArgs) -> Result<(), String> {
     let csv_path = args.out.join("map.csv");
     std::fs::write(&csv_path, map_csv(&reports))
         .map_err(|e| format!("cannot write `{}`: {e}", csv_path.display()))?;
-    let series: Vec<Series> = args
-        .speeds
+    // One curve per speed (and per temperature, when there are several).
+    let several = pumps.len() > 1;
+    let series: Vec<Series> = pumps
         .iter()
-        .map(|&s| Series {
-            name: format!("{s:.0} rev/min"),
+        .flat_map(|pump| {
+            let t = pump.fluid.temperature_c;
+            args.speeds.iter().map(move |&s| (t, s))
+        })
+        .map(|(t, s)| Series {
+            name: if several {
+                format!("{t:.0} deg C, {s:.0} rev/min")
+            } else {
+                format!("{s:.0} rev/min")
+            },
             points: reports
                 .iter()
-                .filter(|r| (r.speed_rpm - s).abs() < 1e-6)
+                .filter(|r| (r.speed_rpm - s).abs() < 1e-6 && (r.temperature_c - t).abs() < 1e-9)
                 .filter_map(|r| Some((r.p_out_bar, r.real(ETA_V)?)))
                 .collect(),
         })
@@ -119,8 +152,8 @@ pub fn map(args: MapArgs) -> Result<(), String> {
         &series,
     )?;
     println!(
-        "{:>8} {:>8} {:>12} {:>8} {:>10} {:>10} {:>8}",
-        "rev/min", "bar", "Q [L/min]", "eta_v", "(max-min)/mean", "T [N m]", "eta_hm"
+        "{:>6} {:>8} {:>8} {:>12} {:>8} {:>10} {:>10} {:>8}",
+        "deg C", "rev/min", "bar", "Q [L/min]", "eta_v", "(max-min)/mean", "T [N m]", "eta_hm"
     );
     let figure = |r: &PointReport, o, digits: usize| {
         r.real(o)
@@ -128,7 +161,8 @@ pub fn map(args: MapArgs) -> Result<(), String> {
     };
     for r in &reports {
         println!(
-            "{:8.0} {:8.1} {:>12} {:>8} {:>10} {:>10} {:>8}",
+            "{:6.1} {:8.0} {:8.1} {:>12} {:>8} {:>10} {:>10} {:>8}",
+            r.temperature_c,
             r.speed_rpm,
             r.p_out_bar,
             figure(r, Q_MEAN, 4),

@@ -39,7 +39,6 @@ pub use describe::{ConnectionDescription, NetworkDescription, VolumeDescription}
 pub use scratch::Scratch;
 pub use smooth::SmoothTable;
 
-use super::eos::PressureTable;
 use super::orifice::OrificeLaw;
 use crate::fluid::Fluid;
 use crate::geometry::{Gear, SurfaceTables};
@@ -125,8 +124,12 @@ pub struct FlowSummary {
 pub struct Network {
     pub tables: Arc<SurfaceTables>,
     pub fluid: Fluid,
-    /// The tabulated inverse of the fluid's density law (see `eos`).
-    pub eos: Arc<PressureTable>,
+    /// The tabulated inverse of the fluid's density law at its temperature (see `eos`,
+    /// `eos_thermal`).
+    pub eos: super::eos_thermal::ThermalEos,
+    /// The viscosity at which the side and radial conductances were computed [Pa s] (the
+    /// fluid's at the start temperature); they scale with mu_ref / mu.
+    pub(super) mu_ref: f64,
     pub law: OrificeLaw,
     pub connections: Vec<Connection>,
     pub teeth: usize,

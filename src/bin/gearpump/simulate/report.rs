@@ -27,6 +27,8 @@ pub const TORQUE_TERMS_NEGLECTED: &str = "churning losses (Eq. 12: no published 
 #[derive(Debug, Clone)]
 pub struct PointReport {
     pub speed_rpm: f64,
+    /// Fluid temperature [deg C].
+    pub temperature_c: f64,
     pub p_in_bar: f64,
     pub p_out_bar: f64,
     /// The reported outputs of the catalogue, in its order, in their reported units.
@@ -118,6 +120,8 @@ pub(super) struct RunFacts {
     p_inlet: f64,
     p_outlet: f64,
     omega: f64,
+    /// Fluid temperature [K].
+    temperature: f64,
     rtol: f64,
     /// Centres placed by the micromotion loop (false: fixed at the bore centres).
     micromotion: bool,
@@ -152,6 +156,7 @@ impl PointReport {
                 p_inlet: inputs.p_inlet,
                 p_outlet: inputs.p_outlet,
                 omega: inputs.omega,
+                temperature: model.temperature(),
                 rtol: parameters.rtol,
                 micromotion: parameters.micromotion == MicromotionMode::Converged,
                 bearing_error: rev.loads.bearing_error.clone(),
@@ -190,6 +195,7 @@ impl PointReport {
                 p_inlet: e.p_inlet,
                 p_outlet: e.p_outlet,
                 omega: e.omega,
+                temperature: e.temperature,
                 rtol: e.rtol,
                 micromotion: e.micromotion,
                 bearing_error,
@@ -211,6 +217,7 @@ impl PointReport {
         let (revs, steps) = (count(REVOLUTIONS), count(SOLVER_STEPS));
         PointReport {
             speed_rpm: rpm,
+            temperature_c: run.temperature - gearpump::model::ZERO_CELSIUS,
             p_in_bar: as_given(BAR.from_si(run.p_inlet)),
             p_out_bar: as_given(BAR.from_si(run.p_outlet)),
             outputs: reported(o, conditions),
@@ -253,6 +260,7 @@ impl PointReport {
         };
         let mut v = vec![
             entry("speed_rpm", Field::Number(self.speed_rpm), true),
+            entry("temperature_c", Field::Number(self.temperature_c), true),
             entry("p_in_bar", Field::Number(self.p_in_bar), true),
             entry("p_out_bar", Field::Number(self.p_out_bar), true),
             entry(
