@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="GearPump" instantiationToken="{ebad3d37-5d91-5393-9cd8-df5edc2ec37e}" description="External gear pump, lumped parameters per tooth-space volume: gearpump reference pump (helical, 14.5 cm3/rev nominal) (z = 12; nominal displacement 14.50 cm3/rev by the single-flank formula; in dual-flank contact the chambers carry more, the output `displacement`, against which eta_v is taken)" version="0.1.0" generationTool="gearpump 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="GearPump" instantiationToken="{b3133fc1-4d33-588e-9f86-d2512680a7f9}" description="External gear pump, lumped parameters per tooth-space volume: gearpump reference pump (helical, 14.5 cm3/rev nominal) (z = 12; nominal displacement 14.50 cm3/rev by the single-flank formula; in dual-flank contact the chambers carry more, the output `displacement`, against which eta_v is taken)" version="0.1.0" generationTool="gearpump 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="GearPump" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -129,6 +129,7 @@
     <Float64 name="p_chamber_min" valueReference="57" description="Lowest chamber pressure, of the last completed revolution (0 before the first)" causality="output" variability="discrete" initial="calculated" declaredType="Pa (bar)"/>
     <Float64 name="mass_balance_error" valueReference="58" description="Mass balance (m_in - m_out - m_drain - change of stored mass) / m_out, of the last completed revolution (0 before the first)" causality="output" variability="discrete" initial="calculated" declaredType="1"/>
     <Float64 name="gas_fraction_max" valueReference="24" description="Largest volume fraction of released gas (dissolved gas out of solution below its saturation pressure, with the vapour in its bubbles) of any chamber, of the last completed revolution (0 before the first)" causality="output" variability="discrete" initial="calculated" declaredType="1"/>
+    <Float64 name="dp_suction_mean" valueReference="90" description="Mean pressure loss of the suction between the inlet port and the chambers: the power dissipated in the openings that join them (port and inlet-side grooves, Eq. 2-5) over the flow through them, of the last completed revolution (0 before the first)" causality="output" variability="discrete" initial="calculated" declaredType="Pa (bar)"/>
     <Float64 name="gas_release_span" valueReference="25" description="Longest shaft-angle span over which one chamber holds released gas, of the last completed revolution (0 before the first)" causality="output" variability="discrete" initial="calculated" declaredType="rad (deg)"/>
     <Float64 name="displacement" valueReference="59" description="Displacement per revolution carried by the chambers (surface tables; theoretical flow = displacement * shaft.w / (2 pi), the reference of eta_v)" causality="output" variability="discrete" initial="calculated" declaredType="m3 (cm3)"/>
     <Float64 name="displacement_nominal" valueReference="89" description="Nominal displacement of the single-flank formula 2 pi b (r_a^2 - r_w^2 - p_bt^2/12), the catalogue figure; smaller than `displacement` in dual-flank contact, whose chambers also carry the pocket behind the second contact" causality="output" variability="discrete" initial="calculated" declaredType="m3 (cm3)"/>
@@ -163,13 +164,12 @@
     <Float64 name="fluid.alpha_mu" valueReference="106" description="Viscosity-pressure coefficient of the Barus law mu = mu0 exp(alpha p)" causality="parameter" variability="fixed" initial="exact" declaredType="1/Pa (1/bar)" start="0.0"/>
     <Float64 name="fluid.gas_fraction" valueReference="107" description="Mass of gas dissolved per mass of oil at saturation, released in equilibrium (Henry&apos;s law) below fluid.p_gas_sat" causality="parameter" variability="fixed" initial="exact" declaredType="1" start="2.94e-5"/>
     <Float64 name="fluid.p_gas_sat" valueReference="108" description="Gas saturation pressure (dissolved-gas reference pressure), absolute" causality="parameter" variability="fixed" initial="exact" declaredType="Pa (bar)" start="25000.0"/>
-    <Float64 name="gap.tip" valueReference="110" description="Radial gap between the tooth tips and the housing bore, gears centred" causality="parameter" variability="fixed" initial="exact" declaredType="m (um)" start="1.9999999999999998e-5"/>
-    <Float64 name="gap.lateral" valueReference="111" description="Axial gap between the gear side faces and each wear plate" causality="parameter" variability="fixed" initial="exact" declaredType="m (um)" start="9.999999999999999e-6"/>
-    <Float64 name="orifice.Cd_max" valueReference="120" description="Maximum discharge coefficient of the orifice law, C_d,max (Eq. 3)" causality="parameter" variability="fixed" initial="exact" declaredType="1" start="0.7"/>
-    <Float64 name="orifice.lambda_crit" valueReference="121" description="Critical flow number of the orifice law, lambda_crit (Eq. 3; 1000 is Amesim&apos;s default)" causality="parameter" variability="fixed" initial="exact" declaredType="1" start="1000.0"/>
+    <Float64 name="gap.tip" valueReference="110" description="Radial gap between tooth tips and housing bore, gears centred" causality="parameter" variability="fixed" initial="exact" declaredType="m (um)" start="1.9999999999999998e-5"/>
+    <Float64 name="gap.lateral" valueReference="111" description="Axial gap between gear side faces and each wear plate" causality="parameter" variability="fixed" initial="exact" declaredType="m (um)" start="9.999999999999999e-6"/>
+    <Float64 name="orifice.Cd_max" valueReference="120" description="Maximum discharge coefficient of the orifice law (Eq. 3)" causality="parameter" variability="fixed" initial="exact" declaredType="1" start="0.7"/>
+    <Float64 name="orifice.lambda_crit" valueReference="121" description="Critical flow number of the orifice law (Eq. 3)" causality="parameter" variability="fixed" initial="exact" declaredType="1" start="1000.0"/>
     <Float64 name="solver.rtol" valueReference="130" description="Relative tolerance of the chamber pressures (BDF error control)" causality="parameter" variability="fixed" initial="exact" declaredType="1" start="1e-6"/>
     <Float64 name="solver.table_step" valueReference="131" description="Shaft-angle spacing of the surface tables" causality="parameter" variability="fixed" initial="exact" declaredType="rad (deg)" start="0.004363323129985824"/>
-    <Float64 name="gears.flank_roughness" valueReference="140" description="RMS surface roughness of the tooth flanks: the roughness factor C_R = 50 / (50 - S) of Benedict &amp; Kelley&apos;s contact friction (S in micro-inch; 1.27 um is its pole) scales the friction coefficient. 0 = smooth flanks (C_R = 1); a ground finish of 0.4 um raises the friction by 1.46" causality="parameter" variability="fixed" initial="exact" declaredType="m (um)" start="0.0"/>
     <Boolean name="inputs.linear" valueReference="200001" description="false: inputs are held over a communication step; true: they move linearly from their previous values to the new ones over the step (one-step lag)" causality="parameter" variability="fixed" initial="exact" start="false"/>
     <Boolean name="micromotion" valueReference="200002" description="false: gear centres fixed at the bore centres; true: fmi2ExitInitializationMode converges the micromotion loop (thesis Figure 8) at the initial inputs, then the centres follow the journal centres under each revolution&apos;s mean loads with a first-order lag of one revolution" causality="parameter" variability="fixed" initial="exact" start="false"/>
     <Boolean name="outlet.tlm" valueReference="200003" description="false: the outlet port is at the pressure input outlet.p; true: transmission-line coupling, the outlet port is a control volume (initial pressure outlet.p) discharging Q = (p_port - outlet.c) / outlet.Zc into the line" causality="parameter" variability="fixed" initial="exact" start="false"/>
@@ -221,6 +221,7 @@
     <Output valueReference="57"/>
     <Output valueReference="58"/>
     <Output valueReference="24"/>
+    <Output valueReference="90"/>
     <Output valueReference="25"/>
     <Output valueReference="59"/>
     <Output valueReference="89"/>
@@ -283,6 +284,7 @@
     <InitialUnknown valueReference="57"/>
     <InitialUnknown valueReference="58"/>
     <InitialUnknown valueReference="24"/>
+    <InitialUnknown valueReference="90"/>
     <InitialUnknown valueReference="25"/>
     <InitialUnknown valueReference="59"/>
     <InitialUnknown valueReference="89"/>
