@@ -19,7 +19,13 @@ use crate::error::GeometryError;
 /// The code the tables come from: any edit of it changes the key.
 const SOURCES: &[&str] = &[
     include_str!("build.rs"),
-    include_str!("chambers.rs"),
+    include_str!("chambers/bore.rs"),
+    include_str!("chambers/edges.rs"),
+    include_str!("chambers/grooves.rs"),
+    include_str!("chambers/layout.rs"),
+    include_str!("chambers/mesh.rs"),
+    include_str!("chambers/mod.rs"),
+    include_str!("chambers/sectors.rs"),
     include_str!("dxf_input/contour.rs"),
     include_str!("dxf_input/curves.rs"),
     include_str!("dxf_input/groove.rs"),
