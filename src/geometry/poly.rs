@@ -181,209 +181,233 @@ impl Body {
 /// the true minimum by at most lambda times the distance moved (micrometres), and a contact
 /// stays a contact to within nanometres.
 pub fn link(a: &Body, b: &Body, bias: P2, lambda: f64) -> Link {
-    let obj = |p: P2, q: P2| {
-        let m = [0.5 * (p[0] + q[0]), 0.5 * (p[1] + q[1])];
-        dist(p, q) + lambda * dist(m, bias)
-    };
-    let mut best: Option<(f64, Link)> = None;
-    let mut consider = |f: f64, l: Link| {
-        if best.as_ref().is_none_or(|(bf, _)| f < *bf) {
-            best = Some((f, l));
-        }
-    };
-    let pt = |p: P2| RingPoint { edge: 0, t: 0.0, p };
     match (a, b) {
-        (Body::Point(p), Body::Point(q)) => {
-            consider(
-                0.0,
-                Link {
-                    a: pt(*p),
-                    b: pt(*q),
-                    length: dist(*p, *q),
-                },
-            );
-        }
-        (Body::Point(p), Body::Ring(r)) | (Body::Ring(r), Body::Point(p)) => {
-            let swap = matches!(a, Body::Ring(_));
-            let n = r.len();
-            for j in 0..n {
-                let (d, q, t) = point_segment(*p, r[j], r[(j + 1) % n]);
-                let rp = RingPoint { edge: j, t, p: q };
-                let l = if swap {
-                    Link {
-                        a: rp,
-                        b: pt(*p),
-                        length: d,
-                    }
-                } else {
-                    Link {
-                        a: pt(*p),
-                        b: rp,
-                        length: d,
-                    }
-                };
-                consider(obj(*p, q), l);
+        (Body::Point(p), Body::Point(q)) => Link {
+            a: lone_point(*p),
+            b: lone_point(*q),
+            length: dist(*p, *q),
+        },
+        (Body::Point(p), Body::Ring(r)) => point_ring_link(*p, r, bias, lambda),
+        (Body::Ring(r), Body::Point(p)) => {
+            let l = point_ring_link(*p, r, bias, lambda);
+            Link {
+                a: l.b,
+                b: l.a,
+                length: l.length,
             }
         }
         (Body::Ring(ra), Body::Ring(rb)) => {
-            let (na, nb) = (ra.len(), rb.len());
-            // Only the parts of each ring within reach of the other's bounding box matter.
-            let ba = a.bbox();
-            let bb = b.bbox();
-            let gap = (ba[0] - bb[2])
-                .max(bb[0] - ba[2])
-                .max(ba[1] - bb[3])
-                .max(bb[1] - ba[3])
-                .max(0.0);
-            let near = |p: P2, bx: [f64; 4], reach: f64| {
-                p[0] >= bx[0] - reach
-                    && p[0] <= bx[2] + reach
-                    && p[1] >= bx[1] - reach
-                    && p[1] <= bx[3] + reach
-            };
-            // Any crossing makes the distance zero. Two outlines that touch overlap by a
-            // hair between two crossings: the contact is the middle of that overlap along
-            // the first outline (where the closest approach would be), not either crossing,
-            // so that the contact slides continuously between touching and not touching.
-            let mut crossings: Vec<(f64, P2)> = Vec::new(); // (position along ra, point)
-            for i in 0..na {
-                let (p, q) = (ra[i], ra[(i + 1) % na]);
-                if !near(p, bb, 0.0) && !near(q, bb, 0.0) {
-                    continue;
-                }
-                for j in 0..nb {
-                    let (r, s) = (rb[j], rb[(j + 1) % nb]);
-                    if let Some((t, _)) = segment_intersection(p, q, r, s) {
-                        let x = [p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])];
-                        crossings.push((i as f64 + t, x));
-                    }
-                }
+            let (ba, bb) = (a.bbox(), b.bbox());
+            match contact_link(ra, rb, bb, bias) {
+                Some(contact) => contact,
+                None => refined(
+                    ra,
+                    rb,
+                    closest_link(ra, rb, ba, bb, bias, lambda),
+                    bias,
+                    lambda,
+                ),
             }
-            let crossing = !crossings.is_empty();
-            if crossing {
-                let (k0, &(s0, x0)) = crossings
-                    .iter()
-                    .enumerate()
-                    .min_by(|a, b| dist(a.1 .1, bias).total_cmp(&dist(b.1 .1, bias)))
-                    .expect("not empty");
-                // its partner: the nearest other crossing
-                let partner = crossings
-                    .iter()
-                    .enumerate()
-                    .filter(|(k, _)| *k != k0)
-                    .min_by(|a, b| dist(a.1 .1, x0).total_cmp(&dist(b.1 .1, x0)))
-                    .map(|(_, c)| *c);
-                let s_mid = match partner {
-                    Some((s1, _)) => {
-                        let (mut lo, mut hi) = (s0.min(s1), s0.max(s1));
-                        if hi - lo > 0.5 * na as f64 {
-                            std::mem::swap(&mut lo, &mut hi);
-                            hi += na as f64;
-                        }
-                        (0.5 * (lo + hi)).rem_euclid(na as f64)
-                    }
-                    None => s0,
-                };
-                let edge = (s_mid.floor() as usize).min(na - 1);
-                let t = s_mid - edge as f64;
-                let (p, q) = (ra[edge], ra[(edge + 1) % na]);
+        }
+    }
+}
+
+/// A point body as the end of a link.
+fn lone_point(p: P2) -> RingPoint {
+    RingPoint { edge: 0, t: 0.0, p }
+}
+
+/// The objective of a candidate segment [p, q]: |pq| + lambda |mid(pq) - bias|.
+fn tie_broken_length(p: P2, q: P2, bias: P2, lambda: f64) -> f64 {
+    let m = [0.5 * (p[0] + q[0]), 0.5 * (p[1] + q[1])];
+    dist(p, q) + lambda * dist(m, bias)
+}
+
+/// The candidate link of least objective so far (the first of equal ones).
+#[derive(Default)]
+struct Cheapest(Option<(f64, Link)>);
+
+impl Cheapest {
+    fn consider(&mut self, f: f64, l: Link) {
+        if self.0.as_ref().is_none_or(|(bf, _)| f < *bf) {
+            self.0 = Some((f, l));
+        }
+    }
+
+    fn link(self) -> Link {
+        self.0.expect("bodies are never empty").1
+    }
+}
+
+/// Within `reach` of the bounding box `bx` ([x0, y0, x1, y1]).
+fn near_box(p: P2, bx: [f64; 4], reach: f64) -> bool {
+    p[0] >= bx[0] - reach && p[0] <= bx[2] + reach && p[1] >= bx[1] - reach && p[1] <= bx[3] + reach
+}
+
+/// From point `p` to its best point on ring `r`.
+fn point_ring_link(p: P2, r: &[P2], bias: P2, lambda: f64) -> Link {
+    let mut best = Cheapest::default();
+    let n = r.len();
+    for j in 0..n {
+        let (d, q, t) = point_segment(p, r[j], r[(j + 1) % n]);
+        let l = Link {
+            a: lone_point(p),
+            b: RingPoint { edge: j, t, p: q },
+            length: d,
+        };
+        best.consider(tie_broken_length(p, q, bias, lambda), l);
+    }
+    best.link()
+}
+
+/// The contact of two rings that cross (`bb`: the bounding box of `rb`), or None.
+///
+/// Any crossing makes the distance zero. Two outlines that touch overlap by a hair between
+/// two crossings: the contact is the middle of that overlap along the first outline (where
+/// the closest approach would be), not either crossing, so that the contact slides
+/// continuously between touching and not touching.
+fn contact_link(ra: &[P2], rb: &[P2], bb: [f64; 4], bias: P2) -> Option<Link> {
+    let (na, nb) = (ra.len(), rb.len());
+    let mut crossings: Vec<(f64, P2)> = Vec::new(); // (position along ra, point)
+    for i in 0..na {
+        let (p, q) = (ra[i], ra[(i + 1) % na]);
+        if !near_box(p, bb, 0.0) && !near_box(q, bb, 0.0) {
+            continue;
+        }
+        for j in 0..nb {
+            let (r, s) = (rb[j], rb[(j + 1) % nb]);
+            if let Some((t, _)) = segment_intersection(p, q, r, s) {
                 let x = [p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])];
-                let (_, on_b) = nearest_on_ring(x, rb);
-                consider(
-                    0.0,
-                    Link {
-                        a: RingPoint { edge, t, p: x },
-                        b: on_b,
-                        length: 0.0,
+                crossings.push((i as f64 + t, x));
+            }
+        }
+    }
+    let (k0, &(s0, x0)) = crossings
+        .iter()
+        .enumerate()
+        .min_by(|a, b| dist(a.1 .1, bias).total_cmp(&dist(b.1 .1, bias)))?;
+    // its partner: the nearest other crossing
+    let partner = crossings
+        .iter()
+        .enumerate()
+        .filter(|(k, _)| *k != k0)
+        .min_by(|a, b| dist(a.1 .1, x0).total_cmp(&dist(b.1 .1, x0)))
+        .map(|(_, c)| *c);
+    let s_mid = match partner {
+        Some((s1, _)) => {
+            let (mut lo, mut hi) = (s0.min(s1), s0.max(s1));
+            if hi - lo > 0.5 * na as f64 {
+                std::mem::swap(&mut lo, &mut hi);
+                hi += na as f64;
+            }
+            (0.5 * (lo + hi)).rem_euclid(na as f64)
+        }
+        None => s0,
+    };
+    let edge = (s_mid.floor() as usize).min(na - 1);
+    let t = s_mid - edge as f64;
+    let (p, q) = (ra[edge], ra[(edge + 1) % na]);
+    let x = [p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])];
+    let (_, on_b) = nearest_on_ring(x, rb);
+    Some(Link {
+        a: RingPoint { edge, t, p: x },
+        b: on_b,
+        length: 0.0,
+    })
+}
+
+/// The best link between two rings that do not cross (bounding boxes `ba`, `bb`), on a
+/// vertex of one of them: every vertex against every edge of the other within reach.
+fn closest_link(ra: &[P2], rb: &[P2], ba: [f64; 4], bb: [f64; 4], bias: P2, lambda: f64) -> Link {
+    let (na, nb) = (ra.len(), rb.len());
+    // Only the parts of each ring within reach of the other's bounding box matter.
+    let gap = (ba[0] - bb[2])
+        .max(bb[0] - ba[2])
+        .max(ba[1] - bb[3])
+        .max(bb[1] - ba[3])
+        .max(0.0);
+    // Upper bound of the distance: any vertex pair gives one; prune beyond it.
+    let mut reach = f64::INFINITY;
+    for &p in ra.iter().step_by(8) {
+        for &q in rb.iter().step_by(8) {
+            reach = reach.min(dist(p, q));
+        }
+    }
+    // The tie-break may prefer a segment longer than the minimum by at most
+    // lambda times the size of the bodies: keep those candidates.
+    let span = (ba[2].max(bb[2]) - ba[0].min(bb[0])).hypot(ba[3].max(bb[3]) - ba[1].min(bb[1]));
+    let reach = reach.max(gap) + 2.0 * lambda * span + 1e-12;
+    let mut best = Cheapest::default();
+    for (i, &p) in ra.iter().enumerate() {
+        if !near_box(p, bb, reach) {
+            continue;
+        }
+        for j in 0..nb {
+            let (d, q, t) = point_segment(p, rb[j], rb[(j + 1) % nb]);
+            if d > reach {
+                continue;
+            }
+            best.consider(
+                tie_broken_length(p, q, bias, lambda),
+                Link {
+                    a: RingPoint { edge: i, t: 0.0, p },
+                    b: RingPoint { edge: j, t, p: q },
+                    length: d,
+                },
+            );
+        }
+    }
+    for (j, &q) in rb.iter().enumerate() {
+        if !near_box(q, ba, reach) {
+            continue;
+        }
+        for i in 0..na {
+            let (d, p, t) = point_segment(q, ra[i], ra[(i + 1) % na]);
+            if d > reach {
+                continue;
+            }
+            best.consider(
+                tie_broken_length(p, q, bias, lambda),
+                Link {
+                    a: RingPoint { edge: i, t, p },
+                    b: RingPoint {
+                        edge: j,
+                        t: 0.0,
+                        p: q,
                     },
-                );
+                    length: d,
+                },
+            );
+        }
+    }
+    best.link()
+}
+
+/// Polygon minimum distances sit on a vertex of one ring, which jumps from vertex to
+/// vertex as the bodies turn; refine to a sub-vertex position by a parabola through the
+/// objective at the vertex and its two neighbours, so that the link (and the edges it
+/// splits) slides continuously along the outline.
+fn refined(ra: &[P2], rb: &[P2], best: Link, bias: P2, lambda: f64) -> Link {
+    if best.length > 0.0 {
+        if best.a.t == 0.0 {
+            if let Some((pa, pb, len)) = refine(ra, best.a.edge, rb, bias, lambda) {
+                return Link {
+                    a: pa,
+                    b: pb,
+                    length: len,
+                };
             }
-            if !crossing {
-                // Upper bound of the distance: any vertex pair gives one; prune beyond it.
-                let mut reach = f64::INFINITY;
-                for &p in ra.iter().step_by(8) {
-                    for &q in rb.iter().step_by(8) {
-                        reach = reach.min(dist(p, q));
-                    }
-                }
-                // The tie-break may prefer a segment longer than the minimum by at most
-                // lambda times the size of the bodies: keep those candidates.
-                let span = (ba[2].max(bb[2]) - ba[0].min(bb[0]))
-                    .hypot(ba[3].max(bb[3]) - ba[1].min(bb[1]));
-                let reach = reach.max(gap) + 2.0 * lambda * span + 1e-12;
-                for (i, &p) in ra.iter().enumerate() {
-                    if !near(p, bb, reach) {
-                        continue;
-                    }
-                    for j in 0..nb {
-                        let (d, q, t) = point_segment(p, rb[j], rb[(j + 1) % nb]);
-                        if d > reach {
-                            continue;
-                        }
-                        consider(
-                            obj(p, q),
-                            Link {
-                                a: RingPoint { edge: i, t: 0.0, p },
-                                b: RingPoint { edge: j, t, p: q },
-                                length: d,
-                            },
-                        );
-                    }
-                }
-                for (j, &q) in rb.iter().enumerate() {
-                    if !near(q, ba, reach) {
-                        continue;
-                    }
-                    for i in 0..na {
-                        let (d, p, t) = point_segment(q, ra[i], ra[(i + 1) % na]);
-                        if d > reach {
-                            continue;
-                        }
-                        consider(
-                            obj(p, q),
-                            Link {
-                                a: RingPoint { edge: i, t, p },
-                                b: RingPoint {
-                                    edge: j,
-                                    t: 0.0,
-                                    p: q,
-                                },
-                                length: d,
-                            },
-                        );
-                    }
-                }
+        } else if best.b.t == 0.0 {
+            if let Some((pb, pa, len)) = refine(rb, best.b.edge, ra, bias, lambda) {
+                return Link {
+                    a: pa,
+                    b: pb,
+                    length: len,
+                };
             }
         }
     }
-    let best = best.expect("bodies are never empty").1;
-    // Polygon minimum distances sit on a vertex of one ring, which jumps from vertex to
-    // vertex as the bodies turn; refine to a sub-vertex position by a parabola through the
-    // objective at the vertex and its two neighbours, so that the link (and the edges it
-    // splits) slides continuously along the outline.
-    match (a, b) {
-        (Body::Ring(ra), Body::Ring(rb)) if best.length > 0.0 => {
-            if best.a.t == 0.0 {
-                if let Some((pa, pb, len)) = refine(ra, best.a.edge, rb, bias, lambda) {
-                    return Link {
-                        a: pa,
-                        b: pb,
-                        length: len,
-                    };
-                }
-            } else if best.b.t == 0.0 {
-                if let Some((pb, pa, len)) = refine(rb, best.b.edge, ra, bias, lambda) {
-                    return Link {
-                        a: pa,
-                        b: pb,
-                        length: len,
-                    };
-                }
-            }
-            best
-        }
-        _ => best,
-    }
+    best
 }
 
 /// Nearest point of a closed ring to p: (distance, ring point).
