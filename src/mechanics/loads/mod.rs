@@ -95,11 +95,20 @@
 //! | `sector_polar_moment` | m^4 | (2 pi / z)(r_f^4 - r_s^4) / 4 | polar moment of one root sector |
 //! | `sector_area` | m2 | (pi / z)(r_f^2 - r_s^2) | area of one root sector |
 
-use super::mesh_friction::{MeshFriction, MeshFrictionMoments};
-use super::micromotion::Bearings;
-use crate::fluid::Fluid;
-use crate::geometry::{Gear, LoadCoefficients, PeriodicTable, SurfaceTables};
-use crate::hydraulics::{Network, Operating, SmoothTable};
+//!
+//! Files: [`layout`] the tables laid out for the evaluation and their gathering, [`friction`]
+//! the gap friction of the teeth, [`losses`] the bearings' and the teeth contact's friction.
+
+mod friction;
+mod layout;
+mod losses;
+
+pub use losses::ShaftLosses;
+
+use crate::geometry::{Gear, PeriodicTable, SurfaceTables};
+use crate::hydraulics::{Network, Operating};
+use friction::ToothFriction;
+use layout::{port_rows, Displaced, Layout};
 use serde::{Deserialize, Serialize};
 
 /// Teeth per gear up to which the load evaluation keeps its per-tooth scratch on the stack
@@ -253,296 +262,10 @@ pub struct LoadModel {
     losses: Option<ShaftLosses>,
 }
 
-/// The losses of Eq. 12 beyond the pressure and gap-friction moments: the journal bearings
-/// (`bearing`) and the sliding friction of the teeth contact (`mesh_friction`). Churning
-/// is not modelled (see the module documentation).
-#[derive(Debug, Clone)]
-pub struct ShaftLosses {
-    pub bearings: Bearings,
-    pub mesh: MeshFriction,
-}
-
-impl PartialEq for ShaftLosses {
-    fn eq(&self, other: &Self) -> bool {
-        self.bearings.bearing == other.bearings.bearing && self.mesh == other.mesh
-    }
-}
-
-/// One sample of the chamber tables as the load evaluation reads them: the chamber of G's
-/// coefficients on G then on N, each (fx, fy, M, fz), the chamber of N's the same way, then
-/// the tip tables' cubic nodes (value, slope x dphi, as `SmoothTable` holds them) of the
-/// gaps, (y_G, y_N, m_G, m_N), and of the sealing lengths the same way.
-type Block = [f64; 24];
-/// Offset of the tip nodes in a [`Block`].
-const TIP: usize = 16;
-
-/// A block's own-gear part: chamber of G on G (fx, fy, M, fz), chamber of N on N, then the
-/// tip nodes as in [`Block`].
-type Own = [f64; 16];
-/// Offset of the tip nodes in an [`Own`].
-const OWN_TIP: usize = 8;
-
-/// A block's cross terms: its index in the row, chamber of G on N (fx, fy, M, fz), chamber
-/// of N on G.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct Cross {
-    block: usize,
-    coefficients: [f64; 8],
-}
-
-/// How the chambers' tables are laid out for the evaluation.
-#[derive(Debug, Clone, PartialEq)]
-enum Layout {
-    /// The pitch is `q` samples and the revolution z q samples (what `build_tables` makes),
-    /// so chamber k, which reads the reference tables k pitches earlier, reads them at the
-    /// same fraction as chamber 0, whole pitches back. Row r (0..=q) holds the z samples
-    /// r, q + r, ..., (z - 1) q + r (modulo z q) contiguously: a load evaluation reads rows
-    /// r and r + 1 (about 4.6 kB for z = 12), block (m - k) mod z for chamber k when the
-    /// shaft is at sample m q + r.
-    ///
-    /// A chamber loads the other gear only near the mesh (on the reference pump 306 of
-    /// 1440 samples): a row holds every block's own-gear part densely ([`Own`]) and the
-    /// cross terms of the blocks that have any ([`Cross`], `cross[cross_rows[r]..
-    /// cross_rows[r + 1]]`); a zero coefficient adds exactly nothing, so leaving it out
-    /// changes no sum.
-    Folded {
-        q: usize,
-        rows: Vec<Own>,
-        cross: Vec<Cross>,
-        cross_rows: Vec<usize>,
-    },
-    /// Any other sampling: every chamber locates its own position (the blocks indexed by
-    /// sample).
-    PerChamber { blocks: Vec<Block> },
-}
-
-/// The blocks of every sample of the revolution.
-fn blocks(network: &Network) -> Vec<Block> {
-    let t = &network.tables;
-    let dphi = t.dphi;
-    let tip = |table: &PeriodicTable| SmoothTable::new(table, dphi);
-    let nodes = [
-        tip(&t.drive.tip_gap),
-        tip(&t.driven.tip_gap),
-        tip(&t.drive.tip_sealing_length),
-        tip(&t.driven.tip_sealing_length),
-    ];
-    let coefficients = [
-        &t.drive.load_on_drive,
-        &t.drive.load_on_driven,
-        &t.driven.load_on_drive,
-        &t.driven.load_on_driven,
-    ];
-    (0..t.samples())
-        .map(|i| {
-            let mut b = [0.0; 24];
-            for (c, l) in coefficients.iter().enumerate() {
-                b[4 * c..4 * c + 4].copy_from_slice(&four(l, i));
-            }
-            for (c, table) in nodes.iter().enumerate() {
-                // Values and slopes of G and N side by side: (y_G, y_N, m_G, m_N).
-                let [y, m] = table.nodes()[i];
-                let o = TIP + 4 * (c / 2) + c % 2;
-                (b[o], b[o + 2]) = (y, m);
-            }
-            b
-        })
-        .collect()
-}
-
-/// (fx, fy, M, fz) at sample `i`.
-fn four(c: &LoadCoefficients, i: usize) -> [f64; 4] {
-    [
-        c.force_x.values[i],
-        c.force_y.values[i],
-        c.moment.values[i],
-        c.force_axial.values[i],
-    ]
-}
-
 fn median(values: &[f64]) -> f64 {
     let mut v = values.to_vec();
     v.sort_by(|a, b| a.total_cmp(b));
     v[v.len() / 2]
-}
-
-/// What the friction of the teeth needs at one evaluation (constants of the call).
-struct ToothFriction<'a> {
-    fluid: &'a Fluid,
-    constant_viscosity: bool,
-    face_width: f64,
-    tip_speed: f64,
-    inv_fade_length: f64,
-    lateral_gap: f64,
-    tooth_radial_extent: f64,
-    radial_force_per_pa: f64,
-    p_drain: f64,
-}
-
-/// Sums over one gear's teeth: forces as sum_k f_k (cos k pitch, sin k pitch) (turned into
-/// the fixed frame once, in `evaluate`), moments as sums of magnitudes.
-#[derive(Debug, Clone, Copy, Default)]
-struct FrictionSums {
-    tip: [f64; 2],
-    side: [f64; 2],
-    radial: [f64; 2],
-    tip_sum: f64,
-    mu_side: f64,
-    mu_radial: f64,
-}
-
-impl ToothFriction<'_> {
-    /// The friction sums of both gears' teeth, computed side by side (G, N) in two lanes:
-    /// `rotations` (cos, sin) of k pitches from tooth 0, `p` the pressures of the chambers
-    /// ahead of teeth 0..z and again chamber 0 (tooth k's chamber behind is k + 1), `gap`
-    /// and `seal` the local tip gaps and covered tip lands, `tip` scratch of z pairs.
-    #[inline]
-    fn sums(
-        &self,
-        rotations: &[[f64; 2]],
-        p: &[[f64; 2]],
-        gap: &[[f64; 2]],
-        seal: &[[f64; 2]],
-        tip: &mut [[f64; 2]],
-    ) -> [FrictionSums; 2] {
-        let z = gap.len();
-        let (p, seal, tip, rotations) = (&p[..z + 1], &seal[..z], &mut tip[..z], &rotations[..z]);
-        // Tip (Eq. 29-31): shear on the covered land, against the motion. The map first (its
-        // division vectorises), the sums after.
-        let tip_force = |gap: f64, seal: f64, dp: f64, mu: f64| {
-            // Eq. 29-30: b l_tip (mu u / h + h/2 dp / l_tip). The Poiseuille part, b h/2 dp,
-            // does not depend on the covered length; it fades out below 5 % of the land as
-            // the leakage conductance does (`tip_leakage`), so that a round-off sliver of
-            // cover does not carry the full pressure drop.
-            let fade = (seal * self.inv_fade_length).min(1.0);
-            // Eq. 29 (`leakage::gap_shear_stress` with u = 0 and with dp = 0, inlined)
-            let couette = mu * self.tip_speed / gap;
-            let poiseuille = 0.5 * gap * dp;
-            let f = self.face_width * (couette * seal + poiseuille * fade); // Eq. 30
-            if seal > 0.0 && gap > 0.0 {
-                f
-            } else {
-                0.0
-            }
-        };
-        for (k, t) in tip.iter_mut().enumerate() {
-            for l in 0..2 {
-                let (ahead, behind) = (p[k][l], p[k + 1][l]);
-                let mu = if self.constant_viscosity {
-                    self.fluid.mu_0
-                } else {
-                    self.fluid.viscosity(0.5 * (ahead + behind))
-                };
-                t[l] = tip_force(gap[k][l], seal[k][l], ahead - behind, mu);
-            }
-        }
-        let (mut tip_c, mut tip_s, mut tip_sum) = ([0.0; 2], [0.0; 2], [0.0; 2]);
-        let (mut side_c, mut side_s, mut radial_c, mut radial_s) =
-            ([0.0; 2], [0.0; 2], [0.0; 2], [0.0; 2]);
-        for (k, (f, &[ck, sk])) in tip.iter().zip(rotations).enumerate() {
-            for l in 0..2 {
-                tip_c[l] += f[l] * ck;
-                tip_s[l] += f[l] * sk;
-                tip_sum[l] += f[l];
-                // Side faces (Eq. 33-37, both plates): sum of dp (cos, sin), times
-                // h (r_a - r_f) below. Radial leakage (Eq. 38-41, 55-59) under the chamber
-                // ahead of the tooth: sum of (p - p_drain) (cos, sin).
-                let dp = p[k][l] - p[k + 1][l];
-                side_c[l] += dp * ck;
-                side_s[l] += dp * sk;
-                let dr = p[k][l] - self.p_drain;
-                radial_c[l] += dr * ck;
-                radial_s[l] += dr * sk;
-            }
-        }
-        // Eq. 34, 36-37: (h/2) dp (r_a - r_f) per face; Eq. 55, 57.
-        let side = 2.0 * 0.5 * self.lateral_gap * self.tooth_radial_extent;
-        let gear = |l: usize| {
-            let (mu_side, mu_radial) = if self.constant_viscosity {
-                (z as f64 * self.fluid.mu_0, z as f64 * self.fluid.mu_0)
-            } else {
-                (0..z).fold((0.0, 0.0), |(s, r), k| {
-                    (
-                        s + self.fluid.viscosity(0.5 * (p[k][l] + p[k + 1][l])),
-                        r + self.fluid.viscosity(0.5 * (p[k][l] + self.p_drain)),
-                    )
-                })
-            };
-            FrictionSums {
-                tip: [tip_c[l], tip_s[l]],
-                side: [side * side_c[l], side * side_s[l]],
-                radial: [
-                    self.radial_force_per_pa * radial_c[l],
-                    self.radial_force_per_pa * radial_s[l],
-                ],
-                tip_sum: tip_sum[l],
-                mu_side,
-                mu_radial,
-            }
-        };
-        [gear(0), gear(1)]
-    }
-}
-
-/// The gears' displaced centres as their tip gaps need them, (G, N) side by side:
-/// R - |e + r_a u_k| (as `Network::tip_gaps`, with the tooth directions of the evaluation).
-#[derive(Debug, Clone, Copy)]
-struct Displaced {
-    displaced: [bool; 2],
-    /// e.u_0 and sigma e.perp(u_0) [m] (sigma +1 for G, -1 for N), |e|^2 [m2].
-    along: [f64; 2],
-    across: [f64; 2],
-    e2: [f64; 2],
-    r_a: f64,
-    bore: f64,
-}
-
-impl Displaced {
-    #[inline]
-    fn new(network: &Network, tooth0: [[f64; 2]; 2]) -> Self {
-        let s = &network.tables.summary;
-        let mut d = Self {
-            displaced: [false; 2],
-            along: [0.0; 2],
-            across: [0.0; 2],
-            e2: [0.0; 2],
-            r_a: s.tip_radius_m,
-            bore: s.bore_radius_m,
-        };
-        for (l, sigma) in [(0, 1.0), (1, -1.0)] {
-            let e = network.centre_offsets[l];
-            let [c0, s0] = tooth0[l];
-            d.displaced[l] = e != [0.0, 0.0];
-            d.along[l] = e[0] * c0 + e[1] * s0;
-            d.across[l] = sigma * (e[1] * c0 - e[0] * s0);
-            d.e2[l] = e[0] * e[0] + e[1] * e[1];
-        }
-        d
-    }
-
-    /// Replace the centred gaps of the displaced gears by their local gaps.
-    #[inline]
-    fn apply(&self, rotations: &[[f64; 2]], gap: &mut [[f64; 2]]) {
-        if !(self.displaced[0] || self.displaced[1]) {
-            return;
-        }
-        for (g, &[ck, sk]) in gap.iter_mut().zip(rotations) {
-            // e.u_k = cos(k pitch) e.u_0 + sigma sin(k pitch) e.perp(u_0).
-            let reach2 = |l: usize| {
-                self.r_a * self.r_a
-                    + 2.0 * self.r_a * (ck * self.along[l] + sk * self.across[l])
-                    + self.e2[l]
-            };
-            let local = [
-                (self.bore - reach2(0).sqrt()).max(0.5e-6),
-                (self.bore - reach2(1).sqrt()).max(0.5e-6),
-            ];
-            *g = [
-                if self.displaced[0] { local[0] } else { g[0] },
-                if self.displaced[1] { local[1] } else { g[1] },
-            ];
-        }
-    }
 }
 
 impl LoadModel {
@@ -575,62 +298,8 @@ impl LoadModel {
             let (s, c) = a.sin_cos();
             [c, s]
         };
-        let n = t.samples();
-        let pitch_samples = {
-            let q = t.pitch() / t.dphi;
-            let r = q.round();
-            (r >= 1.0 && (q - r).abs() < 1e-9 * r).then_some(r as usize)
-        };
-        let blocks = blocks(network);
-        let layout = match pitch_samples {
-            Some(q) if fold && q * network.teeth == n => {
-                let (mut rows, mut cross, mut cross_rows) = (Vec::new(), Vec::new(), vec![0]);
-                for r in 0..=q {
-                    for j in 0..network.teeth {
-                        let b = &blocks[(j * q + r) % n];
-                        let mut own = [0.0; 16];
-                        own[..4].copy_from_slice(&b[..4]);
-                        own[4..8].copy_from_slice(&b[12..16]);
-                        own[OWN_TIP..].copy_from_slice(&b[TIP..]);
-                        rows.push(own);
-                        let mut coefficients = [0.0; 8];
-                        coefficients.copy_from_slice(&b[4..12]);
-                        if coefficients.iter().any(|&c| c != 0.0) {
-                            cross.push(Cross {
-                                block: j,
-                                coefficients,
-                            });
-                        }
-                    }
-                    cross_rows.push(cross.len());
-                }
-                Layout::Folded {
-                    q,
-                    rows,
-                    cross,
-                    cross_rows,
-                }
-            }
-            _ => Layout::PerChamber { blocks },
-        };
-        let ports: Vec<[f64; 16]> = (0..n)
-            .map(|i| {
-                let mut row = [0.0; 16];
-                for (c, l) in [
-                    &t.inlet_load_on_drive,
-                    &t.inlet_load_on_driven,
-                    &t.outlet_load_on_drive,
-                    &t.outlet_load_on_driven,
-                ]
-                .into_iter()
-                .enumerate()
-                {
-                    row[4 * c..4 * c + 4].copy_from_slice(&four(l, i));
-                }
-                row
-            })
-            .collect();
-        let ports = ports.iter().flatten().any(|&c| c != 0.0).then_some(ports);
+        let layout = Layout::of(network, fold);
+        let ports = port_rows(t);
         Self {
             base_radius,
             line_of_action: [alpha.sin(), -alpha.cos()],
@@ -653,12 +322,6 @@ impl LoadModel {
         }
     }
 
-    /// The same model with the bearing and teeth-contact friction in the torque.
-    pub fn with_losses(mut self, losses: ShaftLosses) -> Self {
-        self.losses = Some(losses);
-        self
-    }
-
     /// Base radius of the working line of action r_b \[m\].
     pub fn base_radius(&self) -> f64 {
         self.base_radius
@@ -677,128 +340,6 @@ impl LoadModel {
     /// Twist of the sections per unit depth Delta / b [rad/m].
     pub fn twist(&self) -> f64 {
         self.twist
-    }
-
-    /// The port pressures times their coefficients at sample `i`, (on G, on N) x (fx, fy,
-    /// M, fz), added to `acc`.
-    #[inline]
-    fn add_ports(&self, acc: &mut [f64; 8], i: usize, op: &Operating) {
-        let Some(ports) = &self.ports else {
-            return;
-        };
-        let row = &ports[i];
-        for c in 0..8 {
-            acc[c] += op.p_inlet * row[c] + op.p_outlet * row[8 + c];
-        }
-    }
-
-    /// Pressure sums (on G, on N) x (fx, fy, M, fz), and the centred tip gaps and covered
-    /// tip lands of every tooth (G's then N's) into `gap` and `seal`, with the folded
-    /// layout. Linear interpolation is linear in the samples: sum_k p_k (a_k + f (b_k -
-    /// a_k)) = A + f (B - A) with A, B the pressure-weighted sums over the two rows, so the
-    /// fraction is applied once.
-    #[allow(clippy::too_many_arguments)]
-    #[inline]
-    fn gather_folded(
-        &self,
-        (rows, cross, cross_rows): (&[Own], &[Cross], &[usize]),
-        q: usize,
-        (i, j, f): (usize, usize, f64),
-        p: &[f64],
-        op: &Operating,
-        gap: &mut [[f64; 2]],
-        seal: &mut [[f64; 2]],
-    ) -> [f64; 8] {
-        let z = self.pitch_rotations.len();
-        let (m, r) = (i / q, i % q);
-        let (row_a, row_b) = (&rows[r * z..(r + 1) * z], &rows[(r + 1) * z..(r + 2) * z]);
-        let (p, gap, seal) = (&p[..2 * z], &mut gap[..z], &mut seal[..z]);
-        let (mut sa, mut sb) = ([0.0; 8], [0.0; 8]);
-        self.add_ports(&mut sa, i, op);
-        self.add_ports(&mut sb, j, op);
-        // `SmoothTable::at`'s cubic, its basis functions once for all chambers.
-        let t2 = f * f;
-        let t3 = t2 * f;
-        let h01 = 3.0 * t2 - 2.0 * t3;
-        let (h10, h11) = (t3 - 2.0 * t2 + f, t3 - t2);
-        // Block 0 of a row is read by chamber m, block b by chamber (m - b) mod z. Tooth k
-        // reads its tip tables at chamber k's location (`Network::tip_gaps`).
-        let mut k = m;
-        for (a, b) in row_a.iter().zip(row_b) {
-            let (pg, pn) = (p[k], p[z + k]);
-            for c in 0..4 {
-                sa[c] += pg * a[c];
-                sa[4 + c] += pn * a[4 + c];
-                sb[c] += pg * b[c];
-                sb[4 + c] += pn * b[4 + c];
-            }
-            // G and N side by side.
-            let lane = |o: usize| a[o] + h01 * (b[o] - a[o]) + h10 * a[o + 2] + h11 * b[o + 2];
-            let cubic = |o: usize| [lane(o), lane(o + 1)];
-            gap[k] = cubic(OWN_TIP);
-            seal[k] = cubic(OWN_TIP + 4);
-            k = if k == 0 { z - 1 } else { k - 1 };
-        }
-        // The cross terms of rows r and r + 1: N's chamber on G, G's on N.
-        for (row, acc) in [(r, &mut sa), (r + 1, &mut sb)] {
-            for x in &cross[cross_rows[row]..cross_rows[row + 1]] {
-                let k = if m >= x.block {
-                    m - x.block
-                } else {
-                    m + z - x.block
-                };
-                let (pg, pn) = (p[k], p[z + k]);
-                for c in 0..4 {
-                    acc[c] += pn * x.coefficients[4 + c];
-                    acc[4 + c] += pg * x.coefficients[c];
-                }
-            }
-        }
-        let mut s = [0.0; 8];
-        for c in 0..8 {
-            s[c] = sa[c] + f * (sb[c] - sa[c]);
-        }
-        s
-    }
-
-    /// As [`Self::gather_folded`] for any sampling: every chamber locates itself; the gaps
-    /// with displaced centres too.
-    #[allow(clippy::too_many_arguments)]
-    fn gather_per_chamber(
-        &self,
-        blocks: &[Block],
-        network: &Network,
-        phi: f64,
-        (i, j, f): (usize, usize, f64),
-        p: &[f64],
-        op: &Operating,
-        gap: &mut [[f64; 2]],
-        seal: &mut [[f64; 2]],
-    ) -> [f64; 8] {
-        let t = &network.tables;
-        let z = network.teeth;
-        let (mut sa, mut sb) = ([0.0; 8], [0.0; 8]);
-        self.add_ports(&mut sa, i, op);
-        self.add_ports(&mut sb, j, op);
-        let mut s = [0.0; 8];
-        for c in 0..8 {
-            s[c] = sa[c] + f * (sb[c] - sa[c]);
-        }
-        for k in 0..z {
-            let loc @ (i, j, f) =
-                PeriodicTable::locate(t.samples(), t.dphi, t.chamber_phase(phi, k));
-            let (a, b) = (&blocks[i], &blocks[j]);
-            let (pg, pn) = (p[k], p[z + k]);
-            for c in 0..8 {
-                s[c] +=
-                    pg * (a[c] + f * (b[c] - a[c])) + pn * (a[8 + c] + f * (b[8 + c] - a[8 + c]));
-            }
-            for (gi, gear) in [Gear::Drive, Gear::Driven].into_iter().enumerate() {
-                gap[k][gi] = network.tip_gap(gear, k, phi, loc);
-                seal[k][gi] = network.tip_sealing_length(gear, loc);
-            }
-        }
-        s
     }
 
     /// All loads at shaft angle `phi` with chamber pressures `p` (G0..G(z-1), N0..N(z-1))
@@ -874,49 +415,8 @@ impl LoadModel {
         // Pressure loads (Eq. 14-28, 43-50, 60-62).
         let (mut g, mut nn) = (on(0), on(4));
 
-        let [chx, shx] = self.half_helix;
-        let [chp, shp] = self.half_pitch;
         for (gi, loads) in [(0, &mut g), (1, &mut nn)] {
-            let sums = &sums[gi];
-            // G turns clockwise: its tooth k + 1 is one pitch counter-clockwise of tooth k
-            // (sigma = 1), its teeth move clockwise, a resisting moment is CCW. N the
-            // opposite.
-            let (sigma, resist) = if gi == 0 { (1.0, 1.0) } else { (-1.0, -1.0) };
-            let motion_sign = -sigma;
-            // Friction directions at mid face width (the sections turn by Delta over b).
-            let [c, sn] = tooth0[gi];
-            let (c0, s0) = (
-                c * chx - motion_sign * sn * shx,
-                sn * chx + motion_sign * c * shx,
-            );
-            // sum_k f_k u_k from the sums of f_k (cos k pitch, sin k pitch), with
-            // u_k = cos(k pitch) u_0 + sigma sin(k pitch) perp(u_0).
-            let fixed = |[cs, ss]: [f64; 2]| [c0 * cs - sigma * s0 * ss, s0 * cs + sigma * c0 * ss];
-            // Against the motion, whose direction is motion_sign perp(u_k).
-            let against = |v: [f64; 2]| {
-                let w = fixed(v);
-                [motion_sign * w[1], -motion_sign * w[0]]
-            };
-            loads.tip_friction_force = against(sums.tip); // Eq. 51-52
-            loads.tip_friction_moment = resist * sums.tip_sum * s.tip_radius_m; // Eq. 31
-            if h > 0.0 {
-                loads.side_friction_force = against(sums.side); // Eq. 53-54
-                                                                // Eq. 35-37: the pressure part of a tooth, (h/2) dp (r_a^2 - r_f^2) / 2 per
-                                                                // face, sums to zero over the gear (the chambers' pressure differences
-                                                                // telescope round the gear); the Couette part is the sum of mu over the
-                                                                // teeth times the polar moment of a tooth (Eq. 33-37).
-                loads.side_friction_moment =
-                    resist * 2.0 * omega / h * sums.mu_side * self.tooth_polar_moment;
-                // Inwards, from the middles of the chambers, half a pitch ahead of the teeth
-                // (-pitch/2 for G, which turns clockwise, +pitch/2 for N). Eq. 58-59.
-                let w = fixed(sums.radial);
-                let sp = motion_sign * shp;
-                loads.radial_friction_force =
-                    [-(w[0] * chp - w[1] * sp), -(w[1] * chp + w[0] * sp)];
-                loads.radial_friction_moment =
-                    resist * 2.0 * omega / h * sums.mu_radial * self.sector_polar_moment;
-                // Eq. 38-41
-            }
+            self.add_gap_friction(loads, gi, &sums[gi], tooth0[gi], omega, h, s.tip_radius_m);
         }
         if op.omega < 0.0 {
             // Reverse rotation reverses the Couette shear; kept consistent for completeness.
@@ -966,61 +466,6 @@ impl LoadModel {
         // Eq. 66 on the base-cylinder tangent plane: F_z = -tau M_z (tau_G = -Delta/b).
         g.contact_axial = self.twist * g.contact_moment;
         nn.contact_axial = -self.twist * nn.contact_moment;
-    }
-
-    /// Bearing and teeth-contact friction (Eq. 12) on both gears, and the contact force of
-    /// N's moment balance with them, which is returned and set on both gears.
-    ///
-    /// * Bearings: each gear's two bearings under its net radial force with the contact
-    ///   force of the balance without these two losses (their own change of the contact
-    ///   force, below 2 % of it, is not fed back into the bearing loads), quasi-static:
-    ///   the eccentricity of the steady film under the instantaneous load (the squeeze
-    ///   film of a load rippling at the tooth frequency is not modelled). Film viscosity:
-    ///   the fluid's at the drain pressure, as for the journal centres (`micromotion`).
-    /// * Contact: friction coefficients at the contact force of N's balance with the
-    ///   bearings, then at the force that results; the friction moment on N enters that
-    ///   balance, which is solved exactly: A + F_t r_b + |F_t| K_N = 0 (A the other moments
-    ///   on N, K_N the friction moment per unit contact force), with the loaded flanks
-    ///   kept. Viscosity: the
-    ///   fluid's at its reference pressure (Benedict & Kelley's inlet viscosity). The
-    ///   friction force's own part of the radial loads (mu times the contact force) is not
-    ///   added to them.
-    fn add_losses(
-        &self,
-        losses: &ShaftLosses,
-        network: &Network,
-        phi: f64,
-        omega: f64,
-        g: &mut GearLoads,
-        nn: &mut GearLoads,
-    ) -> f64 {
-        let mu_bearing = network.fluid.viscosity(network.drain_pressure);
-        // Against the rotation: G turns clockwise (a CCW moment resists it), N the other way.
-        let sense = omega.signum();
-        let bearing = |gear, force| {
-            losses
-                .bearings
-                .friction_torque(gear, force, omega.abs(), mu_bearing)
-        };
-        g.bearing_friction_moment = sense * bearing(Gear::Drive, g.total_force());
-        nn.bearing_friction_moment = -sense * bearing(Gear::Driven, nn.total_force());
-        let a = nn.pressure_moment + nn.friction_moment() + nn.bearing_friction_moment;
-        // The coefficients depend on the load (logarithmically): taken at the balance
-        // without contact friction, then once more at the force that balance gives (the
-        // second pass moves F_t by about 1e-5 of itself).
-        let mut f_t = -a / self.base_radius;
-        let mut m = MeshFrictionMoments::default();
-        // Both passes read the same contacts (the shaft angle's), found once.
-        let mut mesh = losses.mesh.at(phi);
-        for _ in 0..2 {
-            let sign = f_t.signum();
-            m = mesh.moments(f_t, omega, network.fluid.mu_0);
-            f_t = -a / (self.base_radius + sign * m.on_driven);
-        }
-        g.mesh_friction_moment = f_t.abs() * m.on_drive;
-        nn.mesh_friction_moment = f_t.abs() * m.on_driven;
-        self.set_contact(g, nn, f_t);
-        f_t
     }
 }
 
