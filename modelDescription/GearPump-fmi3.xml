@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="GearPump" instantiationToken="{f2bc253f-ae81-5c1d-948a-a5ae613e6554}" description="External gear pump, lumped parameters per tooth-space volume: gearpump reference pump (helical, 14.5 cm3/rev nominal) (z = 12; nominal displacement 14.50 cm3/rev by the single-flank formula; in dual-flank contact the chambers carry more, the output `displacement`, against which eta_v is taken)" version="0.1.0" generationTool="gearpump 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="GearPump" instantiationToken="{6cbb751c-5463-5a05-999d-e8fc19a5ba29}" description="External gear pump, lumped parameters per tooth-space volume: gearpump reference pump (helical, 14.5 cm3/rev nominal) (z = 12; nominal displacement 14.50 cm3/rev by the single-flank formula; in dual-flank contact the chambers carry more, the output `displacement`, against which eta_v is taken)" version="0.1.0" generationTool="gearpump 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="GearPump" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -51,12 +51,15 @@
     <Unit name="s">
       <BaseUnit s="1"/>
     </Unit>
+    <Unit name="K">
+    </Unit>
   </UnitDefinitions>
   <TypeDefinitions>
     <Float64Type name="s" unit="s"/>
     <Float64Type name="Pa (bar)" unit="Pa" displayUnit="bar"/>
     <Float64Type name="rad/s (rev/min)" unit="rad/s" displayUnit="rev/min"/>
     <Float64Type name="Pa.s/m3" unit="Pa.s/m3"/>
+    <Float64Type name="K" unit="K"/>
     <Float64Type name="m3/s (l/min)" unit="m3/s" displayUnit="l/min"/>
     <Float64Type name="m3 (cm3)" unit="m3" displayUnit="cm3"/>
     <Float64Type name="N.m" unit="N.m"/>
@@ -84,6 +87,7 @@
     <Float64 name="shaft.w" valueReference="3" description="Driving-shaft speed, &gt;= 0 (reverse rotation is not modelled)" causality="input" variability="continuous" declaredType="rad/s (rev/min)" start="157.08"/>
     <Float64 name="outlet.c" valueReference="4" description="TLM wave variable of the line at the outlet (used when outlet.tlm): p_port = c + Zc Q" causality="input" variability="continuous" declaredType="Pa (bar)" start="20000000.0"/>
     <Float64 name="outlet.Zc" valueReference="5" description="TLM characteristic impedance of the line at the outlet (used when outlet.tlm), &gt; 0" causality="input" variability="continuous" declaredType="Pa.s/m3" start="12000000000.0"/>
+    <Float64 name="fluid.T" valueReference="6" description="Fluid temperature, read at every step: viscosity, density and bulk modulus follow (no heat balance of the pump is modelled)" causality="input" variability="continuous" declaredType="K" start="313.15"/>
     <Float64 name="outlet.Q" valueReference="10" description="Delivery flow into the outlet port at the communication point: volume delivered since the latest table sample at least one table step (solver.table_step of rotation) back, over that time (robust to the solver tolerance; the orifice flow itself with the shaft stopped)" causality="output" variability="continuous" initial="calculated" declaredType="m3/s (l/min)"/>
     <Float64 name="inlet.Q" valueReference="11" description="Suction flow from the inlet port at the communication point: volume sucked since the latest table sample at least one table step back, over that time" causality="output" variability="continuous" initial="calculated" declaredType="m3/s (l/min)"/>
     <Float64 name="outlet.Q_avg" valueReference="12" description="Delivery flow averaged over the last communication step" causality="output" variability="continuous" initial="calculated" declaredType="m3/s (l/min)"/>

@@ -59,7 +59,7 @@ fn write_description(info: &ModelInfo) -> std::io::Result<String> {
                 ])
                 .write_empty()?;
             let used: Vec<&str> = info.variables.iter().filter_map(|v| v.unit).collect();
-            write_units(w, &used)?;
+            write_units(w, &used, false)?;
             write_log_categories(w, "fmi2")?;
             write_default_experiment(w, info)?;
             w.create_element("ModelVariables")
@@ -142,7 +142,16 @@ type XmlWriter = Writer<Cursor<Vec<u8>>>;
 
 /// `<UnitDefinitions>` with the units of [`UNITS`] named in `used` (the same element in
 /// FMI 2.0 and 3.0).
-pub(super) fn write_units(w: &mut XmlWriter, used: &[&str]) -> std::io::Result<()> {
+///
+/// With `no_base_with_a_or_k` a unit with an exponent of `A` or `K` is written without its
+/// `<BaseUnit>` (which the standard makes optional): the FMI 3.0 schema of `fmi-schema`
+/// 0.8 (the Rust importer) spells those two attributes `a` and `k` and refuses the
+/// standard's `A` and `K`, so `<BaseUnit K="1"/>` would make the FMU unreadable to it.
+pub(super) fn write_units(
+    w: &mut XmlWriter,
+    used: &[&str],
+    no_base_with_a_or_k: bool,
+) -> std::io::Result<()> {
     w.create_element("UnitDefinitions")
         .write_inner_content(|w| {
             for u in UNITS.iter().filter(|u| used.contains(&u.name)) {
@@ -155,9 +164,12 @@ pub(super) fn write_units(w: &mut XmlWriter, used: &[&str]) -> std::io::Result<(
                             .filter(|(_, e)| *e != 0)
                             .map(|(n, e)| (*n, e.to_string()))
                             .collect();
-                        w.create_element("BaseUnit")
-                            .with_attributes(exps.iter().map(|(n, e)| (*n, e.as_str())))
-                            .write_empty()?;
+                        let a_or_k = exps.iter().any(|(n, _)| *n == "A" || *n == "K");
+                        if !(no_base_with_a_or_k && a_or_k) {
+                            w.create_element("BaseUnit")
+                                .with_attributes(exps.iter().map(|(n, e)| (*n, e.as_str())))
+                                .write_empty()?;
+                        }
                         for (name, factor, offset) in u.display {
                             let (f, o) = (fmt_real(*factor), fmt_real(*offset));
                             let mut e = w
