@@ -5,14 +5,19 @@
 //! every FMU instance. It is computed once per L/D and machine, stored as JSON, and every
 //! later process reads it back (a few milliseconds) and checks it as a fresh build is
 //! checked ([`BearingTable::from_films`]). The key hashes the L/D, the grid of the solve and
-//! the source text of `bearing.rs`, so a change of the Reynolds solver, its grid or the
+//! the source text of `bearing/`, so a change of the Reynolds solver, its grid or the
 //! table layout is never answered from a table of the old code.
 
 use super::bearing::{BearingError, BearingTable, FilmSolution, ReynoldsGrid};
 use crate::cache;
 
 /// The solver's source: any edit of it changes the key.
-const SOLVER_SOURCE: &str = include_str!("bearing.rs");
+const SOLVER_SOURCES: &[&str] = &[
+    include_str!("bearing/interpolation.rs"),
+    include_str!("bearing/mod.rs"),
+    include_str!("bearing/reynolds.rs"),
+    include_str!("bearing/table.rs"),
+];
 /// File-name prefix of the entries.
 const PREFIX: &str = "bearing-table-";
 /// Entries kept (one per L/D in use).
@@ -21,11 +26,11 @@ const KEEP: usize = 16;
 /// File name of the table of `l_over_d` on `grid`.
 pub fn file_name(l_over_d: f64, grid: &ReynoldsGrid) -> String {
     let grid_text = format!("{grid:?}");
-    let key = cache::key(&[
-        SOLVER_SOURCE.as_bytes(),
-        grid_text.as_bytes(),
-        &l_over_d.to_bits().to_le_bytes(),
-    ]);
+    let mut parts: Vec<&[u8]> = SOLVER_SOURCES.iter().map(|s| s.as_bytes()).collect();
+    let step = l_over_d.to_bits().to_le_bytes();
+    parts.push(grid_text.as_bytes());
+    parts.push(&step);
+    let key = cache::key(&parts);
     format!("{PREFIX}{key:016x}.json")
 }
 
