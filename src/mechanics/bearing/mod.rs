@@ -279,6 +279,7 @@ pub struct BearingOperatingPoint {
 
 #[cfg(test)]
 mod tests {
+    use super::interpolation::Pchip;
     use super::*;
 
     #[test]
