@@ -1,12 +1,11 @@
 //! The geometric stage (thesis V.1, Eq. 92-93): the exhaustive search over the Table 7
 //! grid for the minimum of TF1 + TF2, its report, and its design verified by simulation.
 
-use super::simulation::{print_point_rows, simulated, warn_where_worse};
 use super::{pump_name, write_file, OptimizeArgs};
 use gearpump::config::Plate;
 use gearpump::optimize::{
-    exhaustive_search, groove_evaluations, Design, Evaluator, MeshWindow, ObjectiveWeights,
-    ParameterSpace, PlateObjectives, SimulationSettings,
+    exhaustive_search, groove_evaluations, Design, MeshWindow, ObjectiveWeights, ParameterSpace,
+    PlateObjectives,
 };
 use gearpump::PumpDefinition;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -182,31 +181,5 @@ pub(super) fn write_geometric(
     write_file(&json_path, json.as_bytes())?;
     println!("wrote {}", toml_path.display());
     println!("wrote {}", json_path.display());
-    Ok(())
-}
-
-/// The geometric stage judges the grooves by TF1 and TF2 alone: simulate its design and the
-/// reference's at the operating points and print both, so that a design the simulation finds
-/// worse is not taken for an improvement.
-pub(super) fn verify_geometric(
-    pump: &PumpDefinition,
-    reference: &Design,
-    design: &Design,
-    settings: SimulationSettings,
-) -> Result<(), String> {
-    let evaluator = Evaluator::new(pump, settings).map_err(|e| e.to_string())?;
-    println!(
-        "simulating the reference and the geometric grooves at {} operating point(s) ...",
-        evaluator.settings.points.len()
-    );
-    let (_, ref_points) = simulated("reference", &evaluator.simulate(reference))?;
-    let (_, geo_points) = simulated("geometric", &evaluator.simulate(design))?;
-    print_point_rows(&[("reference", &ref_points), ("geometric", &geo_points)]);
-    if warn_where_worse("geometric", &ref_points, &geo_points) > 0 {
-        println!(
-            "the geometric stage does not simulate its designs: `--stage both` (the default) \
-             refines them by simulation"
-        );
-    }
     Ok(())
 }

@@ -18,8 +18,8 @@ use gearpump::optimize::{
 };
 use std::path::{Path, PathBuf};
 
-use geometric::{geometric_stage, verify_geometric, write_geometric};
-use simulation::simulation_stage;
+use geometric::{geometric_stage, write_geometric};
+use simulation::{simulation_stage, verify_geometric};
 
 /// Which stage to run.
 #[derive(Clone, Copy, PartialEq, clap::ValueEnum)]

@@ -354,3 +354,29 @@ pub(super) fn print_table8(table: &[Table8Design]) {
         }
     }
 }
+
+/// The geometric stage judges the grooves by TF1 and TF2 alone: simulate its design and the
+/// reference's at the operating points and print both, so that a design the simulation finds
+/// worse is not taken for an improvement.
+pub(super) fn verify_geometric(
+    pump: &PumpDefinition,
+    reference: &Design,
+    design: &Design,
+    settings: SimulationSettings,
+) -> Result<(), String> {
+    let evaluator = Evaluator::new(pump, settings).map_err(|e| e.to_string())?;
+    println!(
+        "simulating the reference and the geometric grooves at {} operating point(s) ...",
+        evaluator.settings.points.len()
+    );
+    let (_, ref_points) = simulated("reference", &evaluator.simulate(reference))?;
+    let (_, geo_points) = simulated("geometric", &evaluator.simulate(design))?;
+    print_point_rows(&[("reference", &ref_points), ("geometric", &geo_points)]);
+    if warn_where_worse("geometric", &ref_points, &geo_points) > 0 {
+        println!(
+            "the geometric stage does not simulate its designs: `--stage both` (the default) \
+             refines them by simulation"
+        );
+    }
+    Ok(())
+}
