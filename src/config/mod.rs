@@ -204,6 +204,21 @@ pub fn number(x: f64) -> String {
     }
 }
 
+/// Longest echoed text in a message, in characters.
+pub const ECHO_CHARS: usize = 80;
+
+/// A text as a message echoes it: whole up to [`ECHO_CHARS`] characters, else its head and
+/// its length (a 200 kB value is not printed whole).
+pub fn clip_text(text: &str) -> String {
+    let n = text.chars().count();
+    if n <= ECHO_CHARS {
+        text.to_string()
+    } else {
+        let head: String = text.chars().take(ECHO_CHARS).collect();
+        format!("{head}... ({n} characters)")
+    }
+}
+
 /// Range check used by every section: `lo <= value <= hi` (and finite).
 pub(crate) fn check_range(field: &str, value: f64, lo: f64, hi: f64) -> Result<(), ConfigError> {
     if value.is_finite() && value >= lo && value <= hi {

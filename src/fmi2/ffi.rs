@@ -160,6 +160,25 @@ macro_rules! ffi_boundary {
 }
 
 /// Refuse the call `$f` when a pointer argument is null (`$opt` is `None`), naming it.
+/// The state behind the argument `FMUstate`, or a refusal that says whether it was NULL
+/// or a pointer this instance did not hand out.
+macro_rules! require_state {
+    ($inst:ident, $f:ident, $s:expr) => {{
+        let s = $s;
+        if s.is_null() {
+            return $inst.refuse($f, "FMUstate is NULL");
+        }
+        match unsafe { state_ref($inst, s) } {
+            Some(b) => b,
+            None => return $inst.refuse($f, NOT_OURS),
+        }
+    }};
+}
+
+/// Why a non-NULL state pointer is refused.
+const NOT_OURS: &str = "FMUstate is not a state of this instance (it was taken by another \
+instance, or already freed)";
+
 macro_rules! require {
     ($inst:ident, $f:ident, $opt:expr, $what:literal) => {
         match $opt {
@@ -569,7 +588,7 @@ pub unsafe extern "C" fn fmi2GetFMUstate(
         } else {
             match unsafe { state_ref(inst, existing) } {
                 Some(b) => Some(b),
-                None => return inst.refuse(f, "*FMUstate is not NULL and not a state of this FMU"),
+                None => return inst.refuse(f, "*FMUstate is not NULL and not a state of this instance (it was taken by another instance, or already freed)"),
             }
         };
         match inst.get_fmu_state() {
@@ -597,12 +616,7 @@ const _: fmi2GetFMUstateTYPE = Some(fmi2GetFMUstate);
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status {
     ffi_boundary!(fmi2SetFMUstate, c, |inst, f| {
-        let b = require!(
-            inst,
-            f,
-            unsafe { state_ref(inst, FMUstate) },
-            "FMUstate (or not a state of this FMU)"
-        );
+        let b = require_state!(inst, f, FMUstate);
         inst.set_fmu_state(&b.state)
     })
 }
@@ -626,7 +640,7 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(
                 return Status::Ok; // nothing to free (FMI 2.0 2.1.8)
             }
             let Some(b) = (unsafe { state_ref(inst, s) }) else {
-                return inst.refuse(f, "*FMUstate is not a state of this FMU");
+                return inst.refuse(f, "*FMUstate is not a state of this instance (it was taken by another instance, or already freed)");
             };
             if inst
                 .serialize_cache
@@ -652,12 +666,7 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
     size: *mut usize,
 ) -> fmi2Status {
     ffi_boundary!(fmi2SerializedFMUstateSize, c, |inst, f| {
-        let b = require!(
-            inst,
-            f,
-            unsafe { state_ref(inst, FMUstate) },
-            "FMUstate (or not a state of this FMU)"
-        );
+        let b = require_state!(inst, f, FMUstate);
         if size.is_null() {
             return inst.refuse(f, "size is NULL");
         }
@@ -681,12 +690,7 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     size: usize,
 ) -> fmi2Status {
     ffi_boundary!(fmi2SerializeFMUstate, c, |inst, f| {
-        let b = require!(
-            inst,
-            f,
-            unsafe { state_ref(inst, FMUstate) },
-            "FMUstate (or not a state of this FMU)"
-        );
+        let b = require_state!(inst, f, FMUstate);
         let bytes = match inst.serialize_cache.take() {
             Some((p, bytes)) if p == FMUstate as usize => bytes,
             _ => match inst.serialize_fmu_state(f, &b.state) {
@@ -734,7 +738,7 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
         } else {
             match unsafe { state_ref(inst, existing) } {
                 Some(b) => Some(b),
-                None => return inst.refuse(f, "*FMUstate is not NULL and not a state of this FMU"),
+                None => return inst.refuse(f, "*FMUstate is not NULL and not a state of this instance (it was taken by another instance, or already freed)"),
             }
         };
         match inst.deserialize_fmu_state(bytes) {

@@ -286,6 +286,34 @@ impl LineFmu {
         })
     }
 
+    /// Why the line's state is outside the physical range, if it is: a pressure output
+    /// below or above the absolute pressures a pump port accepts
+    /// ([`crate::model::PORT_PRESSURE_RANGE`]; the lower bound is below the vapour
+    /// pressure), the sign of a diverging coupling (a plain coupling without a pump-end
+    /// volume).
+    fn outside_physical_range(info: &ModelInfo, line: &DeliveryLine) -> Option<String> {
+        let (lo, hi) = crate::model::PORT_PRESSURE_RANGE;
+        [
+            (line_vr::PUMP_P, line.pump_end_pressure()),
+            (line_vr::TAP_P, line.tap_pressure()),
+        ]
+        .into_iter()
+        .find(|&(_, p)| !(lo..=hi).contains(&p))
+        .map(|(vr, p)| {
+            let name = info
+                .variables
+                .iter()
+                .find(|v| v.vr == vr && v.causality == crate::variables::Causality::Output)
+                .map_or("a line pressure", |v| v.name.as_str());
+            format!(
+                "{name} = {} Pa is outside the physical range [{}, {}] Pa (absolute): the coupling diverges (a plain coupling needs a pump-end volume, or use the TLM coupling)",
+                crate::model::number(p),
+                crate::model::number(lo),
+                crate::model::number(hi)
+            )
+        })
+    }
+
     fn outputs_finite(line: &DeliveryLine) -> bool {
         let w = line.pump_end_wave();
         [
@@ -521,7 +549,7 @@ impl FmuModel for LineFmu {
             Ok(()) if !Self::outputs_finite(line) => {
                 Some("non-finite line pressure or flow".into())
             }
-            Ok(()) => None,
+            Ok(()) => Self::outside_physical_range(&self.info, line),
         };
         if let Some(message) = failure {
             *line = backup;
@@ -570,6 +598,8 @@ impl FmuModel for LineFmu {
         let (layer, line_bytes) =
             super::snapshot::decode::<Layer>(MAGIC, "DeliveryLine", &self.info.guid, bytes)?;
         Self::check_layer(&layer).map_err(|e| FmiError::Implausible(Box::new(e)))?;
+        super::snapshot::check_presence(layer.initialized, line_bytes)
+            .map_err(|e| FmiError::Implausible(Box::new(e)))?;
         let line = if let Some(line_bytes) = line_bytes {
             let mut line = DeliveryLine::new(layer.params.clone()).map_err(FmiError::LineState)?;
             line.restore_state(line_bytes)

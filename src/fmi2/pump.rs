@@ -752,6 +752,7 @@ impl FmuModel for PumpFmu {
             super::snapshot::decode::<Layer>(MAGIC, "GearPump", &self.info.guid, bytes)?;
         let implausible = |e: FmiError| FmiError::Implausible(Box::new(e));
         self.check_layer(&layer).map_err(implausible)?;
+        super::snapshot::check_presence(layer.initialized, model_bytes).map_err(implausible)?;
         let elapsed = layer.elapsed;
         let model = match model_bytes {
             Some(model_bytes) => Some(

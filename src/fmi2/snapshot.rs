@@ -85,3 +85,18 @@ pub(crate) fn decode<'a, L: DeserializeOwned>(
     }
     Ok((header.layer, header.has_model.then_some(model)))
 }
+
+/// A deserialized state holds the model's state exactly when its layer says that
+/// initialisation was left (`initialized`): a state without it would fail at the next step
+/// ("the model was not built"), one with it before initialisation is not one this FMU wrote.
+pub(crate) fn check_presence(initialized: bool, model: Option<&[u8]>) -> Result<(), FmiError> {
+    match (initialized, model.is_some()) {
+        (true, false) => Err(FmiError::Invalid(
+            "has_model = false, but the layer has initialized = true: the model's state is missing".into(),
+        )),
+        (false, true) => Err(FmiError::Invalid(
+            "has_model = true, but the layer has initialized = false: a state before initialisation holds no model".into(),
+        )),
+        _ => Ok(()),
+    }
+}

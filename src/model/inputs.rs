@@ -68,6 +68,11 @@ impl ModelParameters {
     }
 }
 
+/// Range of the absolute port pressures the model accepts (`inlet.p`, `outlet.p`) \[Pa\]:
+/// 0.01 bar (a port below it holds vapour and released gas, not a pressure a pump is fed
+/// or loaded with) to 1000 bar.
+pub const PORT_PRESSURE_RANGE: (f64, f64) = (1e3, 1e8);
+
 /// Largest shaft speed the model accepts [rad/s] (19098 rev/min): `shaft.w` and the CLI's
 /// `--speed` are checked against it.
 pub const MAX_SHAFT_SPEED: f64 = 2000.0;
@@ -100,13 +105,13 @@ impl Inputs {
         check(
             "inlet.p",
             self.p_inlet,
-            self.p_inlet >= 1e3 && self.p_inlet <= 1e8,
+            (PORT_PRESSURE_RANGE.0..=PORT_PRESSURE_RANGE.1).contains(&self.p_inlet),
             "absolute pressure in [1e3, 1e8] Pa",
         )?;
         check(
             "outlet.p",
             self.p_outlet,
-            self.p_outlet >= 1e3 && self.p_outlet <= 1e8,
+            (PORT_PRESSURE_RANGE.0..=PORT_PRESSURE_RANGE.1).contains(&self.p_outlet),
             "absolute pressure in [1e3, 1e8] Pa",
         )?;
         check(

@@ -63,7 +63,7 @@ mod state;
 mod step;
 
 pub use crate::hydraulics::outlet_tlm::OutletTlm;
-pub use inputs::{Inputs, ModelParameters, OutletCoupling, MAX_SHAFT_SPEED};
+pub use inputs::{Inputs, ModelParameters, OutletCoupling, MAX_SHAFT_SPEED, PORT_PRESSURE_RANGE};
 pub use outputs::StepOutputs;
 pub use revolution::{GearMeanLoads, RevolutionLoads, RevolutionStats, RevolutionTrace};
 pub use state::PumpState;
@@ -71,7 +71,7 @@ pub use step::{SteadyState, STALL_MEAN_STEP, STALL_WINDOW_STEPS};
 
 // What the layers above (the FMI layer) use from below the model: they import `model`
 // and `variables` only.
-pub use crate::config::{number, PumpDefinition};
+pub use crate::config::{clip_text, number, PumpDefinition};
 pub use crate::error::GeometryError;
 pub use crate::geometry::{surface_tables, SurfaceTables};
 pub use crate::mechanics::micromotion::{MicromotionMode, MicromotionReport, BEARINGS_PER_GEAR};

@@ -139,7 +139,11 @@ pub(super) struct RevolutionTracker {
     /// an interpolated point: dense output does not conserve the nonlinear stored mass).
     pub(super) balance_quadratures: [f64; 5],
     pub(super) balance_stored_mass: f64,
+    /// Extremes of the chamber pressures so far in this revolution: -inf / +inf before its
+    /// first sample, which JSON has no number for.
+    #[serde(with = "super::state::any_f64")]
     pub(super) max_p: f64,
+    #[serde(with = "super::state::any_f64")]
     pub(super) min_p: f64,
     pub(super) next_sample: u64,
     pub(super) samples_per_rev: u64,

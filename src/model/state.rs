@@ -29,6 +29,9 @@ struct Bookkeeping {
     centre_offsets: [[f64; 2]; 2],
 }
 
+/// Format of [`PortablePumpState`]: 2 holds the whole BDF state (1 held only its solution).
+const STATE_VERSION: u32 = 2;
+
 #[derive(Serialize, Deserialize)]
 struct PortablePumpState {
     version: u32,
@@ -75,8 +78,9 @@ impl PumpModel {
         self.integrator.solution_into(&mut self.y);
     }
 
-    /// Save the whole state in memory; restoring it reproduces the continuation bit for bit.
-    pub fn save_state(&mut self) -> PumpState {
+    /// Save the whole state in memory (nothing of the live run changes); restoring it
+    /// reproduces the continuation bit for bit.
+    pub fn save_state(&self) -> PumpState {
         let rest = self.bookkeeping();
         PumpState {
             checkpoint: self.integrator.checkpoint(),
@@ -91,15 +95,13 @@ impl PumpModel {
         Ok(())
     }
 
-    /// Serialize the state to bytes (JSON). The live solver is restarted from the same point
-    /// so that this run and one restored from the bytes continue identically.
-    pub fn serialize_state(&mut self) -> Vec<u8> {
-        let solver = self.integrator.make_portable();
-        lock(&self.shared).linearised_at = None;
+    /// Serialize the state to bytes (JSON). Nothing of the live run changes; a model
+    /// restored from the bytes continues as this one does, bit for bit.
+    pub fn serialize_state(&self) -> Vec<u8> {
         let portable = PortablePumpState {
-            version: 1,
+            version: STATE_VERSION,
             nstates: self.integrator.nstates(),
-            solver,
+            solver: self.integrator.portable(),
             rest: self.bookkeeping(),
         };
         serde_json::to_vec(&portable).expect("the model state always serialises")
@@ -109,7 +111,7 @@ impl PumpModel {
     pub fn deserialize_state(&mut self, bytes: &[u8]) -> Result<(), ModelError> {
         let portable: PortablePumpState =
             serde_json::from_slice(bytes).map_err(|e| ModelError::State(e.to_string()))?;
-        if portable.version != 1 || portable.nstates != self.integrator.nstates() {
+        if portable.version != STATE_VERSION || portable.nstates != self.integrator.nstates() {
             return Err(ModelError::State(format!(
                 "state of version {} with {} states does not fit this model ({} states)",
                 portable.version,
@@ -129,10 +131,19 @@ impl PumpModel {
     /// flows; offsets beyond the bearing clearance put the gears through the housing.
     fn check_portable(&self, p: &PortablePumpState) -> Result<(), String> {
         let s = &p.solver;
-        let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
-        let sound = finite(&s.y) && finite(&s.dy) && s.t.is_finite() && s.t >= 0.0;
-        if !(sound && s.h.is_finite() && s.h > 0.0) {
-            return Err("non-finite solution, negative time or a step size that is not > 0".into());
+        if !(s.is_finite() && s.t >= 0.0) {
+            return Err(
+                "solver: non-finite solution, history or step size, or a negative time".into(),
+            );
+        }
+        if !(s.h > 0.0 && s.h <= MAX_SOLVER_STEP) {
+            return Err(format!(
+                "solver.h = {:e} s: the BDF step size must be > 0 and <= {MAX_SOLVER_STEP:e} s",
+                s.h
+            ));
+        }
+        if !(1..=5).contains(&s.order) {
+            return Err(format!("solver.order = {}: BDF orders are 1 to 5", s.order));
         }
         if s.y.len() != self.y.len() {
             return Err(format!(
@@ -190,5 +201,48 @@ impl PumpModel {
             }
         }
         Ok(())
+    }
+}
+
+/// Largest BDF step size a saved state may hold \[s\]. The pump's fastest time constants
+/// are microseconds and a communication interval clips the step; a longer step is a
+/// corrupted state, which the next step would discard.
+const MAX_SOLVER_STEP: f64 = 1.0;
+
+/// Serde of an `f64` that may be infinite or NaN (JSON has no number for them): finite
+/// values as numbers, the others as the strings "inf", "-inf", "NaN".
+pub(super) mod any_f64 {
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    #[derive(Serialize, Deserialize)]
+    #[serde(untagged)]
+    enum Repr {
+        Number(f64),
+        Text(String),
+    }
+
+    pub fn serialize<S: Serializer>(v: &f64, s: S) -> Result<S::Ok, S::Error> {
+        match *v {
+            v if v.is_finite() => Repr::Number(v),
+            v if v.is_nan() => Repr::Text("NaN".into()),
+            v if v > 0.0 => Repr::Text("inf".into()),
+            _ => Repr::Text("-inf".into()),
+        }
+        .serialize(s)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+        match Repr::deserialize(d)? {
+            Repr::Number(v) => Ok(v),
+            Repr::Text(t) => match t.as_str() {
+                "inf" => Ok(f64::INFINITY),
+                "-inf" => Ok(f64::NEG_INFINITY),
+                "NaN" => Ok(f64::NAN),
+                _ => Err(serde::de::Error::custom(format!(
+                    "expected a number, \"inf\", \"-inf\" or \"NaN\", found the text {:?}",
+                    crate::model::clip_text(&t)
+                ))),
+            },
+        }
     }
 }

@@ -25,6 +25,9 @@ impl PumpModel {
             }
             .into());
         }
+        // Every interval starts from a solver rebuilt from its BDF state, as a restored one
+        // does: taking a state then changes nothing, and restoring one replays exactly.
+        self.integrator.begin_interval()?;
         self.integrator.solution_into(&mut self.y);
         let q0 = self.q0;
         self.step_start = [self.y[q0], self.y[q0 + 1]];

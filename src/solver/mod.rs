@@ -14,18 +14,24 @@
 //! life, so the two are kept together in a self-referential cell (`self_cell`, no unsafe code
 //! here).
 //!
-//! Exact save and restore: [`StiffIntegrator::checkpoint`] and [`StiffIntegrator::restore`]
-//! both go through diffsol's checkpoint path, which re-initialises the Jacobian-update logic,
-//! so that the run continued after a checkpoint and the run replayed after restoring it see
-//! the same solver internals and agree bit for bit. A serialized state ([`PortableState`])
-//! holds only the solution, its derivative, time and step size; restoring it restarts BDF at
-//! order one, and [`StiffIntegrator::make_portable`] does the same restart on the live solver so
-//! that a run and its restored copy still agree exactly.
+//! Exact save and restore without side effects (the guarantees are listed in
+//! `docs/fmu-states.md`): the solver's state that determines its continuation is split in
+//! two. The BDF state (order, step size, the Nordsieck-type history `diff`, the last step's
+//! record) is copied whole by [`StiffIntegrator::checkpoint`] (in memory) and
+//! [`StiffIntegrator::portable`] (plain values, through the patched diffsol's
+//! `BdfState::to_parts`); taking either changes nothing in the live solver. The rest - the
+//! Newton matrix and its LU factors, the Jacobian's age, the Newton convergence rate, the
+//! count of equal steps - is not copied but re-derived: [`StiffIntegrator::begin_interval`],
+//! called at every communication point, rebuilds the live solver from its own BDF state,
+//! exactly as a restore does. So the run that took no state, the one that took states and
+//! the ones restored from them (in memory or from bytes, in this or a fresh integrator)
+//! run from identical solvers after every communication point and agree bit for bit. The
+//! price is one Jacobian evaluation per communication interval.
 
 use diffsol::{
-    Bdf, BdfState, Closure, ConstantClosure, NalgebraLU, NalgebraMat, OdeBuilder,
-    OdeSolverEquations, OdeSolverMethod, OdeSolverProblem, OdeSolverState, OdeSolverStopReason,
-    UnitCallable, Vector,
+    Bdf, BdfState, BdfStateParts, BdfStepParts, Closure, ConstantClosure, NalgebraLU, NalgebraMat,
+    OdeBuilder, OdeSolverEquations, OdeSolverMethod, OdeSolverProblem, OdeSolverState,
+    OdeSolverStopReason, UnitCallable, Vector,
 };
 use serde::{Deserialize, Serialize};
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -124,19 +130,98 @@ pub struct CallCounters {
     pub jvp: AtomicU64,
 }
 
-/// A solver state that can be written to bytes and restored in another process.
+/// The record of the last BDF step of a [`PortableState`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct StepRecord {
+    pub h_ref: f64,
+    pub h: f64,
+    pub order: usize,
+    pub h_end: f64,
+    pub from_init: bool,
+}
+
+/// A solver state that can be written to bytes and restored in another process: the whole
+/// BDF state, so that the restored solver continues as the original does.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PortableState {
     pub t: f64,
     pub h: f64,
     pub y: Vec<f64>,
     pub dy: Vec<f64>,
+    /// BDF order in use (1..=5).
+    pub order: usize,
+    /// The history, one column per entry (8 columns of `y.len()` values).
+    pub diff: Vec<Vec<f64>>,
+    pub diff_initialised: bool,
+    pub last_step: Option<StepRecord>,
+    pub h_init: Option<f64>,
+    /// A restart (new inputs) is pending: the next interval starts BDF at order one.
+    pub restart_pending: bool,
 }
 
-/// An in-memory checkpoint: the whole BDF history.
+impl PortableState {
+    fn of(parts: BdfStateParts<f64>, restart_pending: bool) -> Self {
+        Self {
+            t: parts.t,
+            h: parts.h,
+            y: parts.y,
+            dy: parts.dy,
+            order: parts.order,
+            diff: parts.diff,
+            diff_initialised: parts.diff_initialised,
+            last_step: parts.last_step.map(|r| StepRecord {
+                h_ref: r.h_ref,
+                h: r.h,
+                order: r.order,
+                h_end: r.h_end,
+                from_init: r.from_init,
+            }),
+            h_init: parts.h_init,
+            restart_pending,
+        }
+    }
+
+    fn parts(&self) -> BdfStateParts<f64> {
+        BdfStateParts {
+            order: self.order,
+            diff: self.diff.clone(),
+            y: self.y.clone(),
+            dy: self.dy.clone(),
+            t: self.t,
+            h: self.h,
+            diff_initialised: self.diff_initialised,
+            last_step: self.last_step.map(|r| BdfStepParts {
+                h_ref: r.h_ref,
+                h: r.h,
+                order: r.order,
+                h_end: r.h_end,
+                from_init: r.from_init,
+            }),
+            h_init: self.h_init,
+        }
+    }
+
+    /// Every number of the state is finite.
+    pub fn is_finite(&self) -> bool {
+        let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+        let record = self
+            .last_step
+            .is_none_or(|r| r.h_ref.is_finite() && r.h.is_finite() && r.h_end.is_finite());
+        finite(&self.y)
+            && finite(&self.dy)
+            && self.diff.iter().all(|c| finite(c))
+            && self.t.is_finite()
+            && self.h.is_finite()
+            && self.h_init.is_none_or(f64::is_finite)
+            && record
+    }
+}
+
+/// An in-memory checkpoint: the whole BDF state.
 #[derive(Clone)]
 pub struct Checkpoint {
     state: BdfState<V>,
+    restart_pending: bool,
 }
 
 /// diffsol BDF bound to its problem.
@@ -146,6 +231,9 @@ pub struct StiffIntegrator {
     /// Statistics of the solver instances replaced by [`StiffIntegrator::rebuild`].
     banked: SolverStatistics,
     nstates: usize,
+    /// The solution was replaced ([`StiffIntegrator::restart`]): the next interval starts
+    /// BDF at order one from it.
+    restart_pending: bool,
 }
 
 impl StiffIntegrator {
@@ -202,6 +290,7 @@ impl StiffIntegrator {
             counters,
             banked: SolverStatistics::default(),
             nstates: n,
+            restart_pending: false,
         })
     }
 
@@ -274,7 +363,8 @@ impl StiffIntegrator {
     }
 
     /// Replace the solution after a discontinuity of the inputs: BDF restarts at order one
-    /// from `y` with the derivative `dy` evaluated with the new inputs.
+    /// from `y` with the derivative `dy` evaluated with the new inputs, when the next
+    /// interval begins.
     pub fn restart(&mut self, y: &[f64], dy: &[f64]) -> Result<(), SolverError> {
         if y.len() != self.nstates || dy.len() != self.nstates {
             return Err(SolverError::StateSize {
@@ -287,7 +377,21 @@ impl StiffIntegrator {
             st.y.batch_as_mut_slice(0).copy_from_slice(y);
             st.dy.batch_as_mut_slice(0).copy_from_slice(dy);
         });
+        self.restart_pending = true;
         Ok(())
+    }
+
+    /// Begin a communication interval: rebuild the live solver from its own BDF state (a
+    /// pending restart first re-initialises the history to order one), so that its Newton
+    /// matrix, Jacobian age and convergence estimate are those any restored copy of this
+    /// state gets. Call it before the first step of every interval.
+    pub fn begin_interval(&mut self) -> Result<(), SolverError> {
+        let mut state = self.cell.with_dependent(|_, s| s.state_clone());
+        if self.restart_pending {
+            state.initialise_diff_to_first_order();
+            self.restart_pending = false;
+        }
+        self.rebuild(state)
     }
 
     /// Statistics accumulated over this integrator's life.
@@ -313,10 +417,9 @@ impl StiffIntegrator {
         }
     }
 
-    /// Replace the solver by a fresh one (new Newton solver, no stored Jacobian) at `state`,
-    /// banking the old one's statistics. Save and restore both go through here, so the run
-    /// continued after a save and the run replayed after a restore start from identical
-    /// solvers.
+    /// Replace the solver by a fresh one (new Newton solver, Jacobian evaluated at `state`)
+    /// at `state`, banking the old one's statistics. Every interval and every restore start
+    /// here, so the live run and a restored one step from identical solvers.
     fn rebuild(&mut self, state: BdfState<V>) -> Result<(), SolverError> {
         self.banked = self.statistics();
         self.banked.rhs_evaluations = 0;
@@ -333,12 +436,12 @@ impl StiffIntegrator {
         })
     }
 
-    /// An exact in-memory checkpoint of the whole BDF history.
-    pub fn checkpoint(&mut self) -> Checkpoint {
-        let state = self.cell.with_dependent_mut(|_, s| s.checkpoint());
-        self.rebuild(state.clone())
-            .expect("a solver rebuilt from its own state always builds");
-        Checkpoint { state }
+    /// An exact in-memory copy of the BDF state (the live solver is not touched).
+    pub fn checkpoint(&self) -> Checkpoint {
+        Checkpoint {
+            state: self.cell.with_dependent(|_, s| s.state_clone()),
+            restart_pending: self.restart_pending,
+        }
     }
 
     /// Restore a checkpoint taken from this integrator (or one with the same system).
@@ -349,28 +452,22 @@ impl StiffIntegrator {
                 found: checkpoint.state.as_ref().y.len(),
             });
         }
-        self.rebuild(checkpoint.state.clone())
+        self.rebuild(checkpoint.state.clone())?;
+        self.restart_pending = checkpoint.restart_pending;
+        Ok(())
     }
 
-    /// Restart the live solver at order one from its own current point and return that
-    /// point as a portable state: a run continued from here and one restored from the
-    /// returned state in a fresh integrator agree exactly.
-    pub fn make_portable(&mut self) -> PortableState {
-        let portable = self.cell.with_dependent(|_, s| {
-            let st = s.state();
-            PortableState {
-                t: st.t,
-                h: st.h,
-                y: st.y.batch_as_slice(0).to_vec(),
-                dy: st.dy.batch_as_slice(0).to_vec(),
-            }
+    /// The BDF state as plain values (the live solver is not touched).
+    pub fn portable(&self) -> PortableState {
+        let parts = self.cell.with_dependent(|_, s| {
+            s.state_clone()
+                .to_parts()
+                .expect("the problem has no sensitivities or integrated outputs")
         });
-        self.restore_portable(&portable)
-            .expect("a state taken from this integrator fits it");
-        portable
+        PortableState::of(parts, self.restart_pending)
     }
 
-    /// Restore a portable state (BDF restarts at order one from it).
+    /// Restore a portable state: the solver continues as the one it was taken from.
     pub fn restore_portable(&mut self, state: &PortableState) -> Result<(), SolverError> {
         if state.y.len() != self.nstates || state.dy.len() != self.nstates {
             return Err(SolverError::StateSize {
@@ -378,17 +475,13 @@ impl StiffIntegrator {
                 found: state.y.len(),
             });
         }
-        let current = self.cell.with_dependent_mut(|_, s| s.checkpoint());
-        self.rebuild(current)?;
-        self.cell.with_dependent_mut(|_, s| {
-            // Writing through state_mut marks the state modified: the next step
-            // re-initialises the BDF history to first order from (y, dy, h).
-            let st = s.state_mut();
-            st.y.batch_as_mut_slice(0).copy_from_slice(&state.y);
-            st.dy.batch_as_mut_slice(0).copy_from_slice(&state.dy);
-            *st.t = state.t;
-            *st.h = state.h;
-        });
+        let mut bdf = self.cell.with_dependent(|_, s| s.state_clone());
+        bdf.set_parts(&state.parts())
+            .map_err(|e| SolverError::Setup {
+                reason: format!("the saved BDF state does not fit this system: {e}"),
+            })?;
+        self.rebuild(bdf)?;
+        self.restart_pending = state.restart_pending;
         Ok(())
     }
 }
