@@ -119,11 +119,11 @@
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="3"/>
-      <Unknown index="4"/>
-      <Unknown index="5"/>
-      <Unknown index="6"/>
-      <Unknown index="7"/>
+      <Unknown index="3" dependencies=""/>
+      <Unknown index="4" dependencies=""/>
+      <Unknown index="5" dependencies=""/>
+      <Unknown index="6" dependencies="1"/>
+      <Unknown index="7" dependencies="1"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="3"/>

@@ -569,7 +569,18 @@ fn null_pointers_wrong_guid_and_model_exchange_are_refused_without_a_crash() {
             lib.fmi2SetFMUstate(c, bogus.as_mut_ptr() as b::fmi2FMUstate),
             e
         );
-        assert_logged("raw-args", &["fmi2SetFMUstate", "not a state of this FMU"]);
+        // Said which: not NULL, but not one this instance handed out (before: "FMUstate (or
+        // not a state of this FMU) is NULL").
+        assert_logged(
+            "raw-args",
+            &[
+                "fmi2SetFMUstate",
+                "not a state of this instance",
+                "another instance",
+            ],
+        );
+        assert_eq!(lib.fmi2SetFMUstate(c, std::ptr::null_mut()), e);
+        assert_logged("raw-args", &["fmi2SetFMUstate", "FMUstate is NULL"]);
         let cat = [c"logNoSuchCategory".as_ptr()];
         assert_eq!(lib.fmi2SetDebugLogging(c, 1, 1, cat.as_ptr()), e);
         assert_logged("raw-args", &["unknown log category `logNoSuchCategory`"]);

@@ -287,12 +287,13 @@ impl LineFmu {
     }
 
     /// Why the line's state is outside the physical range, if it is: a pressure output
-    /// below or above the absolute pressures a pump port accepts
-    /// ([`crate::model::PORT_PRESSURE_RANGE`]; the lower bound is below the vapour
-    /// pressure), the sign of a diverging coupling (a plain coupling without a pump-end
-    /// volume).
+    /// below the lowest absolute pressure a pump port accepts
+    /// ([`crate::model::PORT_PRESSURE_RANGE`], below the vapour pressure), or above the
+    /// line's own pressure bound `P_MAX`: the sign of a diverging coupling (a plain
+    /// coupling without a pump-end volume). A surge above the pump's highest outlet
+    /// pressure is physics (water hammer in TLM coupling), not divergence.
     fn outside_physical_range(info: &ModelInfo, line: &DeliveryLine) -> Option<String> {
-        let (lo, hi) = crate::model::PORT_PRESSURE_RANGE;
+        let (lo, hi) = (crate::model::PORT_PRESSURE_RANGE.0, P_MAX);
         [
             (line_vr::PUMP_P, line.pump_end_pressure()),
             (line_vr::TAP_P, line.tap_pressure()),

@@ -2,7 +2,8 @@
 //!
 //! The description is generated from the variable table ([`crate::variables`]): unit
 //! definitions with display units, structured names, explicit variability on every
-//! variable, `ModelStructure` with every output under `Outputs` and, since all outputs are
+//! variable, `ModelStructure` with every output under `Outputs` (with its direct
+//! dependencies on inputs, [`DIRECT_DEPENDENCIES`]) and, since all outputs are
 //! `initial="calculated"`, under `InitialUnknowns` too (FMI 2.0 section 2.2.8), and a
 //! `DefaultExperiment`. No generation date is written, so the output is reproducible and
 //! `modelDescription/GearPump.xml` and `modelDescription/DeliveryLine.xml` can be compared
@@ -159,26 +160,39 @@ fn write_description(info: &ModelInfo) -> std::io::Result<String> {
                     .map(|(i, _)| (i + 1).to_string())
                     .collect()
             };
-            let outputs = indices(&|c| c == Causality::Output);
+            let outputs: Vec<(String, String)> = info
+                .variables
+                .iter()
+                .enumerate()
+                .filter(|(_, v)| v.causality == Causality::Output)
+                .map(|(i, v)| ((i + 1).to_string(), output_dependencies(info, &v.name)))
+                .collect();
             // FMI 2.0 section 2.2.8: the initial unknowns of Co-Simulation are the outputs
             // (all initial="calculated" here) and the calculated parameters.
             let initial_unknowns =
                 indices(&|c| c == Causality::Output || c == Causality::CalculatedParameter);
             w.create_element("ModelStructure")
                 .write_inner_content(|w| {
-                    for (section, list) in [
-                        ("Outputs", &outputs),
-                        ("InitialUnknowns", &initial_unknowns),
-                    ] {
-                        w.create_element(section).write_inner_content(|w| {
-                            for i in list {
+                    w.create_element("Outputs").write_inner_content(|w| {
+                        for (i, dependencies) in &outputs {
+                            w.create_element("Unknown")
+                                .with_attribute(("index", i.as_str()))
+                                .with_attribute(("dependencies", dependencies.as_str()))
+                                .write_empty()?;
+                        }
+                        Ok(())
+                    })?;
+                    // Initial unknowns without `dependencies`: their values at
+                    // initialisation depend on the inputs and parameters set before it.
+                    w.create_element("InitialUnknowns")
+                        .write_inner_content(|w| {
+                            for i in &initial_unknowns {
                                 w.create_element("Unknown")
                                     .with_attribute(("index", i.as_str()))
                                     .write_empty()?;
                             }
                             Ok(())
                         })?;
-                    }
                     Ok(())
                 })?;
             Ok(())
@@ -186,6 +200,37 @@ fn write_description(info: &ModelInfo) -> std::io::Result<String> {
     let mut text = String::from_utf8(w.into_inner().into_inner()).expect("quick-xml writes UTF-8");
     text.push('\n');
     Ok(text)
+}
+
+/// Outputs that depend directly on an input at a communication point (a change of the input
+/// changes the output without a step), per model: (output, inputs). Measured by perturbing
+/// each input after a step (tests/fmu_dependencies.rs): GearPump's outputs are all values
+/// of its state at the last communication point (none depends directly on an input, with
+/// either outlet coupling); DeliveryLine's wave variables of the pump end are, with
+/// `tlm.jacobi`, the line's prediction for the flow `pump.Q` set for the next step.
+const DIRECT_DEPENDENCIES: &[(&str, &str, &[&str])] = &[
+    ("DeliveryLine", "pump.c", &["pump.Q"]),
+    ("DeliveryLine", "pump.Zc", &["pump.Q"]),
+];
+
+/// The `dependencies` attribute of an output: the indices of the inputs it depends on
+/// directly ("" where it depends on none).
+fn output_dependencies(info: &ModelInfo, output: &str) -> String {
+    let inputs = DIRECT_DEPENDENCIES
+        .iter()
+        .filter(|(model, o, _)| *model == info.model_name && *o == output)
+        .flat_map(|(_, _, inputs)| inputs.iter());
+    inputs
+        .map(|name| {
+            let i = info
+                .variables
+                .iter()
+                .position(|v| v.name == *name && v.causality == Causality::Input)
+                .expect("a declared dependency is an input of the model");
+            (i + 1).to_string()
+        })
+        .collect::<Vec<_>>()
+        .join(" ")
 }
 
 /// The description of the GearPump FMU for a pump definition.
