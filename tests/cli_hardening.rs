@@ -106,6 +106,40 @@ fn no_efficiency_when_not_pumping_and_values_round_trip() {
     assert!(v["micromotion_converged"].is_null(), "{v}");
 }
 
+/// At 1 rev/min and 150 bar the leakage exceeds the displacement (the mean delivery is
+/// negative): before, `simulate` printed a volumetric efficiency of -2.2 to -10.2 and a
+/// total efficiency of -10.1; now every efficiency is null and the summary says "not
+/// delivering".
+#[test]
+fn no_efficiency_when_the_leakage_exceeds_the_displacement() {
+    let args = [
+        "simulate", "--speed", "1", "--p-out", "150", "--revs", "1", "--dphi", "1",
+    ];
+    let mut cmd = gearpump();
+    cmd.args(args).arg("--json");
+    let out = run_within(cmd, 120);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(v["mean_delivery_flow_l_min"].as_f64().unwrap() < 0.0, "{v}");
+    for key in [
+        "volumetric_efficiency",
+        "hydromechanical_efficiency",
+        "total_efficiency",
+    ] {
+        assert!(v[key].is_null(), "{key}: {v}");
+    }
+    let mut cmd = gearpump();
+    cmd.args(args);
+    let out = run_within(cmd, 120);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("not delivering"), "{text}");
+    assert!(!text.contains("efficiency      -"), "{text}");
+}
+
 /// Defect 10: a closed pipe and a full disk are one-line errors, not panics (exit 101).
 #[test]
 fn a_closed_pipe_and_a_full_disk_are_one_line_errors() {

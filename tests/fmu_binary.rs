@@ -141,4 +141,9 @@ fn a_c_master_runs_both_fmus_clean_under_valgrind() {
         "valgrind or the master failed: {stderr}"
     );
     assert!(stdout.contains("pump: output") && stdout.contains("line: output"));
+    assert!(
+        stdout.contains("pump: 10 rollbacks, every replay bit for bit")
+            && stdout.contains("line: 10 rollbacks, every replay bit for bit"),
+        "{stdout}"
+    );
 }

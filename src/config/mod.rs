@@ -136,11 +136,13 @@ fn parse_error_in_words(
     message: &str,
 ) -> (String, String) {
     let plain = |m: &str| {
-        m.replace("expected u32", "expected a whole number >= 0")
-            .replace("expected f64", "expected a number")
-            .replace("expected i64", "expected a whole number")
-            .replace("expected a boolean", "expected true or false")
-            .replace("expected a string", "expected a quoted text")
+        readable(
+            &m.replace("expected u32", "expected a whole number >= 0")
+                .replace("expected f64", "expected a number")
+                .replace("expected i64", "expected a whole number")
+                .replace("expected a boolean", "expected true or false")
+                .replace("expected a string", "expected a quoted text"),
+        )
     };
     let Some(span) = span else {
         return (String::new(), plain(message));
@@ -204,6 +206,36 @@ pub fn number(x: f64) -> String {
     }
 }
 
+/// A parser's message made readable: a quoted text longer than [`ECHO_CHARS`] is cut
+/// ([`clip_text`]), a number the parser printed in full (serde writes 1e-300 as its 300
+/// digits) is in exponent form ([`number`]).
+fn readable(message: &str) -> String {
+    let mut out = String::new();
+    let mut quoted = message.split('"');
+    out.push_str(quoted.next().unwrap_or_default());
+    for (k, part) in quoted.enumerate() {
+        out.push('"');
+        // Odd pieces are inside quotes.
+        out.push_str(&if k % 2 == 0 {
+            clip_text(part)
+        } else {
+            part.to_string()
+        });
+    }
+    // Numbers between backticks (serde: "invalid type: floating point `0.000...1`").
+    let mut result = String::new();
+    for (k, part) in out.split('`').enumerate() {
+        if k > 0 {
+            result.push('`');
+        }
+        match part.parse::<f64>() {
+            Ok(x) if k % 2 == 1 && part.len() > 20 => result.push_str(&number(x)),
+            _ => result.push_str(part),
+        }
+    }
+    result
+}
+
 /// Longest echoed text in a message, in characters.
 pub const ECHO_CHARS: usize = 80;
 
@@ -254,6 +286,33 @@ pub(crate) fn check_zero_or_range(
                 number(hi)
             ),
         })
+    }
+}
+
+#[cfg(test)]
+mod message_tests {
+    use super::PumpDefinition;
+
+    /// A 200 kB text where a number belongs is not echoed whole, and 1e-300 where a whole
+    /// number belongs is printed as 1e-300, not as its 300 digits.
+    #[test]
+    fn messages_cut_echoed_text_and_print_numbers_in_exponent_form() {
+        let reference = PumpDefinition::reference().to_toml_string();
+        let long = "x".repeat(200_000);
+        let text = reference.replacen("teeth = ", &format!("teeth = \"{long}\"\n#"), 1);
+        let e = PumpDefinition::from_toml_str(&text)
+            .unwrap_err()
+            .to_string();
+        assert!(e.len() < 600, "{} characters: {}", e.len(), &e[..600]);
+        assert!(
+            e.contains("200000 characters") && e.contains("teeth"),
+            "{e}"
+        );
+        let text = reference.replacen("teeth = ", "teeth = 1e-300\n#", 1);
+        let e = PumpDefinition::from_toml_str(&text)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("1e-300") && !e.contains("00000000"), "{e}");
     }
 }
 

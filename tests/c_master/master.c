@@ -9,6 +9,7 @@
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 typedef void *C;
 typedef void *S;
@@ -120,6 +121,36 @@ static void run(const char *name, const char *guid, const char *resources, VR ou
         fprintf(stderr, "%s: output is NaN\n", name);
         exit(1);
     }
+    /* A rollback at every step, as a variable-step master does: take a state (in place),
+       step, restore it (in memory, or through bytes every other step), step again; the
+       replay must give the same output bit for bit. */
+    S roll = NULL, roll_bytes = NULL;
+    for (int k = 0; k < 10; k++, t += h) {
+        double first = 0.0, again = 0.0;
+        CHECK(get_state(c, &roll));
+        CHECK(step(c, t, h, 1));
+        CHECK(get(c, &out, 1, &first));
+        if (k % 2) {
+            size_t m = 0;
+            CHECK(size_state(c, roll, &m));
+            char *b = malloc(m);
+            CHECK(serialize(c, roll, b, m));
+            CHECK(deserialize(c, b, m, &roll_bytes));
+            free(b);
+            CHECK(set_state(c, roll_bytes));
+        } else {
+            CHECK(set_state(c, roll));
+        }
+        CHECK(step(c, t, h, 1));
+        CHECK(get(c, &out, 1, &again));
+        if (memcmp(&first, &again, sizeof first) != 0) {
+            fprintf(stderr, "%s: step %d replayed %.17g, first %.17g\n", name, k, again, first);
+            exit(1);
+        }
+    }
+    CHECK(free_state(c, &roll));
+    CHECK(free_state(c, &roll_bytes));
+    printf("%s: 10 rollbacks, every replay bit for bit\n", name);
     CHECK(get_state(c, &kept)); /* left for fmi2FreeInstance to free */
     CHECK(free_state(c, &saved));
     CHECK(free_state(c, &restored));

@@ -89,13 +89,15 @@ pub fn map(args: MapArgs) -> Result<(), String> {
     for r in &reports {
         writeln!(
             csv,
-            "{},{},{},{:.6},{:.6},{:.6},{:.6},{:.4},{:.5},{:.5},{},{},{:.3},{},{:.5},{:.5},{:.5},{:.5}",
+            "{},{},{},{:.6},{:.6},{},{:.6},{:.4},{:.5},{:.5},{},{},{:.3},{},{:.5},{:.5},{:.5},{:.5}",
             r.speed_rpm,
             r.p_in_bar,
             r.p_out_bar,
             r.mean_delivery_flow_l_min,
             r.theoretical_flow_l_min,
-            r.volumetric_efficiency,
+            // Empty where the machine does not deliver: no efficiency.
+            r.volumetric_efficiency
+                .map_or(String::new(), |e| format!("{e:.6}")),
             r.flow_nonuniformity,
             r.max_chamber_pressure_bar,
             r.min_chamber_pressure_bar,
@@ -121,7 +123,7 @@ pub fn map(args: MapArgs) -> Result<(), String> {
             points: reports
                 .iter()
                 .filter(|r| (r.speed_rpm - s).abs() < 1e-6)
-                .map(|r| (r.p_out_bar, r.volumetric_efficiency))
+                .filter_map(|r| r.volumetric_efficiency.map(|e| (r.p_out_bar, e)))
                 .collect(),
         })
         .collect();

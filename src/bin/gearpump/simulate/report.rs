@@ -25,7 +25,9 @@ pub struct PointReport {
     pub mean_delivery_flow_l_min: f64,
     pub mean_suction_flow_l_min: f64,
     pub theoretical_flow_l_min: f64,
-    pub volumetric_efficiency: f64,
+    /// Mean delivery flow / theoretical flow; None (null) when the machine does not deliver
+    /// (p_out <= p_in, or the leakage exceeds the displacement: a ratio <= 0).
+    pub volumetric_efficiency: Option<f64>,
     pub flow_nonuniformity: f64,
     pub max_chamber_pressure_bar: f64,
     pub min_chamber_pressure_bar: f64,
@@ -98,9 +100,15 @@ fn as_given(x: f64) -> f64 {
     format!("{x:.11e}").parse().unwrap_or(x)
 }
 
-/// An efficiency only where the machine pumps (p_out > p_in).
-fn pumping(inputs_p_in: f64, inputs_p_out: f64, efficiency: f64) -> Option<f64> {
-    (inputs_p_out > inputs_p_in && efficiency.is_finite()).then_some(efficiency)
+/// Whether the machine delivers: it pumps against the pressure difference (p_out > p_in)
+/// and its mean delivery exceeds the leakage (eta_v > 0).
+pub fn delivering(p_in: f64, p_out: f64, eta_v: f64) -> bool {
+    p_out > p_in && eta_v > 0.0 && eta_v.is_finite()
+}
+
+/// An efficiency only where the machine delivers.
+fn pumping(delivers: bool, efficiency: f64) -> Option<f64> {
+    (delivers && efficiency.is_finite()).then_some(efficiency)
 }
 
 fn micromotion_name(on: bool) -> &'static str {
@@ -209,6 +217,7 @@ impl PointReport {
         let rpm = as_given(REV_PER_MIN.from_si(run.omega));
         let revs = run.revolutions;
         let (p_in, p_out) = (run.p_inlet, run.p_outlet);
+        let delivers = delivering(p_in, p_out, o.real("eta_v"));
         // The bearing operating point of gear G or N where a film carries the load.
         let film = |gear: &str, name: &str, scale: fn(f64) -> f64| {
             o.boolean(&format!("{gear}.bearing.carried"))
@@ -229,7 +238,7 @@ impl PointReport {
             mean_delivery_flow_l_min: L_PER_MIN.from_si(o.real("Q_mean")),
             mean_suction_flow_l_min: L_PER_MIN.from_si(o.real("Q_suction_mean")),
             theoretical_flow_l_min: o.real("displacement") * rpm * 1e3,
-            volumetric_efficiency: o.real("eta_v"),
+            volumetric_efficiency: pumping(delivers, o.real("eta_v")),
             flow_nonuniformity: o.real("flow_nonuniformity"),
             max_chamber_pressure_bar: BAR.from_si(o.real("p_chamber_max")),
             min_chamber_pressure_bar: BAR.from_si(o.real("p_chamber_min")),
@@ -241,8 +250,8 @@ impl PointReport {
             mean_bearing_friction_torque_n_m: o.real("tau_bearing_mean"),
             mean_mesh_friction_torque_n_m: o.real("tau_mesh_mean"),
             mean_churning_torque_n_m: None,
-            hydromechanical_efficiency: pumping(p_in, p_out, o.real("eta_hm")),
-            total_efficiency: pumping(p_in, p_out, o.real("eta_total")),
+            hydromechanical_efficiency: pumping(delivers, o.real("eta_hm")),
+            total_efficiency: pumping(delivers, o.real("eta_total")),
             mean_contact_force_n: o.real("contact.F_mean"),
             drive_bearing_load_n: o.real("G.bearing.F"),
             drive_bearing_load_angle_deg: o.real("G.bearing.angle").to_degrees(),

@@ -19,10 +19,12 @@ pub fn print_human(r: &PointReport) {
         "  theoretical flow (D n)     {:10.4} L/min",
         r.theoretical_flow_l_min
     );
-    println!(
-        "  volumetric efficiency      {:10.5}",
-        r.volumetric_efficiency
-    );
+    match r.volumetric_efficiency {
+        Some(eta) => println!("  volumetric efficiency      {eta:10.5}"),
+        None => println!(
+            "  volumetric efficiency      none: not delivering (p_out <= p_in, or the leakage exceeds the displacement)"
+        ),
+    }
     println!(
         "  flow non-uniformity        {:10.5}  ((max-min)/mean, last revolution)",
         r.flow_nonuniformity
@@ -56,7 +58,7 @@ pub fn print_human(r: &PointReport) {
             println!("  efficiency hydromech./total {hm:9.4} / {total:.4}")
         }
         _ => println!(
-            "  efficiency                 none: p_out <= p_in, the machine is not pumping (driven by the pressure difference)"
+            "  efficiency                 none: not delivering (p_out <= p_in: driven by the pressure difference; or the leakage exceeds the displacement)"
         ),
     }
     println!(
