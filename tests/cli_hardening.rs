@@ -140,6 +140,24 @@ fn no_efficiency_when_the_leakage_exceeds_the_displacement() {
     assert!(!text.contains("efficiency      -"), "{text}");
 }
 
+/// A 200 kB text where a number belongs is not echoed whole (before: the whole text was in
+/// the message), and 1e-300 where a whole number belongs is printed as 1e-300, not as its
+/// 300 digits.
+#[test]
+fn messages_cut_echoed_text_and_print_numbers_in_exponent_form() {
+    use gearpump::PumpDefinition;
+    let reference = PumpDefinition::reference().to_toml_string();
+    assert!(reference.contains("teeth = "));
+    let long = "x".repeat(200_000);
+    let text = reference.replacen("teeth = ", &format!("teeth = \"{long}\"\n#"), 1);
+    let e = PumpDefinition::from_toml_str(&text).unwrap_err().to_string();
+    assert!(e.len() < 600, "{} characters: {}", e.len(), &e[..600]);
+    assert!(e.contains("200000 characters") && e.contains("teeth"), "{e}");
+    let text = reference.replacen("teeth = ", "teeth = 1e-300\n#", 1);
+    let e = PumpDefinition::from_toml_str(&text).unwrap_err().to_string();
+    assert!(e.contains("1e-300") && !e.contains("00000000"), "{e}");
+}
+
 /// Defect 10: a closed pipe and a full disk are one-line errors, not panics (exit 101).
 #[test]
 fn a_closed_pipe_and_a_full_disk_are_one_line_errors() {

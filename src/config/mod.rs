@@ -290,33 +290,6 @@ pub(crate) fn check_zero_or_range(
 }
 
 #[cfg(test)]
-mod message_tests {
-    use super::PumpDefinition;
-
-    /// A 200 kB text where a number belongs is not echoed whole, and 1e-300 where a whole
-    /// number belongs is printed as 1e-300, not as its 300 digits.
-    #[test]
-    fn messages_cut_echoed_text_and_print_numbers_in_exponent_form() {
-        let reference = PumpDefinition::reference().to_toml_string();
-        let long = "x".repeat(200_000);
-        let text = reference.replacen("teeth = ", &format!("teeth = \"{long}\"\n#"), 1);
-        let e = PumpDefinition::from_toml_str(&text)
-            .unwrap_err()
-            .to_string();
-        assert!(e.len() < 600, "{} characters: {}", e.len(), &e[..600]);
-        assert!(
-            e.contains("200000 characters") && e.contains("teeth"),
-            "{e}"
-        );
-        let text = reference.replacen("teeth = ", "teeth = 1e-300\n#", 1);
-        let e = PumpDefinition::from_toml_str(&text)
-            .unwrap_err()
-            .to_string();
-        assert!(e.contains("1e-300") && !e.contains("00000000"), "{e}");
-    }
-}
-
-#[cfg(test)]
 mod tests {
     use super::*;
 

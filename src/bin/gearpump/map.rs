@@ -141,11 +141,12 @@ pub fn map(args: MapArgs) -> Result<(), String> {
     );
     for r in &reports {
         println!(
-            "{:8.0} {:8.1} {:12.4} {:8.5} {:10.4} {:10.3} {:>8}",
+            "{:8.0} {:8.1} {:12.4} {:>8} {:10.4} {:10.3} {:>8}",
             r.speed_rpm,
             r.p_out_bar,
             r.mean_delivery_flow_l_min,
-            r.volumetric_efficiency,
+            r.volumetric_efficiency
+                .map_or("-".to_string(), |e| format!("{e:.5}")),
             r.flow_nonuniformity,
             r.mean_torque_n_m,
             r.hydromechanical_efficiency
