@@ -113,7 +113,7 @@ fn no_efficiency_when_not_pumping_and_values_round_trip() {
 #[test]
 fn no_efficiency_when_the_leakage_exceeds_the_displacement() {
     let args = [
-        "simulate", "--speed", "1", "--p-out", "150", "--revs", "1", "--dphi", "1",
+        "simulate", "--speed", "1", "--p-out", "150", "--revs", "2", "--dphi", "1",
     ];
     let mut cmd = gearpump();
     cmd.args(args).arg("--json");
@@ -150,11 +150,18 @@ fn messages_cut_echoed_text_and_print_numbers_in_exponent_form() {
     assert!(reference.contains("teeth = "));
     let long = "x".repeat(200_000);
     let text = reference.replacen("teeth = ", &format!("teeth = \"{long}\"\n#"), 1);
-    let e = PumpDefinition::from_toml_str(&text).unwrap_err().to_string();
+    let e = PumpDefinition::from_toml_str(&text)
+        .unwrap_err()
+        .to_string();
     assert!(e.len() < 600, "{} characters: {}", e.len(), &e[..600]);
-    assert!(e.contains("200000 characters") && e.contains("teeth"), "{e}");
+    assert!(
+        e.contains("200000 characters") && e.contains("teeth"),
+        "{e}"
+    );
     let text = reference.replacen("teeth = ", "teeth = 1e-300\n#", 1);
-    let e = PumpDefinition::from_toml_str(&text).unwrap_err().to_string();
+    let e = PumpDefinition::from_toml_str(&text)
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("1e-300") && !e.contains("00000000"), "{e}");
 }
 
