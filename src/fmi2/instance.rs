@@ -102,7 +102,10 @@ impl Instance {
             );
             return Err(Status::Fatal);
         }
-        Err(self.refuse(function, format!("not allowed in state {:?}", self.state)))
+        Err(self.refuse(
+            function,
+            format!("not allowed in state {}", self.state.name_for(function)),
+        ))
     }
 
     /// Called by the FFI boundary after a caught panic.
@@ -120,7 +123,11 @@ impl Instance {
     }
 
     pub fn set_debug_logging(&mut self, on: bool, categories: &[String]) -> Status {
-        let f = Function::fmi2SetDebugLogging;
+        self.set_debug_logging_as(Function::fmi2SetDebugLogging, on, categories)
+    }
+
+    /// fmi2SetDebugLogging or fmi3SetDebugLogging (`f`).
+    pub fn set_debug_logging_as(&mut self, f: Function, on: bool, categories: &[String]) -> Status {
         if let Err(s) = self.allowed(f) {
             return s;
         }
@@ -159,7 +166,17 @@ impl Instance {
         start: f64,
         stop: Option<f64>,
     ) -> Status {
-        let f = Function::fmi2SetupExperiment;
+        self.setup_experiment_as(Function::fmi2SetupExperiment, tolerance, start, stop)
+    }
+
+    /// The experiment: fmi2SetupExperiment, or the arguments of fmi3EnterInitializationMode.
+    pub fn setup_experiment_as(
+        &mut self,
+        f: Function,
+        tolerance: Option<f64>,
+        start: f64,
+        stop: Option<f64>,
+    ) -> Status {
         if let Err(s) = self.allowed(f) {
             return s;
         }
@@ -188,7 +205,11 @@ impl Instance {
     }
 
     pub fn enter_initialization_mode(&mut self) -> Status {
-        if let Err(s) = self.allowed(Function::fmi2EnterInitializationMode) {
+        self.enter_initialization_mode_as(Function::fmi2EnterInitializationMode)
+    }
+
+    pub fn enter_initialization_mode_as(&mut self, f: Function) -> Status {
+        if let Err(s) = self.allowed(f) {
             return s;
         }
         self.state = State::InitializationMode;
@@ -196,7 +217,10 @@ impl Instance {
     }
 
     pub fn exit_initialization_mode(&mut self) -> Status {
-        let f = Function::fmi2ExitInitializationMode;
+        self.exit_initialization_mode_as(Function::fmi2ExitInitializationMode)
+    }
+
+    pub fn exit_initialization_mode_as(&mut self, f: Function) -> Status {
         if let Err(s) = self.allowed(f) {
             return s;
         }
@@ -213,7 +237,11 @@ impl Instance {
     }
 
     pub fn terminate(&mut self) -> Status {
-        if let Err(s) = self.allowed(Function::fmi2Terminate) {
+        self.terminate_as(Function::fmi2Terminate)
+    }
+
+    pub fn terminate_as(&mut self, f: Function) -> Status {
+        if let Err(s) = self.allowed(f) {
             return s;
         }
         self.state = State::Terminated;
@@ -221,7 +249,10 @@ impl Instance {
     }
 
     pub fn reset(&mut self) -> Status {
-        let f = Function::fmi2Reset;
+        self.reset_as(Function::fmi2Reset)
+    }
+
+    pub fn reset_as(&mut self, f: Function) -> Status {
         if let Err(s) = self.allowed(f) {
             return s;
         }
@@ -237,7 +268,10 @@ impl Instance {
     }
 
     pub fn do_step(&mut self, current: f64, h: f64) -> Status {
-        let f = Function::fmi2DoStep;
+        self.do_step_as(Function::fmi2DoStep, current, h)
+    }
+
+    pub fn do_step_as(&mut self, f: Function, current: f64, h: f64) -> Status {
         if let Err(s) = self.allowed(f) {
             return s;
         }
@@ -256,15 +290,21 @@ impl Instance {
                 format!("currentCommunicationPoint = {current} differs from the FMU's time {t}"),
             );
         }
-        // FMI 2.0 (fmi2SetupExperiment): with stopTimeDefined, the FMU is not stepped past
-        // stopTime (within the rounding of the master's sum of steps).
+        // FMI 2.0 (fmi2SetupExperiment), FMI 3.0 (fmi3EnterInitializationMode): with
+        // stopTimeDefined, the FMU is not stepped past stopTime (within the rounding of the
+        // master's sum of steps).
         if let Some(stop) = self.stop_time {
             if current + h > stop + 1e-9 * stop.abs().max(h).max(1e-3) {
                 return self.refuse(
                     f,
                     format!(
-                        "the step from {current} by {h} ends at {}, past stopTime = {stop} of fmi2SetupExperiment",
-                        current + h
+                        "the step from {current} by {h} ends at {}, past stopTime = {stop} of {}",
+                        current + h,
+                        if f.is_fmi3() {
+                            "fmi3EnterInitializationMode"
+                        } else {
+                            "fmi2SetupExperiment"
+                        }
                     ),
                 );
             }
@@ -294,5 +334,10 @@ impl Instance {
 
     pub fn last_successful_time(&self) -> f64 {
         self.last_successful_time
+    }
+
+    /// The model's communication time \[s\] (FMI 3.0's variable `time`).
+    pub fn time(&self) -> f64 {
+        self.model.time()
     }
 }

@@ -22,7 +22,6 @@
 //! * Messages of status Warning, Discard, Error and Fatal are always sent to the logger
 //!   (categories logStatus*); `loggingOn` / fmi2SetDebugLogging switch logEvents.
 #![deny(unsafe_code)]
-#![deny(unsafe_code)]
 
 mod error;
 pub mod ffi;
@@ -33,7 +32,9 @@ pub mod line;
 pub(crate) mod mock;
 mod model;
 pub mod pump;
+pub mod pump_source;
 pub mod registry;
+mod resource_uri;
 mod snapshot;
 mod state_machine;
 mod status;

@@ -31,9 +31,10 @@
 //!   revolution. It needs shaft.w > 0 at initialisation (else fmi2Error, logged).
 //! * Mechanics outputs: the instantaneous loads of the last communication point, the
 //!   present gear-centre offsets, and per last revolution the mean torque split,
-//!   efficiencies and bearing operating points (see `variables::mechanics_outputs`).
+//!   efficiencies and bearing operating points (see `variables::pump_outputs`).
 #![forbid(unsafe_code)]
 
+use super::pump_source::{Fidelity, SourceLevel, FIDELITY_VALUES};
 use super::{FmiError, FmuModel, StepOutcome};
 use crate::model::{
     GeometryError, Inputs, MicromotionMode, MicromotionReport, ModelParameters, OutletCoupling,
@@ -57,9 +58,10 @@ pub fn surface_tables(pump: &PumpDefinition, dphi: f64) -> Result<SurfaceTables,
     crate::model::surface_tables(pump, dphi)
 }
 
-/// What evolves in the layer besides the model itself (part of every FMU state).
+/// What the FMI interface holds and evolves besides the model itself: settings, inputs
+/// and time (part of every FMU state).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-struct Layer {
+struct InterfaceState {
     overrides: BTreeMap<u32, f64>,
     linear: bool,
     pump_file: String,
@@ -67,8 +69,8 @@ struct Layer {
     tolerance: Option<f64>,
     start_time: f64,
     /// Time since `start_time` [s]: the model integrates in it, so a large start time costs
-    /// no resolution (issue 15: at startTime = 1e12 absolute times had lost 22 % of shaft.phi
-    /// over ten 1e-4 s steps, and none were taken at 1e15).
+    /// no resolution (in absolute time, startTime = 1e12 loses 22 % of shaft.phi over ten
+    /// 1e-4 s steps, and at 1e15 no step advances at all).
     elapsed: f64,
     inputs: Inputs,
     /// `outlet.tlm` and the wave variables (`outlet.c`, `outlet.Zc`) of the line.
@@ -82,6 +84,14 @@ struct Layer {
     /// What the micromotion loop did when initialisation was left.
     #[serde(default)]
     micromotion_report: Option<MicromotionReport>,
+    /// The structural parameter `fidelity` and the String parameter `sourceFile`.
+    #[serde(default)]
+    fidelity: Fidelity,
+    #[serde(default)]
+    source_file: String,
+    /// The inputs of the previous communication step (the source level's linear inputs).
+    #[serde(default)]
+    previous_inputs: Option<Inputs>,
 }
 
 /// Largest number of revolutions per iteration of the micromotion loop at initialisation
@@ -92,13 +102,13 @@ pub const MICROMOTION_REVOLUTIONS: u64 = 30;
 pub const MICROMOTION_STEADY_TOLERANCE: f64 = 1e-4;
 
 /// An FMU state. The model part is always the portable (serialized) form of
-/// [`PumpModel::serialize_state`], in memory too (issue 15, defect 5): taking it restarts the
+/// [`PumpModel::serialize_state`], in memory too: taking it restarts the
 /// live integrator at order one from the same point, and fmi2SetFMUstate and a deserialized
 /// copy restart from that point the same way, so the instance that took the state, one set
 /// to it and a fresh one given its bytes continue bit for bit. (An in-memory checkpoint kept
 /// the BDF history of the order and step in use, which the serialized form cannot carry:
 /// the original instance then continued differently from a fresh one.)
-type Snapshot = super::snapshot::Snapshot<Layer, Vec<u8>>;
+type Snapshot = super::snapshot::Snapshot<InterfaceState, Vec<u8>>;
 
 const MAGIC: &[u8; 8] = b"GPFMU01\0";
 
@@ -128,9 +138,15 @@ fn store_tables(key: String, tables: Arc<SurfaceTables>) {
     }
 }
 
-type Settings = (PumpDefinition, ModelParameters);
+/// What a model is built from: the pump definition and the model parameters, with every
+/// parameter set through FMI applied.
+#[derive(Debug, Clone, PartialEq)]
+struct Settings {
+    pump: PumpDefinition,
+    parameters: ModelParameters,
+}
 
-/// The fields of a [`Layer`] that [`PumpFmu::settings_of`] reads (besides the packaged pump,
+/// The fields of a [`InterfaceState`] that [`PumpFmu::settings_of`] reads (besides the packaged pump,
 /// fixed for the instance's life).
 #[derive(Debug, Clone, PartialEq)]
 struct SettingsSource {
@@ -142,7 +158,7 @@ struct SettingsSource {
 }
 
 impl SettingsSource {
-    fn of(layer: &Layer) -> Self {
+    fn of(layer: &InterfaceState) -> Self {
         Self {
             overrides: layer.overrides.clone(),
             file_definition: layer.file_definition.clone(),
@@ -154,7 +170,7 @@ impl SettingsSource {
 
     /// Whether `layer` holds these fields (compared in place: this runs at every output
     /// read).
-    fn is_of(&self, layer: &Layer) -> bool {
+    fn is_of(&self, layer: &InterfaceState) -> bool {
         self.overrides == layer.overrides
             && self.file_definition == layer.file_definition
             && self.tolerance.map(f64::to_bits) == layer.tolerance.map(f64::to_bits)
@@ -169,7 +185,7 @@ pub struct PumpFmu {
     table_builder: TableBuilder,
     start_inputs: Inputs,
     start_wave: (f64, f64),
-    layer: Layer,
+    layer: InterfaceState,
     model: Option<PumpModel>,
     /// Settings the live model was built with, and the layer fields they were derived
     /// from: while those fields stay the same, the settings do too.
@@ -181,6 +197,10 @@ pub struct PumpFmu {
     statistics_base: SolverStatistics,
     /// The outputs of the table and how each is read from the model.
     outputs: Vec<PumpOutput>,
+    /// The packaged source table (`resources/source.json`), if the FMU carries one.
+    source_resource: Option<PathBuf>,
+    /// The `source` / `mean` level, when `fidelity` is not `full`.
+    source: Option<SourceLevel>,
 }
 
 impl PumpFmu {
@@ -217,11 +237,73 @@ impl PumpFmu {
             built_from: None,
             events: Vec::new(),
             statistics_base: SolverStatistics::default(),
+            source_resource: None,
+            source: None,
         }
     }
 
-    fn initial_layer(inputs: Inputs, wave: (f64, f64)) -> Layer {
-        Layer {
+    /// The FMU's packaged source table, for the `source` and `mean` levels.
+    pub fn with_source_resource(mut self, path: Option<PathBuf>) -> Self {
+        self.source_resource = path;
+        self
+    }
+
+    /// The source table file of the layer: `sourceFile`, else the packaged one.
+    fn source_path(&self, layer: &InterfaceState) -> Result<PathBuf, FmiError> {
+        if !layer.source_file.is_empty() {
+            return if layer.source_file.starts_with("file:") {
+                super::resource_uri::resource_dir(&layer.source_file)
+            } else {
+                Ok(PathBuf::from(&layer.source_file))
+            };
+        }
+        self.source_resource.clone().ok_or_else(|| {
+            FmiError::Invalid(format!(
+                "fidelity = {}: this FMU carries no resources/source.json and sourceFile is empty (package one with `gearpump fmu --fidelity source --speeds .. --pressures ..`, or name a source.json of `gearpump source` in sourceFile)",
+                layer.fidelity.name()
+            ))
+        })
+    }
+
+    /// Build the source level for the present layer, unless it already is.
+    fn ensure_source(&mut self) -> Result<&mut SourceLevel, FmiError> {
+        if self.source.is_none() {
+            let path = self.source_path(&self.layer)?;
+            let pump = self.settings_of(&self.layer)?.pump;
+            let level = SourceLevel::load(&path, &pump, self.layer.fidelity, self.layer.inputs)?;
+            self.events.push(format!(
+                "fidelity = {}: Norton source of `{}`",
+                self.layer.fidelity.name(),
+                path.display()
+            ));
+            self.source = Some(level);
+        }
+        Ok(self.source.as_mut().expect("built above"))
+    }
+
+    /// The output `vr` of type `ty` at the source level.
+    fn source_output(&mut self, ty: VarType, vr: u32) -> Result<Value, FmiError> {
+        if !self
+            .outputs
+            .iter()
+            .any(|o| o.variable.ty == ty && o.variable.vr == vr)
+        {
+            return Err(FmiError::NoOutput {
+                ty: ty.xml_name(),
+                vr,
+            });
+        }
+        let inputs = self.layer.inputs;
+        let level = self.ensure_source()?;
+        Ok(match ty {
+            VarType::Real => Value::Real(level.real(vr, inputs)),
+            VarType::Integer => Value::Integer(level.integer(vr)),
+            _ => Value::Boolean(false),
+        })
+    }
+
+    fn initial_layer(inputs: Inputs, wave: (f64, f64)) -> InterfaceState {
+        InterfaceState {
             overrides: BTreeMap::new(),
             linear: false,
             pump_file: String::new(),
@@ -235,6 +317,9 @@ impl PumpFmu {
             initialized: false,
             micromotion: false,
             micromotion_report: None,
+            fidelity: Fidelity::Full,
+            source_file: String::new(),
+            previous_inputs: None,
         }
     }
 
@@ -243,7 +328,7 @@ impl PumpFmu {
     }
 
     /// Definition and model parameters that the layer state `layer` gives.
-    fn settings_of(&self, layer: &Layer) -> Result<Settings, FmiError> {
+    fn settings_of(&self, layer: &InterfaceState) -> Result<Settings, FmiError> {
         let mut def = layer
             .file_definition
             .clone()
@@ -275,26 +360,30 @@ impl PumpFmu {
         }
         def.validate()?;
         mp.validate()?;
-        Ok((def, mp))
+        Ok(Settings {
+            pump: def,
+            parameters: mp,
+        })
     }
 
     fn tables_for(&mut self, s: &Settings) -> Result<Arc<SurfaceTables>, FmiError> {
         // Fluid and orifice law do not enter the geometry.
-        let mut geometry = s.0.clone();
+        let mut geometry = s.pump.clone();
         geometry.fluid = Default::default();
         geometry.orifice = Default::default();
         let key = format!(
             "{:p}\n{}\n{:e}",
             self.table_builder as *const (),
             geometry.to_toml_string(),
-            s.1.table_step
+            s.parameters.table_step
         );
         if let Some(t) = cached_tables(&key) {
             return Ok(t);
         }
         let start = std::time::Instant::now();
-        let tables =
-            Arc::new((self.table_builder)(&s.0, s.1.table_step).map_err(FmiError::Tables)?);
+        let tables = Arc::new(
+            (self.table_builder)(&s.pump, s.parameters.table_step).map_err(FmiError::Tables)?,
+        );
         self.events.push(format!(
             "surface tables built: {} samples per revolution, displacement {:.4} cm3/rev, in {:.0} ms",
             tables.samples(),
@@ -307,7 +396,12 @@ impl PumpFmu {
 
     fn build_model(&mut self, s: &Settings, inputs: Inputs) -> Result<PumpModel, FmiError> {
         let tables = self.tables_for(s)?;
-        Ok(PumpModel::with_tables(&s.0, tables, s.1.clone(), inputs)?)
+        Ok(PumpModel::with_tables(
+            &s.pump,
+            tables,
+            s.parameters.clone(),
+            inputs,
+        )?)
     }
 
     /// The settings of the last build, if the layer fields they came from are still the
@@ -343,7 +437,7 @@ impl PumpFmu {
     /// untouched: checking a state being deserialized must not change the live run).
     fn with_model_for<T>(
         &mut self,
-        layer: &Layer,
+        layer: &InterfaceState,
         f: impl FnOnce(&mut PumpModel) -> Result<T, FmiError>,
     ) -> Result<T, FmiError> {
         let s = self.settings_of(layer)?;
@@ -364,6 +458,7 @@ impl PumpFmu {
         if changed && !self.layer.initialized {
             // Before the first step the chambers start from the inputs: build afresh.
             self.model = None;
+            self.source = None;
         }
         Ok(())
     }
@@ -416,7 +511,7 @@ impl PumpFmu {
             return Ok(None);
         }
         let path = if value.starts_with("file:") {
-            super::registry::resource_dir(value)?
+            super::resource_uri::resource_dir(value)?
         } else {
             PathBuf::from(value)
         };
@@ -434,6 +529,9 @@ impl PumpFmu {
     /// The output `vr` of type `ty`, read from the model as the catalogue says
     /// ([`crate::variables::pump_outputs`]).
     fn output(&mut self, ty: VarType, vr: u32) -> Result<Value, FmiError> {
+        if self.layer.fidelity != Fidelity::Full {
+            return self.source_output(ty, vr);
+        }
         let k = self
             .outputs
             .iter()
@@ -458,7 +556,7 @@ impl PumpFmu {
     /// Plausibility of the layer of a deserialized state: finite times, inputs and wave
     /// variables within the ranges their setters allow, a pump of this FMU's tooth count,
     /// parameters that pass their checks.
-    fn check_layer(&self, layer: &Layer) -> Result<(), FmiError> {
+    fn check_layer(&self, layer: &InterfaceState) -> Result<(), FmiError> {
         let t = (layer.start_time, layer.elapsed);
         if !(t.0.is_finite() && t.1.is_finite() && t.1 >= 0.0 && t.1 <= MAX_ELAPSED) {
             return Err(FmiError::Invalid(format!(
@@ -499,6 +597,14 @@ impl FmuModel for PumpFmu {
     }
 
     fn get_real(&mut self, vr: u32) -> Result<f64, FmiError> {
+        // The source level's outputs first: a master reads them at every step, and at
+        // 1e-4 s steps the searches of the parameter and output tables below cost more
+        // than the step itself.
+        if let Some(level) = &self.source {
+            if let Some(x) = level.provided(vr, self.layer.inputs) {
+                return Ok(x);
+            }
+        }
         match vr {
             vr::INLET_P => Ok(self.layer.inputs.p_inlet),
             vr::OUTLET_P => Ok(self.layer.inputs.p_outlet),
@@ -507,11 +613,11 @@ impl FmuModel for PumpFmu {
             vr::OUTLET_ZC => Ok(self.layer.wave.1),
             _ => {
                 if let Some(p) = PUMP_PARAMETERS.iter().find(|p| p.vr == vr) {
-                    if let Some((def, mp)) = self.current_settings() {
-                        return Ok((p.get)(def, mp));
+                    if let Some(s) = self.current_settings() {
+                        return Ok((p.get)(&s.pump, &s.parameters));
                     }
-                    let (def, mp) = self.settings_of(&self.layer)?;
-                    return Ok((p.get)(&def, &mp));
+                    let s = self.settings_of(&self.layer)?;
+                    return Ok((p.get)(&s.pump, &s.parameters));
                 }
                 match self.output(VarType::Real, vr)? {
                     Value::Real(x) => Ok(x),
@@ -574,16 +680,41 @@ impl FmuModel for PumpFmu {
     fn get_string(&mut self, vr: u32) -> Result<String, FmiError> {
         match vr {
             vr::PUMP_FILE => Ok(self.layer.pump_file.clone()),
+            vr::FIDELITY => Ok(self.layer.fidelity.name().to_string()),
+            vr::SOURCE_FILE => Ok(self.layer.source_file.clone()),
             _ => self.unknown("String", vr),
         }
     }
 
     fn set_string(&mut self, vr: u32, value: &str) -> Result<(), FmiError> {
+        if vr == vr::FIDELITY {
+            let Some(f) = Fidelity::parse(value) else {
+                return Err(FmiError::Invalid(format!(
+                    "parameter `fidelity` = `{}` is refused: allowed are {FIDELITY_VALUES}",
+                    value.chars().take(60).collect::<String>()
+                )));
+            };
+            self.layer.fidelity = f;
+            self.source = None;
+            return Ok(());
+        }
+        if vr == vr::SOURCE_FILE {
+            if value.len() > 4096 {
+                let head: String = value.chars().take(60).collect();
+                return Err(FmiError::PathTooLong {
+                    head,
+                    bytes: value.len(),
+                });
+            }
+            self.layer.source_file = value.to_string();
+            self.source = None;
+            return Ok(());
+        }
         if vr != vr::PUMP_FILE {
             return self.unknown("String", vr);
         }
         // A path is at most PATH_MAX (4096) bytes: a longer text is not one, and is not
-        // echoed whole into the log (issue 15: a 200 kB value was).
+        // echoed whole into the log.
         if value.len() > 4096 {
             let head: String = value.chars().take(60).collect();
             return Err(FmiError::PathTooLong {
@@ -634,6 +765,21 @@ impl FmuModel for PumpFmu {
 
     fn exit_initialization(&mut self) -> Result<(), FmiError> {
         let inputs = self.layer.inputs;
+        if self.layer.fidelity != Fidelity::Full {
+            self.ensure_source()?;
+            self.layer.initialized = true;
+            self.layer.elapsed = 0.0;
+            self.layer.previous_inputs = Some(inputs);
+            self.events.push(format!(
+                "initialised: fidelity = {}, inputs {} (inlet.p {} Pa, outlet.p {} Pa, shaft.w {} rad/s)",
+                self.layer.fidelity.name(),
+                if self.layer.linear { "linear over each step" } else { "held over each step" },
+                inputs.p_inlet,
+                inputs.p_outlet,
+                inputs.omega
+            ));
+            return Ok(());
+        }
         let micromotion = self.layer.micromotion;
         let model = self.ensure_model()?;
         let displacement = model.displacement();
@@ -679,6 +825,24 @@ impl FmuModel for PumpFmu {
     }
 
     fn do_step(&mut self, h: f64) -> Result<StepOutcome, FmiError> {
+        if let Some(level) = self.source.as_mut() {
+            let inputs = self.layer.inputs;
+            let previous = self.layer.previous_inputs.unwrap_or(inputs);
+            let tlm = self.layer.tlm.then_some(self.layer.wave);
+            return Ok(
+                match level.step(h, previous, inputs, self.layer.linear, tlm) {
+                    Ok(()) => {
+                        self.layer.elapsed += h;
+                        self.layer.previous_inputs = Some(inputs);
+                        StepOutcome::Completed
+                    }
+                    Err(e) => StepOutcome::Discarded {
+                        last_successful_time: self.layer.start_time + self.layer.elapsed,
+                        message: e.to_string(),
+                    },
+                },
+            );
+        }
         let start_time = self.layer.start_time;
         let target = self.layer.elapsed + h;
         let (inputs, linear) = (self.layer.inputs, self.layer.linear);
@@ -712,6 +876,7 @@ impl FmuModel for PumpFmu {
     fn reset(&mut self) -> Result<(), FmiError> {
         self.layer = Self::initial_layer(self.start_inputs, self.start_wave);
         self.model = None;
+        self.source = None;
         self.built = None;
         self.built_from = None;
         self.statistics_base = SolverStatistics::default();
@@ -719,8 +884,9 @@ impl FmuModel for PumpFmu {
     }
 
     fn snapshot(&mut self) -> Result<Box<dyn Any>, FmiError> {
-        let model = match (&mut self.model, self.layer.initialized) {
-            (Some(m), true) => Some(m.serialize_state()),
+        let model = match (&mut self.model, &self.source, self.layer.initialized) {
+            (_, Some(s), true) => Some(s.save()),
+            (Some(m), _, true) => Some(m.serialize_state()),
             _ => None,
         };
         Ok(Box::new(Snapshot {
@@ -732,6 +898,13 @@ impl FmuModel for PumpFmu {
     fn restore(&mut self, snapshot: &dyn Any) -> Result<(), FmiError> {
         let snap = Snapshot::of(snapshot)?;
         self.layer = snap.layer.clone();
+        if snap.layer.fidelity != Fidelity::Full {
+            self.source = None;
+            if let Some(state) = &snap.model {
+                self.ensure_source()?.restore(state)?;
+            }
+            return Ok(());
+        }
         match &snap.model {
             Some(state) => {
                 let model = self.ensure_model()?;
@@ -749,11 +922,21 @@ impl FmuModel for PumpFmu {
 
     fn deserialize(&mut self, bytes: &[u8]) -> Result<Box<dyn Any>, FmiError> {
         let (layer, model_bytes) =
-            super::snapshot::decode::<Layer>(MAGIC, "GearPump", &self.info.guid, bytes)?;
+            super::snapshot::decode::<InterfaceState>(MAGIC, "GearPump", &self.info.guid, bytes)?;
         let implausible = |e: FmiError| FmiError::Implausible(Box::new(e));
         self.check_layer(&layer).map_err(implausible)?;
         super::snapshot::check_presence(layer.initialized, model_bytes).map_err(implausible)?;
         let elapsed = layer.elapsed;
+        if layer.fidelity != Fidelity::Full {
+            let model = match model_bytes {
+                Some(b) => {
+                    SourceLevel::parse(b).map_err(implausible)?;
+                    Some(b.to_vec())
+                }
+                None => None,
+            };
+            return Ok(Box::new(Snapshot { layer, model }));
+        }
         let model = match model_bytes {
             Some(model_bytes) => Some(
                 self.with_model_for(&layer, |m| {
@@ -784,7 +967,7 @@ impl FmuModel for PumpFmu {
     }
 
     fn restore_settings(&mut self, saved: Box<dyn Any>) {
-        if let Ok(layer) = saved.downcast::<Layer>() {
+        if let Ok(layer) = saved.downcast::<InterfaceState>() {
             // A set before initialisation may have dropped the model; it is rebuilt from
             // the restored layer when next needed, as it was.
             self.layer = *layer;

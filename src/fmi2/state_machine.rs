@@ -16,6 +16,18 @@ pub enum State {
     Fatal = 1 << 8,
 }
 
+impl State {
+    /// The state's name in the messages of `function`'s standard (FMI 3.0 calls
+    /// StepComplete Step Mode and StepFailed Step Discarded).
+    pub fn name_for(self, function: Function) -> String {
+        match (function.is_fmi3(), self) {
+            (true, State::StepComplete) => "StepMode".into(),
+            (true, State::StepFailed) => "StepDiscarded".into(),
+            _ => format!("{self:?}"),
+        }
+    }
+}
+
 /// Masks of the states in which each function may be called (Reference-FMUs' masks
 /// restricted to Co-Simulation; fmi2Instantiate has no instance yet).
 pub mod mask {
@@ -91,6 +103,20 @@ pub mod mask {
     pub const DO_STEP: u32 = m(&[StepComplete]);
     pub const CANCEL_STEP: u32 = m(&[StepInProgress]);
     pub const GET_STATUS: u32 = m(&[StepComplete, StepInProgress, StepFailed, Terminated]);
+
+    // FMI 3.0 Co-Simulation without event mode (section 4.2): Step Mode is StepComplete,
+    // Step Discarded is StepFailed; there are no asynchronous steps.
+    pub const FMI3_TERMINATE: u32 = TERMINATE;
+    pub const FMI3_GET: u32 = m(&[
+        InitializationMode,
+        StepComplete,
+        StepFailed,
+        Terminated,
+        Error,
+    ]);
+    /// The functions of features this FMU does not have: callable in every state but Fatal
+    /// (they refuse with the reason).
+    pub const FMI3_NOT_PROVIDED: u32 = SET_DEBUG_LOGGING;
 }
 
 /// Declares the FMI functions that take an instance, each with the mask of the states in
@@ -98,7 +124,7 @@ pub mod mask {
 /// message and its state check (`Instance::allowed`), in the FFI boundary and here.
 macro_rules! functions {
     ($($id:ident => $mask:ident),* $(,)?) => {
-        /// An FMI 2.0 function that takes an instance.
+        /// An FMI 2.0 or FMI 3.0 function that takes an instance.
         #[allow(non_camel_case_types)]
         #[derive(Debug, Clone, Copy, PartialEq, Eq)]
         pub enum Function {
@@ -123,6 +149,12 @@ macro_rules! functions {
             /// The function of a C name.
             pub fn named(name: &str) -> Option<Function> {
                 [$(Function::$id),*].into_iter().find(|f| f.name() == name)
+            }
+
+            /// Whether it is a function of FMI 3.0 (the messages then name the states as
+            /// FMI 3.0 does).
+            pub fn is_fmi3(self) -> bool {
+                self.name().starts_with("fmi3")
             }
         }
     };
@@ -160,6 +192,77 @@ functions! {
     fmi2GetIntegerStatus => GET_STATUS,
     fmi2GetBooleanStatus => GET_STATUS,
     fmi2GetStringStatus => GET_STATUS,
+    fmi3SetDebugLogging => SET_DEBUG_LOGGING,
+    fmi3FreeInstance => FREE_INSTANCE,
+    fmi3EnterInitializationMode => ENTER_INITIALIZATION_MODE,
+    fmi3ExitInitializationMode => EXIT_INITIALIZATION_MODE,
+    fmi3Terminate => FMI3_TERMINATE,
+    fmi3Reset => RESET,
+    fmi3GetFloat64 => FMI3_GET,
+    fmi3GetUInt64 => FMI3_GET,
+    fmi3GetBoolean => FMI3_GET,
+    fmi3GetString => FMI3_GET,
+    fmi3SetFloat64 => SET,
+    fmi3SetUInt64 => SET,
+    fmi3SetBoolean => SET,
+    fmi3SetString => SET,
+    fmi3GetFloat32 => FMI3_GET,
+    fmi3GetInt8 => FMI3_GET,
+    fmi3GetUInt8 => FMI3_GET,
+    fmi3GetInt16 => FMI3_GET,
+    fmi3GetUInt16 => FMI3_GET,
+    fmi3GetInt32 => FMI3_GET,
+    fmi3GetUInt32 => FMI3_GET,
+    fmi3GetInt64 => FMI3_GET,
+    fmi3GetBinary => FMI3_GET,
+    fmi3GetClock => FMI3_GET,
+    fmi3SetFloat32 => SET,
+    fmi3SetInt8 => SET,
+    fmi3SetUInt8 => SET,
+    fmi3SetInt16 => SET,
+    fmi3SetUInt16 => SET,
+    fmi3SetInt32 => SET,
+    fmi3SetUInt32 => SET,
+    fmi3SetInt64 => SET,
+    fmi3SetBinary => SET,
+    fmi3SetClock => SET,
+    fmi3GetIntervalDecimal => FMI3_NOT_PROVIDED,
+    fmi3GetIntervalFraction => FMI3_NOT_PROVIDED,
+    fmi3GetShiftDecimal => FMI3_NOT_PROVIDED,
+    fmi3GetShiftFraction => FMI3_NOT_PROVIDED,
+    fmi3SetIntervalDecimal => FMI3_NOT_PROVIDED,
+    fmi3SetIntervalFraction => FMI3_NOT_PROVIDED,
+    fmi3SetShiftDecimal => FMI3_NOT_PROVIDED,
+    fmi3SetShiftFraction => FMI3_NOT_PROVIDED,
+    fmi3GetFMUState => FMU_STATE,
+    fmi3SetFMUState => FMU_STATE,
+    fmi3FreeFMUState => FMU_STATE,
+    fmi3SerializedFMUStateSize => FMU_STATE,
+    fmi3SerializeFMUState => FMU_STATE,
+    fmi3DeserializeFMUState => FMU_STATE,
+    fmi3DoStep => DO_STEP,
+    fmi3EnterEventMode => FMI3_NOT_PROVIDED,
+    fmi3EnterStepMode => FMI3_NOT_PROVIDED,
+    fmi3EvaluateDiscreteStates => FMI3_NOT_PROVIDED,
+    fmi3UpdateDiscreteStates => FMI3_NOT_PROVIDED,
+    fmi3EnterConfigurationMode => FMI3_NOT_PROVIDED,
+    fmi3ExitConfigurationMode => FMI3_NOT_PROVIDED,
+    fmi3GetNumberOfVariableDependencies => FMI3_NOT_PROVIDED,
+    fmi3GetVariableDependencies => FMI3_NOT_PROVIDED,
+    fmi3GetDirectionalDerivative => FMI3_NOT_PROVIDED,
+    fmi3GetAdjointDerivative => FMI3_NOT_PROVIDED,
+    fmi3GetOutputDerivatives => FMI3_NOT_PROVIDED,
+    fmi3EnterContinuousTimeMode => FMI3_NOT_PROVIDED,
+    fmi3CompletedIntegratorStep => FMI3_NOT_PROVIDED,
+    fmi3SetTime => FMI3_NOT_PROVIDED,
+    fmi3SetContinuousStates => FMI3_NOT_PROVIDED,
+    fmi3GetContinuousStateDerivatives => FMI3_NOT_PROVIDED,
+    fmi3GetEventIndicators => FMI3_NOT_PROVIDED,
+    fmi3GetContinuousStates => FMI3_NOT_PROVIDED,
+    fmi3GetNominalsOfContinuousStates => FMI3_NOT_PROVIDED,
+    fmi3GetNumberOfEventIndicators => FMI3_NOT_PROVIDED,
+    fmi3GetNumberOfContinuousStates => FMI3_NOT_PROVIDED,
+    fmi3ActivateModelPartition => FMI3_NOT_PROVIDED,
 }
 
 impl AsRef<str> for Function {

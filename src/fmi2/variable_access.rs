@@ -48,10 +48,10 @@ impl Instance {
             Err(self.refuse(
                 function,
                 format!(
-                    "`{name}` (causality {}, variability {}) cannot be set in state {:?}",
+                    "`{name}` (causality {}, variability {}) cannot be set in state {}",
                     causality.xml_name(),
                     variability.xml_name(),
-                    self.state
+                    self.state.name_for(function)
                 ),
             ))
         }
@@ -59,7 +59,7 @@ impl Instance {
 
     /// Run `get` for each value reference, accumulating the worst status; values are
     /// written only where the get succeeded.
-    fn get_each<T>(
+    pub(crate) fn get_each<T>(
         &mut self,
         function: Function,
         ty: VarType,
@@ -88,7 +88,7 @@ impl Instance {
         status
     }
 
-    fn set_each<T: Copy>(
+    pub(crate) fn set_each<T: Copy>(
         &mut self,
         function: Function,
         ty: VarType,
