@@ -86,11 +86,11 @@
     <Boolean name="tlm.jacobi" valueReference="200001" description="true for a Jacobi master (every FMU steps from the previous communication point&apos;s values, e.g. libcosim): pump.Q is then the previous step&apos;s flow and the line runs one communication step behind (outputs of the previous communication point); false for a Gauss-Seidel master (the pump steps first)" causality="parameter" variability="fixed" initial="exact" start="false"/>
   </ModelVariables>
   <ModelStructure>
-    <Output valueReference="10"/>
-    <Output valueReference="11"/>
-    <Output valueReference="12"/>
-    <Output valueReference="13"/>
-    <Output valueReference="14"/>
+    <Output valueReference="10" dependencies=""/>
+    <Output valueReference="11" dependencies=""/>
+    <Output valueReference="12" dependencies=""/>
+    <Output valueReference="13" dependencies="1"/>
+    <Output valueReference="14" dependencies="1"/>
     <InitialUnknown valueReference="10"/>
     <InitialUnknown valueReference="11"/>
     <InitialUnknown valueReference="12"/>

@@ -179,68 +179,68 @@
     </String>
   </ModelVariables>
   <ModelStructure>
-    <Output valueReference="10"/>
-    <Output valueReference="11"/>
-    <Output valueReference="12"/>
-    <Output valueReference="13"/>
-    <Output valueReference="14"/>
-    <Output valueReference="15"/>
-    <Output valueReference="16"/>
-    <Output valueReference="20"/>
-    <Output valueReference="21"/>
-    <Output valueReference="22"/>
-    <Output valueReference="23"/>
-    <Output valueReference="1000"/>
-    <Output valueReference="2000"/>
-    <Output valueReference="30"/>
-    <Output valueReference="31"/>
-    <Output valueReference="34"/>
-    <Output valueReference="32"/>
-    <Output valueReference="33"/>
-    <Output valueReference="35"/>
-    <Output valueReference="36"/>
-    <Output valueReference="37"/>
-    <Output valueReference="38"/>
-    <Output valueReference="39"/>
-    <Output valueReference="40"/>
-    <Output valueReference="41"/>
-    <Output valueReference="50"/>
-    <Output valueReference="51"/>
-    <Output valueReference="52"/>
-    <Output valueReference="80"/>
-    <Output valueReference="81"/>
-    <Output valueReference="53"/>
-    <Output valueReference="54"/>
-    <Output valueReference="55"/>
-    <Output valueReference="56"/>
-    <Output valueReference="57"/>
-    <Output valueReference="58"/>
-    <Output valueReference="24"/>
-    <Output valueReference="25"/>
-    <Output valueReference="59"/>
-    <Output valueReference="89"/>
-    <Output valueReference="60"/>
-    <Output valueReference="61"/>
-    <Output valueReference="62"/>
-    <Output valueReference="63"/>
-    <Output valueReference="64"/>
-    <Output valueReference="65"/>
-    <Output valueReference="70"/>
-    <Output valueReference="71"/>
-    <Output valueReference="72"/>
-    <Output valueReference="73"/>
-    <Output valueReference="74"/>
-    <Output valueReference="75"/>
-    <Output valueReference="100030"/>
-    <Output valueReference="100031"/>
-    <Output valueReference="100032"/>
-    <Output valueReference="100033"/>
-    <Output valueReference="100034"/>
-    <Output valueReference="100035"/>
-    <Output valueReference="200030"/>
-    <Output valueReference="200031"/>
-    <Output valueReference="200032"/>
-    <Output valueReference="200033"/>
+    <Output valueReference="10" dependencies=""/>
+    <Output valueReference="11" dependencies=""/>
+    <Output valueReference="12" dependencies=""/>
+    <Output valueReference="13" dependencies=""/>
+    <Output valueReference="14" dependencies=""/>
+    <Output valueReference="15" dependencies=""/>
+    <Output valueReference="16" dependencies=""/>
+    <Output valueReference="20" dependencies=""/>
+    <Output valueReference="21" dependencies=""/>
+    <Output valueReference="22" dependencies=""/>
+    <Output valueReference="23" dependencies=""/>
+    <Output valueReference="1000" dependencies=""/>
+    <Output valueReference="2000" dependencies=""/>
+    <Output valueReference="30" dependencies=""/>
+    <Output valueReference="31" dependencies=""/>
+    <Output valueReference="34" dependencies=""/>
+    <Output valueReference="32" dependencies=""/>
+    <Output valueReference="33" dependencies=""/>
+    <Output valueReference="35" dependencies=""/>
+    <Output valueReference="36" dependencies=""/>
+    <Output valueReference="37" dependencies=""/>
+    <Output valueReference="38" dependencies=""/>
+    <Output valueReference="39" dependencies=""/>
+    <Output valueReference="40" dependencies=""/>
+    <Output valueReference="41" dependencies=""/>
+    <Output valueReference="50" dependencies=""/>
+    <Output valueReference="51" dependencies=""/>
+    <Output valueReference="52" dependencies=""/>
+    <Output valueReference="80" dependencies=""/>
+    <Output valueReference="81" dependencies=""/>
+    <Output valueReference="53" dependencies=""/>
+    <Output valueReference="54" dependencies=""/>
+    <Output valueReference="55" dependencies=""/>
+    <Output valueReference="56" dependencies=""/>
+    <Output valueReference="57" dependencies=""/>
+    <Output valueReference="58" dependencies=""/>
+    <Output valueReference="24" dependencies=""/>
+    <Output valueReference="25" dependencies=""/>
+    <Output valueReference="59" dependencies=""/>
+    <Output valueReference="89" dependencies=""/>
+    <Output valueReference="60" dependencies=""/>
+    <Output valueReference="61" dependencies=""/>
+    <Output valueReference="62" dependencies=""/>
+    <Output valueReference="63" dependencies=""/>
+    <Output valueReference="64" dependencies=""/>
+    <Output valueReference="65" dependencies=""/>
+    <Output valueReference="70" dependencies=""/>
+    <Output valueReference="71" dependencies=""/>
+    <Output valueReference="72" dependencies=""/>
+    <Output valueReference="73" dependencies=""/>
+    <Output valueReference="74" dependencies=""/>
+    <Output valueReference="75" dependencies=""/>
+    <Output valueReference="100030" dependencies=""/>
+    <Output valueReference="100031" dependencies=""/>
+    <Output valueReference="100032" dependencies=""/>
+    <Output valueReference="100033" dependencies=""/>
+    <Output valueReference="100034" dependencies=""/>
+    <Output valueReference="100035" dependencies=""/>
+    <Output valueReference="200030" dependencies=""/>
+    <Output valueReference="200031" dependencies=""/>
+    <Output valueReference="200032" dependencies=""/>
+    <Output valueReference="200033" dependencies=""/>
     <InitialUnknown valueReference="10"/>
     <InitialUnknown valueReference="11"/>
     <InitialUnknown valueReference="12"/>

@@ -362,3 +362,243 @@ fn docs_fmi3_variable_tables_are_generated_from_the_catalogue() {
          `GEARPUMP_BLESS=1 cargo test --release --test fmu3 docs`"
     );
 }
+
+// ---- FMU states through the raw fmi3 functions (docs/fmu-states.md) -------------------------
+
+use fmi::fmi3::binding as b3;
+
+/// Log lines of the raw FMI 3 instances below, by instance environment (its name).
+static LOG3: std::sync::Mutex<Vec<(String, String)>> = std::sync::Mutex::new(Vec::new());
+
+unsafe extern "C" fn log3(
+    env: *mut std::ffi::c_void,
+    _: b3::fmi3Status,
+    _: b3::fmi3String,
+    m: b3::fmi3String,
+) {
+    let name = unsafe { std::ffi::CStr::from_ptr(env as *const std::ffi::c_char) };
+    let m = unsafe { std::ffi::CStr::from_ptr(m) };
+    LOG3.lock().unwrap().push((
+        name.to_string_lossy().into_owned(),
+        m.to_string_lossy().into_owned(),
+    ));
+}
+
+/// A GearPump instance through the raw fmi3 functions (the `fmi` crate's FMI 3 import has no
+/// FMU-state calls).
+struct Raw3<'a> {
+    b: &'a b3::Fmi3Binding,
+    c: b3::fmi3Instance,
+    _name: std::ffi::CString,
+    outputs: Vec<(u32, usize)>,
+}
+
+const OK3: b3::fmi3Status = b3::fmi3Status_fmi3OK;
+const ERROR3: b3::fmi3Status = b3::fmi3Status_fmi3Error;
+
+impl<'a> Raw3<'a> {
+    /// Instantiated and initialised at shaft.w = `w`.
+    fn started(b: &'a b3::Fmi3Binding, resources: &str, name: &str, w: f64) -> Self {
+        let pump = PumpDefinition::reference();
+        let info = pump_model_info(&pump);
+        let outputs = Catalogue3::of(&info)
+            .variables
+            .iter()
+            .filter(|v| v.causality() == gearpump::variables::Causality::Output)
+            .filter(|v| v.ty == gearpump::fmi3::catalogue::Type3::Float64)
+            .map(|v| (v.vr, v.size()))
+            .collect();
+        let n = std::ffi::CString::new(name).unwrap();
+        let token = std::ffi::CString::new(info.guid).unwrap();
+        let res = std::ffi::CString::new(resources).unwrap();
+        let c = unsafe {
+            b.fmi3InstantiateCoSimulation(
+                n.as_ptr(),
+                token.as_ptr(),
+                res.as_ptr(),
+                false,
+                true,
+                false,
+                false,
+                std::ptr::null(),
+                0,
+                n.as_ptr() as *mut _,
+                Some(log3),
+                None,
+            )
+        };
+        assert!(!c.is_null(), "{name}: fmi3InstantiateCoSimulation");
+        let raw = Raw3 {
+            b,
+            c,
+            _name: n,
+            outputs,
+        };
+        unsafe {
+            assert_eq!(
+                b.fmi3EnterInitializationMode(c, false, 0.0, 0.0, false, 0.0),
+                OK3
+            );
+            assert_eq!(b.fmi3SetFloat64(c, &vr::SHAFT_W, 1, &w, 1), OK3);
+            assert_eq!(b.fmi3ExitInitializationMode(c), OK3);
+        }
+        raw
+    }
+
+    /// `n` steps of H from step `k0`, `each` before every step; the bits of every Float64
+    /// output after each.
+    fn run(&mut self, k0: usize, n: usize, mut each: impl FnMut(&mut Self)) -> Vec<Vec<u64>> {
+        (k0..k0 + n)
+            .map(|k| {
+                each(self);
+                let (mut e, mut s, mut r, mut t) = (false, false, false, 0.0);
+                let st = unsafe {
+                    self.b.fmi3DoStep(
+                        self.c,
+                        k as f64 * H,
+                        H,
+                        true,
+                        &mut e,
+                        &mut s,
+                        &mut r,
+                        &mut t,
+                    )
+                };
+                assert_eq!(st, OK3, "fmi3DoStep at step {k}");
+                let mut bits = Vec::new();
+                for &(vr, size) in &self.outputs {
+                    let mut v = vec![0.0; size];
+                    let st = unsafe { self.b.fmi3GetFloat64(self.c, &vr, 1, v.as_mut_ptr(), size) };
+                    assert_eq!(st, OK3);
+                    bits.extend(v.iter().map(|x| x.to_bits()));
+                }
+                bits
+            })
+            .collect()
+    }
+
+    fn get(&mut self, state: &mut b3::fmi3FMUState) -> b3::fmi3Status {
+        unsafe { self.b.fmi3GetFMUState(self.c, state) }
+    }
+
+    fn set(&mut self, state: b3::fmi3FMUState) -> b3::fmi3Status {
+        unsafe { self.b.fmi3SetFMUState(self.c, state) }
+    }
+
+    fn bytes(&mut self, state: b3::fmi3FMUState) -> Vec<u8> {
+        let mut n = 0;
+        assert_eq!(
+            unsafe { self.b.fmi3SerializedFMUStateSize(self.c, state, &mut n) },
+            OK3
+        );
+        let mut bytes = vec![0u8; n];
+        let st = unsafe {
+            self.b
+                .fmi3SerializeFMUState(self.c, state, bytes.as_mut_ptr(), n)
+        };
+        assert_eq!(st, OK3);
+        bytes
+    }
+
+    fn from_bytes(&mut self, bytes: &[u8]) -> Result<b3::fmi3FMUState, b3::fmi3Status> {
+        let mut s = std::ptr::null_mut();
+        match unsafe {
+            self.b
+                .fmi3DeserializeFMUState(self.c, bytes.as_ptr(), bytes.len(), &mut s)
+        } {
+            OK3 => Ok(s),
+            st => Err(st),
+        }
+    }
+}
+
+impl Drop for Raw3<'_> {
+    fn drop(&mut self) {
+        // Frees the states left (fmi3FreeInstance frees what the importer did not).
+        unsafe { self.b.fmi3FreeInstance(self.c) };
+    }
+}
+
+/// The guarantees of FMI 2's states (tests/fmu_states.rs) through fmi3GetFMUState /
+/// SetFMUState / Serialize / Deserialize, which share the snapshot code: a state taken right
+/// after initialisation and at shaft.w = 0 restores (in memory and from bytes in a fresh
+/// instance); taking and serializing a state before every step changes nothing; a rollback
+/// of one step replays bit for bit; corrupted bytes and another instance's state are
+/// refused, the reason named.
+#[test]
+fn fmi3_states_restore_at_any_instant_change_nothing_and_replay_bit_for_bit() {
+    let dir = unzipped(&fmus().pump3, "states");
+    let resources = format!("{}/", dir.join("resources").display());
+    let import: Fmi3Import = fmi::import::from_path(&fmus().pump3).unwrap();
+    let b = import.binding("GearPump").unwrap();
+    // 1: a state of any instant restores.
+    for (name, w) in [("fmi3-init", 157.0), ("fmi3-still", 0.0)] {
+        let mut inst = Raw3::started(&b, &resources, name, w);
+        let mut state = std::ptr::null_mut();
+        assert_eq!(inst.get(&mut state), OK3, "{name}");
+        let reference = inst.run(0, 5, |_| {});
+        assert_eq!(inst.set(state), OK3, "{name}: fmi3SetFMUState");
+        assert_eq!(
+            inst.run(0, 5, |_| {}),
+            reference,
+            "{name}: after fmi3SetFMUState"
+        );
+        let bytes = inst.bytes(state);
+        let mut fresh = Raw3::started(&b, &resources, "fmi3-fresh", 100.0);
+        let copy = fresh.from_bytes(&bytes).expect("fmi3DeserializeFMUState");
+        assert_eq!(fresh.set(copy), OK3);
+        assert_eq!(
+            fresh.run(0, 5, |_| {}),
+            reference,
+            "{name}: from bytes, fresh instance"
+        );
+    }
+    // 2: taking (and serializing) a state before every step changes nothing.
+    let mut plain = Raw3::started(&b, &resources, "fmi3-plain", 157.0);
+    let reference = plain.run(0, 40, |_| {});
+    let mut every = Raw3::started(&b, &resources, "fmi3-every", 157.0);
+    let mut state = std::ptr::null_mut();
+    let each = every.run(0, 40, |inst| {
+        assert_eq!(inst.get(&mut state), OK3);
+        let _ = inst.bytes(state);
+    });
+    assert!(
+        each == reference,
+        "a state taken before every step changed the run"
+    );
+    // 3: one step back replays, in memory and through bytes.
+    let mut back = Raw3::started(&b, &resources, "fmi3-back", 157.0);
+    back.run(0, 30, |_| {});
+    let mut state = std::ptr::null_mut();
+    assert_eq!(back.get(&mut state), OK3);
+    let bytes = back.bytes(state);
+    back.run(30, 1, |_| {});
+    assert_eq!(back.set(state), OK3);
+    assert!(
+        back.run(30, 10, |_| {}) == reference[30..],
+        "one step back, in memory"
+    );
+    let copy = back.from_bytes(&bytes).unwrap();
+    assert_eq!(back.set(copy), OK3);
+    assert!(
+        back.run(30, 10, |_| {}) == reference[30..],
+        "one step back, through bytes"
+    );
+    // 4: refused with the reason named: corrupted bytes, another instance's state, NULL.
+    let mut corrupt = bytes.clone();
+    *corrupt.last_mut().unwrap() ^= 1;
+    assert_eq!(back.from_bytes(&corrupt), Err(ERROR3));
+    assert_eq!(plain.set(state), ERROR3);
+    assert_eq!(plain.set(std::ptr::null_mut()), ERROR3);
+    let log = LOG3.lock().unwrap();
+    let said = |who: &str, what: &str| log.iter().any(|(n, m)| n == who && m.contains(what));
+    assert!(
+        said("fmi3-back", "checksum") || said("fmi3-back", "CRC"),
+        "{log:#?}"
+    );
+    assert!(said(
+        "fmi3-plain",
+        "not a state of this instance (it was taken by another instance"
+    ));
+    assert!(said("fmi3-plain", "fmi3SetFMUState: FMUstate is NULL"));
+}

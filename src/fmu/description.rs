@@ -3,7 +3,7 @@
 //! The description is generated from the variable table ([`crate::variables`]): unit
 //! definitions with display units, structured names, explicit variability on every
 //! variable, `ModelStructure` with every output under `Outputs` (with its direct
-//! dependencies on inputs, [`DIRECT_DEPENDENCIES`]) and, since all outputs are
+//! dependencies on inputs, [`direct_dependencies`]) and, since all outputs are
 //! `initial="calculated"`, under `InitialUnknowns` too (FMI 2.0 section 2.2.8), and a
 //! `DefaultExperiment`. No generation date is written, so the output is reproducible and
 //! `modelDescription/GearPump.xml` and `modelDescription/DeliveryLine.xml` can be compared
@@ -12,7 +12,8 @@
 
 use crate::config::PumpDefinition;
 use crate::variables::{
-    line_model_info, pump_model_info, Causality, ModelInfo, Start, LOG_CATEGORIES, UNITS,
+    direct_dependencies, line_model_info, pump_model_info, Causality, ModelInfo, Start,
+    LOG_CATEGORIES, UNITS,
 };
 use quick_xml::events::{BytesDecl, Event};
 use quick_xml::Writer;
@@ -152,31 +153,17 @@ fn write_description(info: &ModelInfo) -> std::io::Result<String> {
     Ok(text)
 }
 
-/// Outputs that depend directly on an input at a communication point (a change of the input
-/// changes the output without a step), per model: (output, inputs). Measured by perturbing
-/// each input after a step (tests/fmu_dependencies.rs): GearPump's outputs are all values
-/// of its state at the last communication point (none depends directly on an input, with
-/// either outlet coupling); DeliveryLine's wave variables of the pump end are, with
-/// `tlm.jacobi`, the line's prediction for the flow `pump.Q` set for the next step.
-const DIRECT_DEPENDENCIES: &[(&str, &str, &[&str])] = &[
-    ("DeliveryLine", "pump.c", &["pump.Q"]),
-    ("DeliveryLine", "pump.Zc", &["pump.Q"]),
-];
-
 /// The `dependencies` attribute of an output: the indices of the inputs it depends on
 /// directly ("" where it depends on none).
 fn output_dependencies(info: &ModelInfo, output: &str) -> String {
-    let inputs = DIRECT_DEPENDENCIES
-        .iter()
-        .filter(|(model, o, _)| *model == info.model_name && *o == output)
-        .flat_map(|(_, _, inputs)| inputs.iter());
-    inputs
-        .map(|name| {
+    direct_dependencies(info, output)
+        .into_iter()
+        .map(|input| {
             let i = info
                 .variables
                 .iter()
-                .position(|v| v.name == *name && v.causality == Causality::Input)
-                .expect("a declared dependency is an input of the model");
+                .position(|v| std::ptr::eq(v, input))
+                .expect("an input of the model");
             (i + 1).to_string()
         })
         .collect::<Vec<_>>()

@@ -4,7 +4,8 @@
 //! the independent variable `time`, units with display units (through one `Float64Type` of
 //! `TypeDefinitions` per unit and display unit, which every importer reads; the `fmi`
 //! crate's FMI 3 schema knows no `unit` attribute on a variable), and `ModelStructure` with
-//! every output under `Output` and, all outputs being `initial="calculated"`, under
+//! every output under `Output` (with the inputs it depends on directly,
+//! [`direct_dependencies`]) and, all outputs being `initial="calculated"`, under
 //! `InitialUnknown` too (FMI 3.0 section 2.4.8). No generation date: the output is
 //! reproducible, and `modelDescription/GearPump-fmi3.xml` and
 //! `modelDescription/DeliveryLine-fmi3.xml` are compared byte for byte with it.
@@ -13,7 +14,9 @@
 use super::description::{write_default_experiment, write_log_categories, write_units};
 use crate::config::PumpDefinition;
 use crate::fmi3::catalogue::{start_text, Catalogue3, Variable3};
-use crate::variables::{line_model_info, pump_model_info, Causality, ModelInfo, Start};
+use crate::variables::{
+    direct_dependencies, line_model_info, pump_model_info, Causality, ModelInfo, Start,
+};
 use quick_xml::events::{BytesDecl, Event};
 use quick_xml::Writer;
 use std::io::Cursor;
@@ -161,21 +164,45 @@ fn write_description(info: &ModelInfo) -> std::io::Result<String> {
                     .map(|v| v.vr.to_string())
                     .collect()
             };
-            let outputs = refs(&|c| c == Causality::Output);
+            // Each output with the FMI 3 value references of the inputs it depends on
+            // directly (an array's, its first element's).
+            let outputs: Vec<(String, String)> = catalogue
+                .variables
+                .iter()
+                .filter(|v| v.causality() == Causality::Output)
+                .map(|v| {
+                    let inputs: Vec<String> = direct_dependencies(info, &v.first.name)
+                        .into_iter()
+                        .map(|input| {
+                            let input = catalogue
+                                .variables
+                                .iter()
+                                .find(|c| c.first.name == input.name)
+                                .expect("an input of the catalogue");
+                            input.vr.to_string()
+                        })
+                        .collect();
+                    (v.vr.to_string(), inputs.join(" "))
+                })
+                .collect();
             // FMI 3.0 section 2.4.8: the initial unknowns of Co-Simulation are the outputs
             // with initial="calculated" (all of them here) and the calculated parameters.
             let initial_unknowns =
                 refs(&|c| c == Causality::Output || c == Causality::CalculatedParameter);
             w.create_element("ModelStructure")
                 .write_inner_content(|w| {
-                    for (element, list) in
-                        [("Output", &outputs), ("InitialUnknown", &initial_unknowns)]
-                    {
-                        for vr in list {
-                            w.create_element(element)
-                                .with_attribute(("valueReference", vr.as_str()))
-                                .write_empty()?;
-                        }
+                    for (vr, dependencies) in &outputs {
+                        w.create_element("Output")
+                            .with_attributes([
+                                ("valueReference", vr.as_str()),
+                                ("dependencies", dependencies.as_str()),
+                            ])
+                            .write_empty()?;
+                    }
+                    for vr in &initial_unknowns {
+                        w.create_element("InitialUnknown")
+                            .with_attribute(("valueReference", vr.as_str()))
+                            .write_empty()?;
                     }
                     Ok(())
                 })?;

@@ -15,6 +15,7 @@
 //! when their GUIDs do.
 #![forbid(unsafe_code)]
 
+mod dependencies;
 mod guid;
 mod line;
 mod markdown;
@@ -24,6 +25,7 @@ mod pump_outputs;
 mod pump_view;
 mod units;
 
+pub use dependencies::direct_dependencies;
 pub use line::*;
 pub use markdown::variables_markdown;
 pub use output_values::OutputValues;
