@@ -169,6 +169,35 @@ fn messages_cut_echoed_text_and_print_numbers_in_exponent_form() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("1e-300") && !e.contains("00000000"), "{e}");
+
+    // `check`'s printed copy of a file that passes: 1e-300 in exponent form (before: its
+    // 300 digits), a 200 kB name cut.
+    let text = reference
+        .replacen("backlash_mm = 0.0", "backlash_mm = 1e-300", 1)
+        .replacen("name = \"", &format!("name = \"{long}"), 1);
+    assert!(text.contains("1e-300"));
+    let file = tempfile::NamedTempFile::new().unwrap();
+    std::fs::write(file.path(), &text).unwrap();
+    let out = gearpump()
+        .args(["check", "--pump"])
+        .arg(file.path())
+        .output()
+        .unwrap();
+    let copy = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        copy.contains("backlash_mm = 1e-300") && !copy.contains("00000000"),
+        "{copy}"
+    );
+    assert!(
+        copy.contains("characters)") && copy.len() < 10_000,
+        "{} bytes",
+        copy.len()
+    );
 }
 
 /// Defect 10: a closed pipe and a full disk are one-line errors, not panics (exit 101).

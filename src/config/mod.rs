@@ -10,6 +10,7 @@
 //! gives the unit-carrying keys in SI units (module `si`), and every other module reads
 //! those; the file itself stays in engineering units.
 
+mod display_copy;
 mod sections;
 mod si;
 pub mod units;
@@ -265,7 +266,7 @@ pub fn number(x: f64) -> String {
 /// A parser's message made readable: a quoted text longer than [`ECHO_CHARS`] is cut
 /// ([`clip_text`]), a number the parser printed in full (serde writes 1e-300 as its 300
 /// digits) is in exponent form ([`number`]).
-fn readable(message: &str) -> String {
+pub fn readable(message: &str) -> String {
     let mut out = String::new();
     let mut quoted = message.split('"');
     out.push_str(quoted.next().unwrap_or_default());

@@ -130,13 +130,13 @@ pub enum FmiError {
     #[error("not a serialized state of {model} (bad header)")]
     BadHeader { model: &'static str },
     /// An adapter's header whose JSON cannot be read.
-    #[error("not a serialized state of {model} (bad header): {json}")]
+    #[error("not a serialized state of {model} (bad header): {}", crate::config::readable(&.json.to_string()))]
     HeaderJson {
         model: &'static str,
         json: serde_json::Error,
     },
     /// A serialized state of another FMU (by GUID).
-    #[error("the serialized state belongs to the FMU {theirs}, not to this one ({ours})")]
+    #[error("the serialized state belongs to the FMU {}, not to this one ({ours})", crate::config::clip_text(.theirs))]
     OtherFmu { theirs: String, ours: String },
     /// The layer of a state cannot be written as JSON.
     #[error(transparent)]

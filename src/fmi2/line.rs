@@ -54,6 +54,7 @@
 #![forbid(unsafe_code)]
 
 use super::{FmiError, FmuModel, StepOutcome};
+use crate::config::number;
 use crate::line::{DeliveryLine, FarEnd, LineError, LineParams};
 use crate::variables::{line_vr, ModelInfo, LINE_PARAMETERS};
 use serde::{Deserialize, Serialize};
@@ -341,7 +342,9 @@ impl LineFmu {
         let (t0, t) = (layer.start_time, layer.elapsed);
         if !(t0.is_finite() && t.is_finite() && (0.0..=1e9).contains(&t)) {
             return Err(FmiError::Invalid(format!(
-                "start time {t0} s, time since start {t} s (need finite, 0 <= t <= 1e9 s)"
+                "start time {} s, time since start {} s (need finite, 0 <= t <= 1e9 s)",
+                number(t0),
+                number(t)
             )));
         }
         let in_range = layer.q_in.is_finite()

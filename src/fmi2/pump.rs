@@ -36,6 +36,7 @@
 
 use super::pump_source::{Fidelity, SourceLevel, FIDELITY_VALUES};
 use super::{FmiError, FmuModel, StepOutcome};
+use crate::config::number;
 use crate::model::{
     GeometryError, Inputs, MicromotionMode, MicromotionReport, ModelParameters, OutletCoupling,
     PumpDefinition, PumpModel, SolverStatistics, SurfaceTables,
@@ -561,14 +562,17 @@ impl PumpFmu {
         if !(t.0.is_finite() && t.1.is_finite() && t.1 >= 0.0 && t.1 <= MAX_ELAPSED) {
             return Err(FmiError::Invalid(format!(
                 "start time {} s and time since start {} s: need finite times, 0 <= time since start <= {MAX_ELAPSED:e} s",
-                t.0, t.1
+                number(t.0),
+                number(t.1)
             )));
         }
         layer.inputs.validate()?;
         let (c, zc) = layer.wave;
         if !(c.is_finite() && c.abs() < 1e9 && zc.is_finite() && zc > 0.0) {
             return Err(FmiError::Invalid(format!(
-                "outlet.c = {c} Pa, outlet.Zc = {zc} Pa.s/m3: need |c| < 1e9, Zc > 0"
+                "outlet.c = {} Pa, outlet.Zc = {} Pa.s/m3: need |c| < 1e9, Zc > 0",
+                number(c),
+                number(zc)
             )));
         }
         if let Some(def) = &layer.file_definition {
@@ -946,7 +950,9 @@ impl FmuModel for PumpFmu {
                     let t = m.time();
                     if !(t >= elapsed - 1e-9 * elapsed.max(1e-3) && t <= MAX_ELAPSED) {
                         return Err(FmiError::Invalid(format!(
-                            "the model's time {t} s does not match the time since start {elapsed} s"
+                            "the model's time {} s does not match the time since start {} s",
+                            number(t),
+                            number(elapsed)
                         )));
                     }
                     Ok(model_bytes.to_vec())

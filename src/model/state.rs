@@ -3,6 +3,7 @@
 use super::inputs::InputRamp;
 use super::revolution::{RevolutionStats, RevolutionTrace, RevolutionTracker};
 use super::{lock, ModelError, OutletTlm, PumpModel, StepOutputs};
+use crate::config::{number, readable};
 use crate::solver::{Checkpoint, PortableState};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::TAU;
@@ -109,8 +110,8 @@ impl PumpModel {
 
     /// Restore a state serialized by [`PumpModel::serialize_state`] of a model of the same pump.
     pub fn deserialize_state(&mut self, bytes: &[u8]) -> Result<(), ModelError> {
-        let portable: PortablePumpState =
-            serde_json::from_slice(bytes).map_err(|e| ModelError::State(e.to_string()))?;
+        let portable: PortablePumpState = serde_json::from_slice(bytes)
+            .map_err(|e| ModelError::State(readable(&e.to_string())))?;
         if portable.version != STATE_VERSION || portable.nstates != self.integrator.nstates() {
             return Err(ModelError::State(format!(
                 "state of version {} with {} states does not fit this model ({} states)",
@@ -153,13 +154,17 @@ impl PumpModel {
             ));
         }
         if let Some(m) = s.y[1..self.q0].iter().find(|&&m| m <= 0.0) {
-            return Err(format!("a chamber or port mass is {m} kg (must be > 0)"));
+            return Err(format!(
+                "a chamber or port mass is {} kg (must be > 0)",
+                number(*m)
+            ));
         }
         let tr = &p.rest.tracker;
         let revolutions = s.y[0] / TAU;
         if !(0.0..1e9).contains(&revolutions) || (tr.index as f64 - revolutions).abs() > 1.0 {
             return Err(format!(
-                "shaft angle of {revolutions} revolutions with revolution counter {} (need 0 <= angle < 1e9 revolutions, matching)",
+                "shaft angle of {} revolutions with revolution counter {} (need 0 <= angle < 1e9 revolutions, matching)",
+                number(revolutions),
                 tr.index
             ));
         }
@@ -183,8 +188,10 @@ impl PumpModel {
             let r = e[0].hypot(e[1]);
             if r.is_nan() || r > c {
                 return Err(format!(
-                    "gear-centre offset ({}, {}) m beyond the bearings' radial clearance {c} m",
-                    e[0], e[1]
+                    "gear-centre offset ({}, {}) m beyond the bearings' radial clearance {} m",
+                    number(e[0]),
+                    number(e[1]),
+                    number(c)
                 ));
             }
         }

@@ -155,7 +155,7 @@ fn main() -> ExitCode {
                     .map_err(|e| e.to_string())
             })
             .map(|p| {
-                print!("{}", p.to_toml_string());
+                print!("{}", p.to_display_toml());
                 // The last line may still sit in the buffer: a failed flush is an output error.
                 if let Err(e) = std::io::Write::flush(&mut std::io::stdout()) {
                     eprintln!("error: cannot write to standard output: {e}");
