@@ -312,6 +312,30 @@ fn forged_states_are_refused_at_set_time_with_the_field_named() {
     ));
     assert_logged(name, &["solver.h = 1e300"]);
 
+    // Numbers in exponent form, echoed text cut (before: -1e-300 printed as 300 digits, a
+    // 200 kB text echoed whole).
+    let mut tiny = header.clone();
+    tiny["layer"]["elapsed"] = Value::from(-1e-300);
+    assert!(inst
+        .deserialize_fmu_state(&join(code, &tiny, Some(&model)))
+        .is_err());
+    assert_logged(name, &["time since start -1e-300 s"]);
+    let mut mass = model.clone();
+    mass["solver"]["y"][1] = Value::from(-1e-300);
+    assert!(inst
+        .deserialize_fmu_state(&join(code, &header, Some(&mass)))
+        .is_err());
+    assert_logged(name, &["mass is -1e-300 kg"]);
+    let mut text = model.clone();
+    text["solver"]["h"] = Value::from("x".repeat(200_000));
+    assert!(inst
+        .deserialize_fmu_state(&join(code, &header, Some(&text)))
+        .is_err());
+    assert_logged(name, &["(200000 characters)"]);
+    assert!(logged(name)
+        .iter()
+        .all(|m| m.len() < 2000 && !m.contains("0000000000")));
+
     // The instance is untouched and steps on.
     assert!(inst.do_step(10.0 * H, H, true).is_ok());
 }

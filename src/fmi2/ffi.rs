@@ -1,7 +1,7 @@
-//! The 34 FMI 2.0 common and Co-Simulation functions, exported with C linkage, and the
-//! pieces of the C boundary that FMI 3.0 (`crate::fmi3::ffi`) shares: the panic guard
-//! ([`guarded`]), the pointer checks and the FMU-state handles ([`states`]). With
-//! `fmi3::ffi`, the only unsafe modules of the crate. Every function with an instance goes through
+//! The 34 FMI 2.0 common and Co-Simulation functions, exported with C linkage, on the
+//! pieces of the C boundary that FMI 3.0 (`crate::fmi3::ffi`) shares: the panic guard and
+//! the pointer checks (`c_boundary`), the FMU-state handles (`state_handles`). With those
+//! and `fmi3::ffi`, the only unsafe modules of the crate. Every function with an instance goes through
 //! `ffi_boundary!`: a null or foreign component pointer returns fmi2Error (there is no
 //! logger to tell), a panic in the body is caught and turned into fmi2Fatal with a log
 //! message; pointer arguments are checked before they are read. Each signature is checked
@@ -10,24 +10,19 @@
 #![allow(non_snake_case)]
 #![allow(clippy::missing_safety_doc)]
 
-use super::{registry, FmiError, FmuState, Function, Instance, Status};
+use super::c_boundary::{c_string, guarded, panic_text, require, slice, slice_mut};
+use super::state_handles as states;
+use super::{registry, FmiError, Function, Instance, Status};
 use fmi_sys::fmi2::*;
 use std::ffi::{c_char, CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 const COMPONENT_MAGIC: u64 = 0x4750_4d50_464d_4932; // "GPMPFMI2"
-const STATE_MAGIC: u64 = 0x4750_4d50_5354_4154; // "GPMPSTAT"
 
 /// What an fmi2Component points at.
 struct Component {
     magic: u64,
     instance: Instance,
-}
-
-/// What an FMU state handle (fmi2FMUstate, fmi3FMUState) points at.
-struct StateBox {
-    magic: u64,
-    state: FmuState,
 }
 
 /// The importer's logger and environment; called only from the thread that calls the FMU.
@@ -66,20 +61,6 @@ impl ImporterLogger {
     }
 }
 
-pub(crate) fn c_string(s: &str) -> CString {
-    CString::new(s.replace('\0', "?")).expect("NUL bytes were replaced")
-}
-
-pub(crate) fn panic_text(payload: &(dyn std::any::Any + Send)) -> String {
-    if let Some(s) = payload.downcast_ref::<&str>() {
-        s.to_string()
-    } else if let Some(s) = payload.downcast_ref::<String>() {
-        s.clone()
-    } else {
-        "unknown panic payload".to_string()
-    }
-}
-
 /// The instance behind a component pointer, if it is one of ours.
 unsafe fn instance_ptr(c: fmi2Component) -> Option<*mut Instance> {
     if c.is_null() || !(c as usize).is_multiple_of(std::mem::align_of::<Component>()) {
@@ -90,59 +71,6 @@ unsafe fn instance_ptr(c: fmi2Component) -> Option<*mut Instance> {
         return None;
     }
     Some(unsafe { &raw mut (*component).instance })
-}
-
-/// `n` elements at `p`; `None` if `p` is null while `n > 0`.
-pub(crate) unsafe fn slice<'a, T>(p: *const T, n: usize) -> Option<&'a [T]> {
-    if n == 0 {
-        Some(&[])
-    } else if p.is_null() {
-        None
-    } else {
-        Some(unsafe { std::slice::from_raw_parts(p, n) })
-    }
-}
-
-pub(crate) unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> Option<&'a mut [T]> {
-    if n == 0 {
-        Some(&mut [])
-    } else if p.is_null() {
-        None
-    } else {
-        Some(unsafe { std::slice::from_raw_parts_mut(p, n) })
-    }
-}
-
-/// The state behind an fmi2FMUstate, if it is one that this instance handed out and has not
-/// freed (the pointer is looked up before it is read: a wild pointer is never dereferenced).
-unsafe fn state_ref<'a>(inst: &Instance, s: fmi2FMUstate) -> Option<&'a mut StateBox> {
-    if s.is_null() || !inst.live_states.contains(&(s as usize)) {
-        return None;
-    }
-    let b = s as *mut StateBox;
-    if unsafe { (*b).magic } != STATE_MAGIC {
-        return None;
-    }
-    Some(unsafe { &mut *b })
-}
-
-/// Run `body` on the instance at `ptr` as the function `f`, catching a panic: the instance
-/// is then Fatal, the panic logged under the function's name, and the status fmi2Fatal (the
-/// same value as fmi3Fatal). The boundary of both standards.
-pub(crate) unsafe fn guarded(
-    ptr: *mut Instance,
-    f: Function,
-    body: impl FnOnce(&mut Instance) -> Status,
-) -> Status {
-    let result = catch_unwind(AssertUnwindSafe(|| body(unsafe { &mut *ptr })));
-    match result {
-        Ok(status) => status,
-        Err(payload) => {
-            let instance = unsafe { &mut *ptr };
-            instance.set_fatal(f, &panic_text(payload.as_ref()));
-            Status::Fatal
-        }
-    }
 }
 
 /// The boundary of every function that takes an instance, given its identity
@@ -170,17 +98,6 @@ macro_rules! ffi_boundary {
         }
     }};
 }
-
-/// Refuse the call `$f` when a pointer argument is null (`$opt` is `None`), naming it.
-macro_rules! require {
-    ($inst:ident, $f:ident, $opt:expr, $what:literal) => {
-        match $opt {
-            Some(v) => v,
-            None => return $inst.refuse($f, concat!($what, " is NULL")),
-        }
-    };
-}
-pub(crate) use require;
 
 // ---------------------------------------------------------------------------------------
 // Unloading the library.
@@ -560,212 +477,6 @@ pub unsafe extern "C" fn fmi2SetString(
     })
 }
 const _: fmi2SetStringTYPE = Some(fmi2SetString);
-
-// ---------------------------------------------------------------------------------------
-// FMU state.
-
-/// The FMU-state functions of both standards on a handle (fmi2FMUstate = fmi3FMUState =
-/// `void*`): `f` is the calling function's token. A handle is looked up among the states
-/// the instance handed out before it is read.
-pub(crate) mod states {
-    use super::{slice, slice_mut, state_ref, Instance, StateBox, Status, STATE_MAGIC};
-    use crate::fmi2::Function;
-    use std::ffi::c_void;
-
-    type Handle = *mut c_void;
-
-    /// Why a non-NULL state pointer is refused.
-    const NOT_OURS: &str = "FMUstate is not a state of this instance (it was taken by \
-another instance, or already freed)";
-
-    /// The state behind `handle`, or a refusal that says whether it was NULL or a pointer
-    /// this instance did not hand out.
-    unsafe fn lookup<'a>(
-        inst: &Instance,
-        f: Function,
-        handle: Handle,
-    ) -> Result<&'a mut StateBox, Status> {
-        if handle.is_null() {
-            return Err(inst.refuse(f, "FMUstate is NULL"));
-        }
-        match unsafe { state_ref(inst, handle) } {
-            Some(b) => Ok(b),
-            None => Err(inst.refuse(f, NOT_OURS)),
-        }
-    }
-
-    /// The existing state behind `*handle` (to overwrite), `None` for a new one, or the
-    /// refusal.
-    unsafe fn existing<'a>(
-        inst: &Instance,
-        f: Function,
-        handle: *mut Handle,
-    ) -> Result<Option<&'a mut StateBox>, Status> {
-        if handle.is_null() {
-            return Err(inst.refuse(f, "FMUstate is NULL"));
-        }
-        let existing = unsafe { *handle };
-        if existing.is_null() {
-            return Ok(None);
-        }
-        match unsafe { state_ref(inst, existing) } {
-            Some(b) => Ok(Some(b)),
-            None => Err(inst.refuse(f, format!("*{NOT_OURS}"))),
-        }
-    }
-
-    /// Store `state` in the old box or a new handle written to `*handle`.
-    unsafe fn store(
-        inst: &mut Instance,
-        old: Option<&mut StateBox>,
-        handle: *mut Handle,
-        state: super::FmuState,
-    ) {
-        match old {
-            Some(b) => b.state = state,
-            None => {
-                let p = Box::into_raw(Box::new(StateBox {
-                    magic: STATE_MAGIC,
-                    state,
-                }));
-                inst.live_states.insert(p as usize);
-                unsafe { *handle = p as Handle };
-            }
-        }
-    }
-
-    pub(crate) unsafe fn get(inst: &mut Instance, f: Function, handle: *mut Handle) -> Status {
-        let old = match unsafe { existing(inst, f, handle) } {
-            Ok(o) => o,
-            Err(s) => return s,
-        };
-        match inst.get_fmu_state_as(f) {
-            Ok(state) => {
-                unsafe { store(inst, old, handle, state) };
-                Status::Ok
-            }
-            Err(s) => s,
-        }
-    }
-
-    pub(crate) unsafe fn set(inst: &mut Instance, f: Function, handle: Handle) -> Status {
-        match unsafe { lookup(inst, f, handle) } {
-            Ok(b) => inst.set_fmu_state_as(f, &b.state),
-            Err(s) => s,
-        }
-    }
-
-    pub(crate) unsafe fn free(inst: &mut Instance, f: Function, handle: *mut Handle) -> Status {
-        if let Err(status) = inst.allowed(f) {
-            return status;
-        }
-        if handle.is_null() {
-            return inst.refuse(f, "FMUstate is NULL");
-        }
-        let s = unsafe { *handle };
-        if s.is_null() {
-            return Status::Ok; // nothing to free (FMI 2.0 2.1.8, FMI 3.0 2.2.6.4)
-        }
-        let Some(b) = (unsafe { state_ref(inst, s) }) else {
-            return inst.refuse(f, format!("*{NOT_OURS}"));
-        };
-        if inst
-            .serialize_cache
-            .as_ref()
-            .is_some_and(|(p, _)| *p == s as usize)
-        {
-            inst.serialize_cache = None;
-        }
-        b.magic = 0;
-        inst.live_states.remove(&(s as usize));
-        drop(unsafe { Box::from_raw(s as *mut StateBox) });
-        unsafe { *handle = std::ptr::null_mut() };
-        Status::Ok
-    }
-
-    pub(crate) unsafe fn serialized_size(
-        inst: &mut Instance,
-        f: Function,
-        handle: Handle,
-        size: *mut usize,
-    ) -> Status {
-        let b = match unsafe { lookup(inst, f, handle) } {
-            Ok(b) => b,
-            Err(s) => return s,
-        };
-        if size.is_null() {
-            return inst.refuse(f, "size is NULL");
-        }
-        match inst.serialize_fmu_state(f, &b.state) {
-            Ok(bytes) => {
-                unsafe { *size = bytes.len() };
-                inst.serialize_cache = Some((handle as usize, bytes));
-                Status::Ok
-            }
-            Err(s) => s,
-        }
-    }
-
-    pub(crate) unsafe fn serialize(
-        inst: &mut Instance,
-        f: Function,
-        handle: Handle,
-        out: *mut u8,
-        size: usize,
-    ) -> Status {
-        let b = match unsafe { lookup(inst, f, handle) } {
-            Ok(b) => b,
-            Err(s) => return s,
-        };
-        let bytes = match inst.serialize_cache.take() {
-            Some((p, bytes)) if p == handle as usize => bytes,
-            _ => match inst.serialize_fmu_state(f, &b.state) {
-                Ok(bytes) => bytes,
-                Err(s) => return s,
-            },
-        };
-        if size < bytes.len() {
-            let n = bytes.len();
-            inst.serialize_cache = Some((handle as usize, bytes));
-            return inst.refuse(f, format!("size = {size} is smaller than the serialized state ({n} bytes, see the serialized-state size function)"));
-        }
-        let Some(out) = (unsafe { slice_mut(out, bytes.len()) }) else {
-            return inst.refuse(f, "serializedState is NULL");
-        };
-        out.copy_from_slice(&bytes);
-        Status::Ok
-    }
-
-    pub(crate) unsafe fn deserialize(
-        inst: &mut Instance,
-        f: Function,
-        bytes: *const u8,
-        size: usize,
-        handle: *mut Handle,
-    ) -> Status {
-        let Some(bytes) = (unsafe { slice(bytes, size) }) else {
-            return inst.refuse(f, "serializedState is NULL");
-        };
-        let old = match unsafe { existing(inst, f, handle) } {
-            Ok(o) => o,
-            Err(s) => return s,
-        };
-        match inst.deserialize_fmu_state_as(f, bytes) {
-            Ok(state) => {
-                unsafe { store(inst, old, handle, state) };
-                Status::Ok
-            }
-            Err(s) => s,
-        }
-    }
-
-    /// Free the states the importer did not free (with the instance).
-    pub(crate) unsafe fn free_all(inst: &mut Instance) {
-        for s in std::mem::take(&mut inst.live_states) {
-            drop(unsafe { Box::from_raw(s as *mut StateBox) });
-        }
-    }
-}
 
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetFMUstate(

@@ -23,6 +23,7 @@
 //!   (categories logStatus*); `loggingOn` / fmi2SetDebugLogging switch logEvents.
 #![deny(unsafe_code)]
 
+pub(crate) mod c_boundary;
 mod error;
 pub mod ffi;
 mod fmu_state;
@@ -36,6 +37,7 @@ pub mod pump_source;
 pub mod registry;
 mod resource_uri;
 mod snapshot;
+pub(crate) mod state_handles;
 mod state_machine;
 mod status;
 #[cfg(test)]

@@ -17,7 +17,8 @@
 
 use super::access;
 use super::catalogue::Catalogue3;
-use crate::fmi2::ffi::{c_string, guarded, panic_text, require, slice, slice_mut, states};
+use crate::fmi2::c_boundary::{c_string, guarded, panic_text, require, slice, slice_mut};
+use crate::fmi2::state_handles as states;
 use crate::fmi2::{registry, FmiError, Function, Instance, Status};
 use fmi_sys::fmi3::*;
 use std::ffi::{c_char, CStr};
@@ -579,7 +580,7 @@ no_variables! {
 }
 
 // ---------------------------------------------------------------------------------------
-// FMU state: the FMI 2.0 implementation (crate::fmi2::ffi::states), under FMI 3.0's tokens.
+// FMU state: the FMI 2.0 implementation (crate::fmi2::state_handles), under FMI 3.0's tokens.
 
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3GetFMUState(

@@ -29,21 +29,33 @@ pub fn model_description_xml(info: &ModelInfo) -> String {
     write_description(info).expect("writing XML into memory cannot fail")
 }
 
-fn write_description(info: &ModelInfo) -> std::io::Result<String> {
+/// A writer with the XML declaration written, and the attributes of `fmiModelDescription`
+/// that both standards write: the version, the model's name, its GUID under `token` (FMI
+/// 2.0 `guid`, FMI 3.0 `instantiationToken`), description, version, tool and naming.
+pub(super) fn started(
+    info: &ModelInfo,
+    fmi_version: &'static str,
+    token: &'static str,
+) -> std::io::Result<(XmlWriter, Vec<(&'static str, String)>)> {
     let mut w = Writer::new_with_indent(Cursor::new(Vec::new()), b' ', 2);
     w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
-    let generation_tool = format!("gearpump {}", info.version);
+    let root = vec![
+        ("fmiVersion", fmi_version.to_string()),
+        ("modelName", info.model_name.to_string()),
+        (token, info.guid.clone()),
+        ("description", info.description.clone()),
+        ("version", info.version.to_string()),
+        ("generationTool", format!("gearpump {}", info.version)),
+        ("variableNamingConvention", "structured".to_string()),
+    ];
+    Ok((w, root))
+}
+
+fn write_description(info: &ModelInfo) -> std::io::Result<String> {
+    let (mut w, mut root) = started(info, "2.0", "guid")?;
+    root.push(("numberOfEventIndicators", "0".to_string()));
     w.create_element("fmiModelDescription")
-        .with_attributes([
-            ("fmiVersion", "2.0"),
-            ("modelName", info.model_name),
-            ("guid", info.guid.as_str()),
-            ("description", info.description.as_str()),
-            ("version", info.version),
-            ("generationTool", generation_tool.as_str()),
-            ("variableNamingConvention", "structured"),
-            ("numberOfEventIndicators", "0"),
-        ])
+        .with_attributes(root.iter().map(|(k, v)| (*k, v.as_str())))
         .write_inner_content(|w| {
             w.create_element("CoSimulation")
                 .with_attributes([
@@ -170,7 +182,7 @@ fn output_dependencies(info: &ModelInfo, output: &str) -> String {
         .join(" ")
 }
 
-type XmlWriter = Writer<Cursor<Vec<u8>>>;
+pub(super) type XmlWriter = Writer<Cursor<Vec<u8>>>;
 
 /// `<UnitDefinitions>` with the units of [`UNITS`] named in `used` (the same element in
 /// FMI 2.0 and 3.0).

@@ -11,15 +11,12 @@
 //! `modelDescription/DeliveryLine-fmi3.xml` are compared byte for byte with it.
 #![forbid(unsafe_code)]
 
-use super::description::{write_default_experiment, write_log_categories, write_units};
+use super::description::{started, write_default_experiment, write_log_categories, write_units};
 use crate::config::PumpDefinition;
 use crate::fmi3::catalogue::{start_text, Catalogue3, Variable3};
 use crate::variables::{
     direct_dependencies, line_model_info, pump_model_info, Causality, ModelInfo, Start,
 };
-use quick_xml::events::{BytesDecl, Event};
-use quick_xml::Writer;
-use std::io::Cursor;
 
 /// The FMI 3.0 modelDescription.xml of a model.
 pub fn model_description3_xml(info: &ModelInfo) -> String {
@@ -61,19 +58,9 @@ fn declared_type(v: &Variable3) -> Option<String> {
 
 fn write_description(info: &ModelInfo) -> std::io::Result<String> {
     let catalogue = Catalogue3::of(info);
-    let mut w = Writer::new_with_indent(Cursor::new(Vec::new()), b' ', 2);
-    w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
-    let generation_tool = format!("gearpump {}", info.version);
+    let (mut w, root) = started(info, "3.0", "instantiationToken")?;
     w.create_element("fmiModelDescription")
-        .with_attributes([
-            ("fmiVersion", "3.0"),
-            ("modelName", info.model_name),
-            ("instantiationToken", info.guid.as_str()),
-            ("description", info.description.as_str()),
-            ("version", info.version),
-            ("generationTool", generation_tool.as_str()),
-            ("variableNamingConvention", "structured"),
-        ])
+        .with_attributes(root.iter().map(|(k, v)| (*k, v.as_str())))
         .write_inner_content(|w| {
             w.create_element("CoSimulation")
                 .with_attributes([
