@@ -12,15 +12,17 @@ instance) and replays the steps it had taken, which must give the recorded outpu
 bit. A step that returns fmi2Discard (documented: the solver cannot meet its tolerance, or
 the line leaves the physical range) is rolled back and retried with half the step, as a
 variable-step master does. Checked at every step: no fmi2Error, finite outputs, the pump's
-per-revolution mass balance, bit-for-bit replays; over the run: the process's resident
-memory grows by less than 1 MB after the warm-up.
+per-revolution mass balance, bit-for-bit replays; over the run: the heap in use (malloc'd,
+not freed; its largest reading in the second half of the run after the warm-up against the
+first half's) grows by less than 1 MB; the resident memory, trimmed before each reading, is
+printed the same way.
 
     .venv/bin/python scripts/soak.py --seconds 60 --seed 27      # the release soak
     .venv/bin/python scripts/soak.py --seconds 2                 # what the test runs
 
 The FMUs are packaged from target/release (cargo build --release first) unless --fmus DIR
 names a directory with GearPump.fmu and DeliveryLine.fmu. Prints the seed, and at the end
-steps, rollbacks by kind, discards, memory at start and end, and wall time.
+steps, rollbacks by kind, discards, memory in both halves of the run, and wall time.
 """
 
 import argparse
@@ -49,7 +51,28 @@ MAX_GROWTH_KB = 1024
 MASS_BALANCE = 1e-6
 
 
+class _Mallinfo2(ctypes.Structure):
+    _fields_ = [(n, ctypes.c_size_t) for n in
+                "arena ordblks smblks hblks hblkhd usmblks fsmblks uordblks fordblks "
+                "keepcost".split()]
+
+
+_LIBC = ctypes.CDLL("libc.so.6")
+_LIBC.mallinfo2.restype = _Mallinfo2
+
+
+def heap_kb():
+    """Bytes allocated through malloc and not freed [kB]: what a leak of the FMU (or of
+    ctypes) grows. The resident memory also holds memory freed but kept by the allocator."""
+    return _LIBC.mallinfo2().uordblks // 1024
+
+
 def rss_kb():
+    """The resident memory [kB] after the allocator returned what it can (malloc_trim).
+    Untrimmed, it swings by several MB from step to step with the freed memory glibc keeps
+    (measured with tests/c_master/soak.c: 15.8 and 25.1 MB 100 steps apart, the heap in use
+    within 0.2 MB), so a growth between two instants says nothing about a leak."""
+    _LIBC.malloc_trim(0)
     for line in open("/proc/self/status"):
         if line.startswith("VmRSS:"):
             return int(line.split()[1])
@@ -205,14 +228,22 @@ def soak(fmus, seconds, seed, coupled, log=print, trace=0.0):
     t, k = 0.0, 0
     base = 0  # step index of history[0]
     next_trace = 0.0
-    rss0 = None
+    heap_max, rss_max = [0, 0], [0, 0]
     start = time.time()
     spare = []  # freed states' slots reused in place
     while t < seconds:
-        if rss0 is None and t >= WARMUP_S:
-            rss0 = rss_kb()
+        # Memory is read with the same number of states alive (RING in the ring, one
+        # spare; each holds some 0.8 MB, and right after a rollback into a fresh instance
+        # the ring is empty), and compared as the largest reading of the first and of the
+        # second half of the run after the warm-up: a state's size follows the revolution
+        # in progress, so two single readings differ by up to 2 MB without any leak.
+        if t >= WARMUP_S and len(ring) == RING and len(spare) == 1:
+            half = 1 if t >= WARMUP_S + (seconds - WARMUP_S) / 2 else 0
+            heap_max[half] = max(heap_max[half], heap_kb())
+            rss_max[half] = max(rss_max[half], rss_kb())
         if trace and t >= next_trace:
-            log(f"  t = {t:.3f} s: {k} steps, resident memory {rss_kb()} kB")
+            log(f"  t = {t:.3f} s: {k} steps, resident memory {rss_kb()} kB, heap in use "
+                f"{heap_kb()} kB")
             next_trace += trace
         h = math.exp(rng.uniform(math.log(1e-5), math.log(1e-2)))
         h = min(h, seconds - t) if seconds - t > 1e-9 else h
@@ -268,13 +299,14 @@ def soak(fmus, seconds, seed, coupled, log=print, trace=0.0):
                         f"{k - kk} steps: {n} outputs differ")
             # The states of the ring after kk were taken in the run being replayed, which
             # is the same run bit for bit: they stay valid.
-    rss1 = rss_kb()
     for _, st in ring:
         sysm.free(st)
     for st in spare:
         sysm.free(st)
     sysm.close()
-    figures.update(rss_start_kb=rss0, rss_end_kb=rss1, wall_s=time.time() - start,
+    figures.update(rss_start_kb=rss_max[0], rss_end_kb=rss_max[1], heap_start_kb=heap_max[0],
+                   heap_end_kb=heap_max[1],
+                   wall_s=time.time() - start,
                    simulated_s=t)
     return figures
 
@@ -308,13 +340,16 @@ def main():
             ok = False
             continue
         growth = f["rss_end_kb"] - f["rss_start_kb"]
+        heap = f["heap_end_kb"] - f["heap_start_kb"]
         print(f"{name}: {f['steps']} steps, {f['rollbacks']} rollbacks ({f['memory']} in "
               f"memory, {f['bytes']} through bytes, {f['fresh']} into fresh instances; "
               f"{f['replayed_steps']} steps replayed bit for bit), {f['discards']} discards; "
-              f"resident memory {f['rss_start_kb']} kB after warm-up, {f['rss_end_kb']} kB at "
-              f"the end ({growth:+d} kB); wall time {f['wall_s']:.1f} s")
-        if growth >= MAX_GROWTH_KB:
-            print(f"{name}: FAILED: resident memory grew by {growth} kB (limit {MAX_GROWTH_KB})")
+              f"largest heap in use {f['heap_start_kb']} kB in the first half after the "
+              f"warm-up, {f['heap_end_kb']} kB in the second ({heap:+d} kB); resident memory "
+              f"(trimmed) {f['rss_start_kb']} kB, {f['rss_end_kb']} kB ({growth:+d} kB); wall "
+              f"time {f['wall_s']:.1f} s")
+        if heap >= MAX_GROWTH_KB:
+            print(f"{name}: FAILED: the heap in use grew by {heap} kB (limit {MAX_GROWTH_KB})")
             ok = False
     sys.exit(0 if ok else 1)
 

@@ -152,3 +152,59 @@ fn a_c_master_runs_both_fmus_clean_under_valgrind() {
         "{stdout}"
     );
 }
+
+/// The soak as a C master (tests/c_master/soak.c; docs/fmu-states.md): 400 communication
+/// steps of the random walk over the envelope, a state taken before every step, a rollback
+/// after 20 % of them (in memory, through bytes, into a fresh instance) replayed bit for
+/// bit, and the heap in use (malloc'd, not freed) from the warm-up to the end, the ring of
+/// states full at both readings, grows by less than 1 MB. Without an interpreter in the
+/// process, this is the FMU's memory alone (measured over 40 000 steps: docs/fmu-states.md).
+#[test]
+fn a_c_master_soak_replays_bit_for_bit_and_keeps_the_heap_flat() {
+    let (_tmp, dir, so) = unpacked("soak");
+    let exe = dir.join("soak");
+    let source = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/c_master/soak.c");
+    let defines = [
+        ("VR_INLET_P", vr::INLET_P),
+        ("VR_OUTLET_P", vr::OUTLET_P),
+        ("VR_SHAFT_W", vr::SHAFT_W),
+        ("VR_OUTLET_Q", vr::OUTLET_Q),
+        ("VR_SHAFT_TAU", vr::SHAFT_TAU),
+        ("VR_Q_MEAN", vr::Q_MEAN),
+    ]
+    .map(|(name, v)| format!("-D{name}={v}"));
+    let status = Command::new(tool("cc"))
+        .args(["-O2", "-Wall", "-Werror"])
+        .args(&defines)
+        .arg("-o")
+        .arg(&exe)
+        .arg(&source)
+        .args(["-ldl", "-lm"])
+        .status()
+        .unwrap();
+    assert!(status.success(), "cc failed on {}", source.display());
+    let resources = format!("file://{}", dir.join("resources").display());
+    let output = Command::new(&exe)
+        .arg(&so)
+        .arg(pump_model_info(&PumpDefinition::reference()).guid)
+        .arg(&resources)
+        .args(["400", "27"])
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    eprintln!("{stdout}{stderr}");
+    assert!(output.status.success(), "the soak failed: {stderr}");
+    let memory = stdout.lines().find(|l| l.starts_with("memory:")).unwrap();
+    let growth: i64 = memory
+        .split("growth ")
+        .nth(1)
+        .and_then(|g| g.split(' ').next())
+        .and_then(|g| g.trim_start_matches('+').parse().ok())
+        .unwrap_or_else(|| panic!("no heap growth in `{memory}`"));
+    assert!(
+        growth < 1024,
+        "the heap in use grew by {growth} kB: {memory}"
+    );
+    assert!(stdout.contains("replayed bit for bit"), "{stdout}");
+}

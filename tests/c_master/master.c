@@ -1,71 +1,12 @@
-/* A small FMI 2.0 Co-Simulation master in C (issue 15), run under valgrind by
- * tests/c_master.rs: it loads the FMU's shared library with dlopen, steps GearPump and
- * DeliveryLine, gets and sets and serializes states, and frees everything but one state
- * per instance, which fmi2FreeInstance must free. Any status but fmi2OK where OK is due
- * ends it with exit code 1.
+/* A small FMI 2.0 Co-Simulation master in C, run under valgrind by tests/fmu_binary.rs: it
+ * loads the FMU's shared library with dlopen, steps GearPump and DeliveryLine, gets and sets
+ * and serializes states, rolls back at every step for ten steps (in memory and through
+ * bytes, each replay bit for bit), and frees everything but one state per instance, which
+ * fmi2FreeInstance must free. Any status but fmi2OK where OK is due ends it with exit
+ * code 1.
  *
  * usage: master LIBRARY PUMP_GUID PUMP_RESOURCES PUMP_VR LINE_GUID LINE_VR TABLE_STEP_VR */
-#include <dlfcn.h>
-#include <stdarg.h>
-#include <stdio.h>
-#include <stdlib.h>
-#include <string.h>
-
-typedef void *C;
-typedef void *S;
-typedef unsigned int VR;
-typedef void (*Logger)(void *, const char *, int, const char *, const char *, ...);
-typedef struct {
-    Logger logger;
-    void *(*allocate)(size_t, size_t);
-    void (*release)(void *);
-    void (*step_finished)(void *, int);
-    void *environment;
-} Callbacks;
-
-static void logger(void *env, const char *name, int status, const char *category,
-                   const char *format, ...) {
-    (void)env;
-    va_list ap;
-    va_start(ap, format);
-    fprintf(stderr, "[%s status %d %s] ", name, status, category);
-    vfprintf(stderr, format, ap);
-    fputc('\n', stderr);
-    va_end(ap);
-}
-
-static void *lib;
-static void *sym(const char *name) {
-    void *p = dlsym(lib, name);
-    if (!p) {
-        fprintf(stderr, "missing symbol %s\n", name);
-        exit(1);
-    }
-    return p;
-}
-
-#define CHECK(call)                                                       \
-    do {                                                                  \
-        int st_ = (call);                                                 \
-        if (st_ != 0) {                                                   \
-            fprintf(stderr, "%s:%d: %s returned %d\n", __FILE__, __LINE__, #call, st_); \
-            exit(1);                                                      \
-        }                                                                 \
-    } while (0)
-
-typedef C (*Instantiate)(const char *, int, const char *, const char *, const Callbacks *,
-                         int, int);
-typedef int (*Setup)(C, int, double, double, int, double);
-typedef int (*Fn)(C);
-typedef int (*DoStep)(C, double, double, int);
-typedef int (*Reals)(C, const VR *, size_t, double *);
-typedef int (*SetReals)(C, const VR *, size_t, const double *);
-typedef int (*GetState)(C, S *);
-typedef int (*SetState)(C, S);
-typedef int (*SizeState)(C, S, size_t *);
-typedef int (*Serialize)(C, S, char *, size_t);
-typedef int (*Deserialize)(C, const char *, size_t, S *);
-typedef void (*FreeInstance)(C);
+#include "fmi2_master.h"
 
 static void run(const char *name, const char *guid, const char *resources, VR out,
                 VR table_step, double h) {

@@ -10,7 +10,7 @@
  *
  * usage: master3 LIBRARY PUMP_TOKEN PUMP_RESOURCES LINE_TOKEN OUT_VR ARRAY_VR ARRAY_SIZE
  *                COUNT_VR BOOL_VR STRING_VR TABLE_STEP_VR LINE_OUT_VR */
-#include <dlfcn.h>
+#include "library.h"
 #include <stdbool.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -27,16 +27,6 @@ static int logged; /* messages of status Error seen since the last reset */
 static void log_message(void *env, int status, const char *category, const char *message) {
     fprintf(stderr, "[%s status %d %s] %s\n", (const char *)env, status, category, message);
     if (status == ERROR) logged++;
-}
-
-static void *lib;
-static void *sym(const char *name) {
-    void *p = dlsym(lib, name);
-    if (!p) {
-        fprintf(stderr, "missing symbol %s\n", name);
-        exit(1);
-    }
-    return p;
 }
 
 #define EXPECT(want, call)                                                            \
