@@ -500,7 +500,7 @@ impl<'a> Raw3<'a> {
         bytes
     }
 
-    fn from_bytes(&mut self, bytes: &[u8]) -> Result<b3::fmi3FMUState, b3::fmi3Status> {
+    fn restored_from(&mut self, bytes: &[u8]) -> Result<b3::fmi3FMUState, b3::fmi3Status> {
         let mut s = std::ptr::null_mut();
         match unsafe {
             self.b
@@ -545,7 +545,7 @@ fn fmi3_states_restore_at_any_instant_change_nothing_and_replay_bit_for_bit() {
         );
         let bytes = inst.bytes(state);
         let mut fresh = Raw3::started(&b, &resources, "fmi3-fresh", 100.0);
-        let copy = fresh.from_bytes(&bytes).expect("fmi3DeserializeFMUState");
+        let copy = fresh.restored_from(&bytes).expect("fmi3DeserializeFMUState");
         assert_eq!(fresh.set(copy), OK3);
         assert_eq!(
             fresh.run(0, 5, |_| {}),
@@ -578,7 +578,7 @@ fn fmi3_states_restore_at_any_instant_change_nothing_and_replay_bit_for_bit() {
         back.run(30, 10, |_| {}) == reference[30..],
         "one step back, in memory"
     );
-    let copy = back.from_bytes(&bytes).unwrap();
+    let copy = back.restored_from(&bytes).unwrap();
     assert_eq!(back.set(copy), OK3);
     assert!(
         back.run(30, 10, |_| {}) == reference[30..],
@@ -587,7 +587,7 @@ fn fmi3_states_restore_at_any_instant_change_nothing_and_replay_bit_for_bit() {
     // 4: refused with the reason named: corrupted bytes, another instance's state, NULL.
     let mut corrupt = bytes.clone();
     *corrupt.last_mut().unwrap() ^= 1;
-    assert_eq!(back.from_bytes(&corrupt), Err(ERROR3));
+    assert_eq!(back.restored_from(&corrupt), Err(ERROR3));
     assert_eq!(plain.set(state), ERROR3);
     assert_eq!(plain.set(std::ptr::null_mut()), ERROR3);
     let log = LOG3.lock().unwrap();
