@@ -545,7 +545,9 @@ fn fmi3_states_restore_at_any_instant_change_nothing_and_replay_bit_for_bit() {
         );
         let bytes = inst.bytes(state);
         let mut fresh = Raw3::started(&b, &resources, "fmi3-fresh", 100.0);
-        let copy = fresh.restored_from(&bytes).expect("fmi3DeserializeFMUState");
+        let copy = fresh
+            .restored_from(&bytes)
+            .expect("fmi3DeserializeFMUState");
         assert_eq!(fresh.set(copy), OK3);
         assert_eq!(
             fresh.run(0, 5, |_| {}),
