@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="GearPump" guid="{f2bc253f-ae81-5c1d-948a-a5ae613e6554}" description="External gear pump, lumped parameters per tooth-space volume: gearpump reference pump (helical, 14.5 cm3/rev nominal) (z = 12; nominal displacement 14.50 cm3/rev by the single-flank formula; in dual-flank contact the chambers carry more, the output `displacement`, against which eta_v is taken)" version="0.1.0" generationTool="gearpump 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="GearPump" guid="{6cbb751c-5463-5a05-999d-e8fc19a5ba29}" description="External gear pump, lumped parameters per tooth-space volume: gearpump reference pump (helical, 14.5 cm3/rev nominal) (z = 12; nominal displacement 14.50 cm3/rev by the single-flank formula; in dual-flank contact the chambers carry more, the output `displacement`, against which eta_v is taken)" version="0.1.0" generationTool="gearpump 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="GearPump" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -48,6 +48,9 @@
     <Unit name="Pa.s/m3">
       <BaseUnit kg="1" m="-4" s="-1"/>
     </Unit>
+    <Unit name="K">
+      <BaseUnit K="1"/>
+    </Unit>
   </UnitDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Instantiation, parameters applied, tables built, revolutions"/>
@@ -73,6 +76,9 @@
     </ScalarVariable>
     <ScalarVariable name="outlet.Zc" valueReference="5" description="TLM characteristic impedance of the line at the outlet (used when outlet.tlm), &gt; 0" causality="input" variability="continuous">
       <Real unit="Pa.s/m3" start="12000000000.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="fluid.T" valueReference="6" description="Fluid temperature, read at every step: viscosity, density and bulk modulus follow (no heat balance of the pump is modelled)" causality="input" variability="continuous">
+      <Real unit="K" start="313.15"/>
     </ScalarVariable>
     <ScalarVariable name="outlet.Q" valueReference="10" description="Delivery flow into the outlet port at the communication point: volume delivered since the latest table sample at least one table step (solver.table_step of rotation) back, over that time (robust to the solver tolerance; the orifice flow itself with the shaft stopped)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m3/s" displayUnit="l/min"/>
@@ -392,7 +398,6 @@
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="6" dependencies=""/>
       <Unknown index="7" dependencies=""/>
       <Unknown index="8" dependencies=""/>
       <Unknown index="9" dependencies=""/>
@@ -476,9 +481,9 @@
       <Unknown index="87" dependencies=""/>
       <Unknown index="88" dependencies=""/>
       <Unknown index="89" dependencies=""/>
+      <Unknown index="90" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="6"/>
       <Unknown index="7"/>
       <Unknown index="8"/>
       <Unknown index="9"/>
@@ -562,6 +567,7 @@
       <Unknown index="87"/>
       <Unknown index="88"/>
       <Unknown index="89"/>
+      <Unknown index="90"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

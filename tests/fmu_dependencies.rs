@@ -266,8 +266,9 @@ fn declared_output_dependencies_cover_every_direct_dependence_in_both_fmi_versio
             line_model_description(),
             line_model_description3(),
             jacobi,
-            // With tlm.jacobi, pump.c and pump.Zc follow the flow set for the next step.
-            2,
+            // With tlm.jacobi, pump.c and pump.Zc follow the flow set for the next step;
+            // line.a_T and pump.Zc (rho a / A) follow fluid.T.
+            4,
         ),
     ];
     for (info, fmu2, fmu3, xml2, xml3, flag, expected) in cases {
@@ -283,23 +284,23 @@ fn declared_output_dependencies_cover_every_direct_dependence_in_both_fmi_versio
         agree(&info, &d2, &d3);
         let imp2: Fmi2Import = fmi::import::from_path(&fmu2).unwrap();
         let imp3: Fmi3Import = fmi::import::from_path(&fmu3).unwrap();
-        let (mut found2, mut found3) = (0, 0);
+        let (mut all2, mut all3) = (BTreeSet::new(), BTreeSet::new());
         for mode in [&[][..], &[(flag, true)][..]] {
             let m = format!("{mode:?}");
-            found2 += check(
-                model,
-                &d2,
-                &measured2(&info, &imp2, mode),
-                &format!("FMI 2.0, {m}"),
-            );
-            found3 += check(
-                model,
-                &d3,
-                &measured3(&cat, &imp3, mode),
-                &format!("FMI 3.0, {m}"),
-            );
+            let (p2, p3) = (measured2(&info, &imp2, mode), measured3(&cat, &imp3, mode));
+            check(model, &d2, &p2, &format!("FMI 2.0, {m}"));
+            check(model, &d3, &p3, &format!("FMI 3.0, {m}"));
+            all2.extend(p2);
+            all3.extend(p3);
         }
-        assert_eq!(found2, expected, "{model}: pairs measured through FMI 2.0");
-        assert_eq!(found3, expected, "{model}: pairs measured through FMI 3.0");
+        // Nothing is declared that no perturbation shows (in either mode).
+        let pairs = |d: &Declared| -> BTreeSet<(String, String)> {
+            d.iter()
+                .flat_map(|(o, ins)| ins.iter().map(|i| (o.clone(), i.clone())))
+                .collect()
+        };
+        assert_eq!(pairs(&d2), all2, "{model}: declared and measured, FMI 2.0");
+        assert_eq!(pairs(&d3), all3, "{model}: declared and measured, FMI 3.0");
+        assert_eq!(all2.len(), expected, "{model}: pairs measured");
     }
 }

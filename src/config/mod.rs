@@ -11,10 +11,12 @@
 //! those; the file itself stays in engineering units.
 
 mod display_copy;
+mod fluid;
 mod sections;
 mod si;
 pub mod units;
 
+pub use fluid::*;
 pub use sections::*;
 pub use si::*;
 

@@ -5,6 +5,7 @@ use super::{lock, ModelError, PumpModel};
 use crate::hydraulics::Operating;
 use crate::mechanics::micromotion::MicromotionMode;
 use serde::{Deserialize, Serialize};
+use std::sync::Arc;
 
 /// Parameters of a simulation (the FMU's parameters), SI units.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -72,6 +73,14 @@ impl ModelParameters {
 /// 0.01 bar (a port below it holds vapour and released gas, not a pressure a pump is fed
 /// or loaded with) to 1000 bar.
 pub const PORT_PRESSURE_RANGE: (f64, f64) = (1e3, 1e8);
+
+/// 0 deg C in kelvin.
+pub const ZERO_CELSIUS: f64 = crate::fluid::temperature::ZERO_CELSIUS;
+/// The fluid temperatures the model accepts \[K\] (`fluid.temperature_c`'s range).
+pub const TEMPERATURE_RANGE_K: (f64, f64) = (
+    crate::config::TEMPERATURE_RANGE_C.0 + ZERO_CELSIUS,
+    crate::config::TEMPERATURE_RANGE_C.1 + ZERO_CELSIUS,
+);
 
 /// Largest shaft speed the model accepts [rad/s] (19098 rev/min): `shaft.w` and the CLI's
 /// `--speed` are checked against it.
@@ -240,6 +249,37 @@ impl PumpModel {
             tlm.zc = zc;
         }
         s.linearised_at = None;
+        Ok(())
+    }
+
+    /// The fluid temperature \[K\].
+    pub fn temperature(&self) -> f64 {
+        self.network.fluid.temperature
+    }
+
+    /// Set the fluid temperature \[K\], held until the next call: viscosity, density and
+    /// bulk modulus follow (`Network::set_temperature`). The states are masses, so the
+    /// chamber pressures move with the density law and the integrator is not restarted.
+    pub fn set_temperature(&mut self, t: f64) -> Result<(), ModelError> {
+        let (lo, hi) = TEMPERATURE_RANGE_K;
+        if !(t.is_finite() && t >= lo && t <= hi) {
+            return Err(ModelError::InvalidInput {
+                name: "fluid.T",
+                value: t,
+                allowed: "a fluid temperature in [233.15, 473.15] K (-40 to 200 deg C)",
+            });
+        }
+        if t == self.network.fluid.temperature {
+            return Ok(());
+        }
+        let mut network = (*self.network).clone();
+        network.set_temperature(t);
+        self.network = Arc::new(network);
+        let mut s = lock(&self.shared);
+        s.network = self.network.clone();
+        s.linearised_at = None;
+        s.scratch.forget_boundary_densities();
+        s.output_scratch.forget_boundary_densities();
         Ok(())
     }
 

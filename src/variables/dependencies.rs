@@ -7,7 +7,8 @@
 //! versions): GearPump's outputs are all values of its state at the last communication
 //! point, so none depends directly on an input, with either outlet coupling; DeliveryLine's
 //! wave variables of the pump end are, with `tlm.jacobi`, the line's prediction for the flow
-//! `pump.Q` set for the next step.
+//! `pump.Q` set for the next step, and its wave speed `line.a_T` and the impedance `pump.Zc`
+//! follow `fluid.T` as it is set.
 #![forbid(unsafe_code)]
 
 use super::{Causality, ModelInfo, Variable};
@@ -16,7 +17,10 @@ use super::{Causality, ModelInfo, Variable};
 /// directly on no input.
 const DIRECT_DEPENDENCIES: &[(&str, &str, &[&str])] = &[
     ("DeliveryLine", "pump.c", &["pump.Q"]),
-    ("DeliveryLine", "pump.Zc", &["pump.Q"]),
+    ("DeliveryLine", "pump.Zc", &["pump.Q", "fluid.T"]),
+    // The wave speed at the present temperature is read from fluid.T as it is set (and
+    // with it the impedance rho a / A).
+    ("DeliveryLine", "line.a_T", &["fluid.T"]),
 ];
 
 /// The inputs of `info` that the output named `output` depends on directly (empty where it

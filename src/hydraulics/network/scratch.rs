@@ -48,6 +48,13 @@ pub struct Scratch {
 }
 
 impl Scratch {
+    /// Forget the memoised boundary densities (after the fluid changed temperature).
+    pub fn forget_boundary_densities(&mut self) {
+        for (p, _) in &mut self.boundary_density {
+            *p = f64::NAN;
+        }
+    }
+
     /// Density of boundary `slot` (0 inlet, 1 outlet, 2 drain) at pressure `p`, memoised.
     #[inline]
     pub fn boundary_density(&mut self, fluid: &Fluid, slot: usize, p: f64) -> DensityState {
