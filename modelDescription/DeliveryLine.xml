@@ -128,12 +128,12 @@
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="4"/>
-      <Unknown index="5"/>
-      <Unknown index="6"/>
-      <Unknown index="7"/>
-      <Unknown index="8"/>
-      <Unknown index="9"/>
+      <Unknown index="4" dependencies=""/>
+      <Unknown index="5" dependencies=""/>
+      <Unknown index="6" dependencies=""/>
+      <Unknown index="7" dependencies="1"/>
+      <Unknown index="8" dependencies="1 3"/>
+      <Unknown index="9" dependencies="3"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="4"/>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="GearPump" instantiationToken="{b3133fc1-4d33-588e-9f86-d2512680a7f9}" description="External gear pump, lumped parameters per tooth-space volume: gearpump reference pump (helical, 14.5 cm3/rev nominal) (z = 12; nominal displacement 14.50 cm3/rev by the single-flank formula; in dual-flank contact the chambers carry more, the output `displacement`, against which eta_v is taken)" version="0.1.0" generationTool="gearpump 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="GearPump" instantiationToken="{3a054c27-8c32-55fb-aaf2-e3d65bb672eb}" description="External gear pump, lumped parameters per tooth-space volume: gearpump reference pump (helical, 14.5 cm3/rev nominal) (z = 12; nominal displacement 14.50 cm3/rev by the single-flank formula; in dual-flank contact the chambers carry more, the output `displacement`, against which eta_v is taken)" version="0.1.0" generationTool="gearpump 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="GearPump" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -164,12 +164,13 @@
     <Float64 name="fluid.alpha_mu" valueReference="106" description="Viscosity-pressure coefficient of the Barus law mu = mu0 exp(alpha p)" causality="parameter" variability="fixed" initial="exact" declaredType="1/Pa (1/bar)" start="0.0"/>
     <Float64 name="fluid.gas_fraction" valueReference="107" description="Mass of gas dissolved per mass of oil at saturation, released in equilibrium (Henry&apos;s law) below fluid.p_gas_sat" causality="parameter" variability="fixed" initial="exact" declaredType="1" start="2.94e-5"/>
     <Float64 name="fluid.p_gas_sat" valueReference="108" description="Gas saturation pressure (dissolved-gas reference pressure), absolute" causality="parameter" variability="fixed" initial="exact" declaredType="Pa (bar)" start="25000.0"/>
-    <Float64 name="gap.tip" valueReference="110" description="Radial gap between tooth tips and housing bore, gears centred" causality="parameter" variability="fixed" initial="exact" declaredType="m (um)" start="1.9999999999999998e-5"/>
-    <Float64 name="gap.lateral" valueReference="111" description="Axial gap between gear side faces and each wear plate" causality="parameter" variability="fixed" initial="exact" declaredType="m (um)" start="9.999999999999999e-6"/>
-    <Float64 name="orifice.Cd_max" valueReference="120" description="Maximum discharge coefficient of the orifice law (Eq. 3)" causality="parameter" variability="fixed" initial="exact" declaredType="1" start="0.7"/>
-    <Float64 name="orifice.lambda_crit" valueReference="121" description="Critical flow number of the orifice law (Eq. 3)" causality="parameter" variability="fixed" initial="exact" declaredType="1" start="1000.0"/>
+    <Float64 name="gap.tip" valueReference="110" description="Radial gap between the tooth tips and the housing bore, gears centred" causality="parameter" variability="fixed" initial="exact" declaredType="m (um)" start="1.9999999999999998e-5"/>
+    <Float64 name="gap.lateral" valueReference="111" description="Axial gap between the gear side faces and each wear plate" causality="parameter" variability="fixed" initial="exact" declaredType="m (um)" start="9.999999999999999e-6"/>
+    <Float64 name="orifice.Cd_max" valueReference="120" description="Maximum discharge coefficient of the orifice law, C_d,max (Eq. 3)" causality="parameter" variability="fixed" initial="exact" declaredType="1" start="0.7"/>
+    <Float64 name="orifice.lambda_crit" valueReference="121" description="Critical flow number of the orifice law, lambda_crit (Eq. 3; 1000 is Amesim&apos;s default)" causality="parameter" variability="fixed" initial="exact" declaredType="1" start="1000.0"/>
     <Float64 name="solver.rtol" valueReference="130" description="Relative tolerance of the chamber pressures (BDF error control)" causality="parameter" variability="fixed" initial="exact" declaredType="1" start="1e-6"/>
     <Float64 name="solver.table_step" valueReference="131" description="Shaft-angle spacing of the surface tables" causality="parameter" variability="fixed" initial="exact" declaredType="rad (deg)" start="0.004363323129985824"/>
+    <Float64 name="gears.flank_roughness" valueReference="140" description="RMS surface roughness of the tooth flanks: the roughness factor C_R = 50 / (50 - S) of Benedict &amp; Kelley&apos;s contact friction (S in micro-inch; 1.27 um is its pole) scales the friction coefficient. 0 = smooth flanks (C_R = 1); a ground finish of 0.4 um raises the friction by 1.46" causality="parameter" variability="fixed" initial="exact" declaredType="m (um)" start="0.0"/>
     <Boolean name="inputs.linear" valueReference="200001" description="false: inputs are held over a communication step; true: they move linearly from their previous values to the new ones over the step (one-step lag)" causality="parameter" variability="fixed" initial="exact" start="false"/>
     <Boolean name="micromotion" valueReference="200002" description="false: gear centres fixed at the bore centres; true: fmi2ExitInitializationMode converges the micromotion loop (thesis Figure 8) at the initial inputs, then the centres follow the journal centres under each revolution&apos;s mean loads with a first-order lag of one revolution" causality="parameter" variability="fixed" initial="exact" start="false"/>
     <Boolean name="outlet.tlm" valueReference="200003" description="false: the outlet port is at the pressure input outlet.p; true: transmission-line coupling, the outlet port is a control volume (initial pressure outlet.p) discharging Q = (p_port - outlet.c) / outlet.Zc into the line" causality="parameter" variability="fixed" initial="exact" start="false"/>
@@ -184,69 +185,69 @@
     </String>
   </ModelVariables>
   <ModelStructure>
-    <Output valueReference="10"/>
-    <Output valueReference="11"/>
-    <Output valueReference="12"/>
-    <Output valueReference="13"/>
-    <Output valueReference="14"/>
-    <Output valueReference="15"/>
-    <Output valueReference="16"/>
-    <Output valueReference="20"/>
-    <Output valueReference="21"/>
-    <Output valueReference="22"/>
-    <Output valueReference="23"/>
-    <Output valueReference="1000"/>
-    <Output valueReference="2000"/>
-    <Output valueReference="30"/>
-    <Output valueReference="31"/>
-    <Output valueReference="34"/>
-    <Output valueReference="32"/>
-    <Output valueReference="33"/>
-    <Output valueReference="35"/>
-    <Output valueReference="36"/>
-    <Output valueReference="37"/>
-    <Output valueReference="38"/>
-    <Output valueReference="39"/>
-    <Output valueReference="40"/>
-    <Output valueReference="41"/>
-    <Output valueReference="50"/>
-    <Output valueReference="51"/>
-    <Output valueReference="52"/>
-    <Output valueReference="80"/>
-    <Output valueReference="81"/>
-    <Output valueReference="53"/>
-    <Output valueReference="54"/>
-    <Output valueReference="55"/>
-    <Output valueReference="56"/>
-    <Output valueReference="57"/>
-    <Output valueReference="58"/>
-    <Output valueReference="24"/>
-    <Output valueReference="90"/>
-    <Output valueReference="25"/>
-    <Output valueReference="59"/>
-    <Output valueReference="89"/>
-    <Output valueReference="60"/>
-    <Output valueReference="61"/>
-    <Output valueReference="62"/>
-    <Output valueReference="63"/>
-    <Output valueReference="64"/>
-    <Output valueReference="65"/>
-    <Output valueReference="70"/>
-    <Output valueReference="71"/>
-    <Output valueReference="72"/>
-    <Output valueReference="73"/>
-    <Output valueReference="74"/>
-    <Output valueReference="75"/>
-    <Output valueReference="100030"/>
-    <Output valueReference="100031"/>
-    <Output valueReference="100032"/>
-    <Output valueReference="100033"/>
-    <Output valueReference="100034"/>
-    <Output valueReference="100035"/>
-    <Output valueReference="200030"/>
-    <Output valueReference="200031"/>
-    <Output valueReference="200032"/>
-    <Output valueReference="200033"/>
+    <Output valueReference="10" dependencies=""/>
+    <Output valueReference="11" dependencies=""/>
+    <Output valueReference="12" dependencies=""/>
+    <Output valueReference="13" dependencies=""/>
+    <Output valueReference="14" dependencies=""/>
+    <Output valueReference="15" dependencies=""/>
+    <Output valueReference="16" dependencies=""/>
+    <Output valueReference="20" dependencies=""/>
+    <Output valueReference="21" dependencies=""/>
+    <Output valueReference="22" dependencies=""/>
+    <Output valueReference="23" dependencies=""/>
+    <Output valueReference="1000" dependencies=""/>
+    <Output valueReference="2000" dependencies=""/>
+    <Output valueReference="30" dependencies=""/>
+    <Output valueReference="31" dependencies=""/>
+    <Output valueReference="34" dependencies=""/>
+    <Output valueReference="32" dependencies=""/>
+    <Output valueReference="33" dependencies=""/>
+    <Output valueReference="35" dependencies=""/>
+    <Output valueReference="36" dependencies=""/>
+    <Output valueReference="37" dependencies=""/>
+    <Output valueReference="38" dependencies=""/>
+    <Output valueReference="39" dependencies=""/>
+    <Output valueReference="40" dependencies=""/>
+    <Output valueReference="41" dependencies=""/>
+    <Output valueReference="50" dependencies=""/>
+    <Output valueReference="51" dependencies=""/>
+    <Output valueReference="52" dependencies=""/>
+    <Output valueReference="80" dependencies=""/>
+    <Output valueReference="81" dependencies=""/>
+    <Output valueReference="53" dependencies=""/>
+    <Output valueReference="54" dependencies=""/>
+    <Output valueReference="55" dependencies=""/>
+    <Output valueReference="56" dependencies=""/>
+    <Output valueReference="57" dependencies=""/>
+    <Output valueReference="58" dependencies=""/>
+    <Output valueReference="24" dependencies=""/>
+    <Output valueReference="90" dependencies=""/>
+    <Output valueReference="25" dependencies=""/>
+    <Output valueReference="59" dependencies=""/>
+    <Output valueReference="89" dependencies=""/>
+    <Output valueReference="60" dependencies=""/>
+    <Output valueReference="61" dependencies=""/>
+    <Output valueReference="62" dependencies=""/>
+    <Output valueReference="63" dependencies=""/>
+    <Output valueReference="64" dependencies=""/>
+    <Output valueReference="65" dependencies=""/>
+    <Output valueReference="70" dependencies=""/>
+    <Output valueReference="71" dependencies=""/>
+    <Output valueReference="72" dependencies=""/>
+    <Output valueReference="73" dependencies=""/>
+    <Output valueReference="74" dependencies=""/>
+    <Output valueReference="75" dependencies=""/>
+    <Output valueReference="100030" dependencies=""/>
+    <Output valueReference="100031" dependencies=""/>
+    <Output valueReference="100032" dependencies=""/>
+    <Output valueReference="100033" dependencies=""/>
+    <Output valueReference="100034" dependencies=""/>
+    <Output valueReference="100035" dependencies=""/>
+    <Output valueReference="200030" dependencies=""/>
+    <Output valueReference="200031" dependencies=""/>
+    <Output valueReference="200032" dependencies=""/>
+    <Output valueReference="200033" dependencies=""/>
     <InitialUnknown valueReference="10"/>
     <InitialUnknown valueReference="11"/>
     <InitialUnknown valueReference="12"/>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="GearPump" guid="{b3133fc1-4d33-588e-9f86-d2512680a7f9}" description="External gear pump, lumped parameters per tooth-space volume: gearpump reference pump (helical, 14.5 cm3/rev nominal) (z = 12; nominal displacement 14.50 cm3/rev by the single-flank formula; in dual-flank contact the chambers carry more, the output `displacement`, against which eta_v is taken)" version="0.1.0" generationTool="gearpump 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="GearPump" guid="{3a054c27-8c32-55fb-aaf2-e3d65bb672eb}" description="External gear pump, lumped parameters per tooth-space volume: gearpump reference pump (helical, 14.5 cm3/rev nominal) (z = 12; nominal displacement 14.50 cm3/rev by the single-flank formula; in dual-flank contact the chambers carry more, the output `displacement`, against which eta_v is taken)" version="0.1.0" generationTool="gearpump 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="GearPump" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -362,16 +362,16 @@
     <ScalarVariable name="fluid.p_gas_sat" valueReference="108" description="Gas saturation pressure (dissolved-gas reference pressure), absolute" causality="parameter" variability="fixed" initial="exact">
       <Real unit="Pa" displayUnit="bar" start="25000.0"/>
     </ScalarVariable>
-    <ScalarVariable name="gap.tip" valueReference="110" description="Radial gap between tooth tips and housing bore, gears centred" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="gap.tip" valueReference="110" description="Radial gap between the tooth tips and the housing bore, gears centred" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" displayUnit="um" start="1.9999999999999998e-5"/>
     </ScalarVariable>
-    <ScalarVariable name="gap.lateral" valueReference="111" description="Axial gap between gear side faces and each wear plate" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="gap.lateral" valueReference="111" description="Axial gap between the gear side faces and each wear plate" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" displayUnit="um" start="9.999999999999999e-6"/>
     </ScalarVariable>
-    <ScalarVariable name="orifice.Cd_max" valueReference="120" description="Maximum discharge coefficient of the orifice law (Eq. 3)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="orifice.Cd_max" valueReference="120" description="Maximum discharge coefficient of the orifice law, C_d,max (Eq. 3)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" start="0.7"/>
     </ScalarVariable>
-    <ScalarVariable name="orifice.lambda_crit" valueReference="121" description="Critical flow number of the orifice law (Eq. 3)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="orifice.lambda_crit" valueReference="121" description="Critical flow number of the orifice law, lambda_crit (Eq. 3; 1000 is Amesim&apos;s default)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" start="1000.0"/>
     </ScalarVariable>
     <ScalarVariable name="solver.rtol" valueReference="130" description="Relative tolerance of the chamber pressures (BDF error control)" causality="parameter" variability="fixed" initial="exact">
@@ -379,6 +379,9 @@
     </ScalarVariable>
     <ScalarVariable name="solver.table_step" valueReference="131" description="Shaft-angle spacing of the surface tables" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" displayUnit="deg" start="0.004363323129985824"/>
+    </ScalarVariable>
+    <ScalarVariable name="gears.flank_roughness" valueReference="140" description="RMS surface roughness of the tooth flanks: the roughness factor C_R = 50 / (50 - S) of Benedict &amp; Kelley&apos;s contact friction (S in micro-inch; 1.27 um is its pole) scales the friction coefficient. 0 = smooth flanks (C_R = 1); a ground finish of 0.4 um raises the friction by 1.46" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="um" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="inputs.linear" valueReference="1" description="false: inputs are held over a communication step; true: they move linearly from their previous values to the new ones over the step (one-step lag)" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="false"/>
@@ -401,91 +404,91 @@
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="7"/>
-      <Unknown index="8"/>
-      <Unknown index="9"/>
-      <Unknown index="10"/>
-      <Unknown index="11"/>
-      <Unknown index="12"/>
-      <Unknown index="13"/>
-      <Unknown index="14"/>
-      <Unknown index="15"/>
-      <Unknown index="16"/>
-      <Unknown index="17"/>
-      <Unknown index="18"/>
-      <Unknown index="19"/>
-      <Unknown index="20"/>
-      <Unknown index="21"/>
-      <Unknown index="22"/>
-      <Unknown index="23"/>
-      <Unknown index="24"/>
-      <Unknown index="25"/>
-      <Unknown index="26"/>
-      <Unknown index="27"/>
-      <Unknown index="28"/>
-      <Unknown index="29"/>
-      <Unknown index="30"/>
-      <Unknown index="31"/>
-      <Unknown index="32"/>
-      <Unknown index="33"/>
-      <Unknown index="34"/>
-      <Unknown index="35"/>
-      <Unknown index="36"/>
-      <Unknown index="37"/>
-      <Unknown index="38"/>
-      <Unknown index="39"/>
-      <Unknown index="40"/>
-      <Unknown index="41"/>
-      <Unknown index="42"/>
-      <Unknown index="43"/>
-      <Unknown index="44"/>
-      <Unknown index="45"/>
-      <Unknown index="46"/>
-      <Unknown index="47"/>
-      <Unknown index="48"/>
-      <Unknown index="49"/>
-      <Unknown index="50"/>
-      <Unknown index="51"/>
-      <Unknown index="52"/>
-      <Unknown index="53"/>
-      <Unknown index="54"/>
-      <Unknown index="55"/>
-      <Unknown index="56"/>
-      <Unknown index="57"/>
-      <Unknown index="58"/>
-      <Unknown index="59"/>
-      <Unknown index="60"/>
-      <Unknown index="61"/>
-      <Unknown index="62"/>
-      <Unknown index="63"/>
-      <Unknown index="64"/>
-      <Unknown index="65"/>
-      <Unknown index="66"/>
-      <Unknown index="67"/>
-      <Unknown index="68"/>
-      <Unknown index="69"/>
-      <Unknown index="70"/>
-      <Unknown index="71"/>
-      <Unknown index="72"/>
-      <Unknown index="73"/>
-      <Unknown index="74"/>
-      <Unknown index="75"/>
-      <Unknown index="76"/>
-      <Unknown index="77"/>
-      <Unknown index="78"/>
-      <Unknown index="79"/>
-      <Unknown index="80"/>
-      <Unknown index="81"/>
-      <Unknown index="82"/>
-      <Unknown index="83"/>
-      <Unknown index="84"/>
-      <Unknown index="85"/>
-      <Unknown index="86"/>
-      <Unknown index="87"/>
-      <Unknown index="88"/>
-      <Unknown index="89"/>
-      <Unknown index="90"/>
-      <Unknown index="91"/>
+      <Unknown index="7" dependencies=""/>
+      <Unknown index="8" dependencies=""/>
+      <Unknown index="9" dependencies=""/>
+      <Unknown index="10" dependencies=""/>
+      <Unknown index="11" dependencies=""/>
+      <Unknown index="12" dependencies=""/>
+      <Unknown index="13" dependencies=""/>
+      <Unknown index="14" dependencies=""/>
+      <Unknown index="15" dependencies=""/>
+      <Unknown index="16" dependencies=""/>
+      <Unknown index="17" dependencies=""/>
+      <Unknown index="18" dependencies=""/>
+      <Unknown index="19" dependencies=""/>
+      <Unknown index="20" dependencies=""/>
+      <Unknown index="21" dependencies=""/>
+      <Unknown index="22" dependencies=""/>
+      <Unknown index="23" dependencies=""/>
+      <Unknown index="24" dependencies=""/>
+      <Unknown index="25" dependencies=""/>
+      <Unknown index="26" dependencies=""/>
+      <Unknown index="27" dependencies=""/>
+      <Unknown index="28" dependencies=""/>
+      <Unknown index="29" dependencies=""/>
+      <Unknown index="30" dependencies=""/>
+      <Unknown index="31" dependencies=""/>
+      <Unknown index="32" dependencies=""/>
+      <Unknown index="33" dependencies=""/>
+      <Unknown index="34" dependencies=""/>
+      <Unknown index="35" dependencies=""/>
+      <Unknown index="36" dependencies=""/>
+      <Unknown index="37" dependencies=""/>
+      <Unknown index="38" dependencies=""/>
+      <Unknown index="39" dependencies=""/>
+      <Unknown index="40" dependencies=""/>
+      <Unknown index="41" dependencies=""/>
+      <Unknown index="42" dependencies=""/>
+      <Unknown index="43" dependencies=""/>
+      <Unknown index="44" dependencies=""/>
+      <Unknown index="45" dependencies=""/>
+      <Unknown index="46" dependencies=""/>
+      <Unknown index="47" dependencies=""/>
+      <Unknown index="48" dependencies=""/>
+      <Unknown index="49" dependencies=""/>
+      <Unknown index="50" dependencies=""/>
+      <Unknown index="51" dependencies=""/>
+      <Unknown index="52" dependencies=""/>
+      <Unknown index="53" dependencies=""/>
+      <Unknown index="54" dependencies=""/>
+      <Unknown index="55" dependencies=""/>
+      <Unknown index="56" dependencies=""/>
+      <Unknown index="57" dependencies=""/>
+      <Unknown index="58" dependencies=""/>
+      <Unknown index="59" dependencies=""/>
+      <Unknown index="60" dependencies=""/>
+      <Unknown index="61" dependencies=""/>
+      <Unknown index="62" dependencies=""/>
+      <Unknown index="63" dependencies=""/>
+      <Unknown index="64" dependencies=""/>
+      <Unknown index="65" dependencies=""/>
+      <Unknown index="66" dependencies=""/>
+      <Unknown index="67" dependencies=""/>
+      <Unknown index="68" dependencies=""/>
+      <Unknown index="69" dependencies=""/>
+      <Unknown index="70" dependencies=""/>
+      <Unknown index="71" dependencies=""/>
+      <Unknown index="72" dependencies=""/>
+      <Unknown index="73" dependencies=""/>
+      <Unknown index="74" dependencies=""/>
+      <Unknown index="75" dependencies=""/>
+      <Unknown index="76" dependencies=""/>
+      <Unknown index="77" dependencies=""/>
+      <Unknown index="78" dependencies=""/>
+      <Unknown index="79" dependencies=""/>
+      <Unknown index="80" dependencies=""/>
+      <Unknown index="81" dependencies=""/>
+      <Unknown index="82" dependencies=""/>
+      <Unknown index="83" dependencies=""/>
+      <Unknown index="84" dependencies=""/>
+      <Unknown index="85" dependencies=""/>
+      <Unknown index="86" dependencies=""/>
+      <Unknown index="87" dependencies=""/>
+      <Unknown index="88" dependencies=""/>
+      <Unknown index="89" dependencies=""/>
+      <Unknown index="90" dependencies=""/>
+      <Unknown index="91" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="7"/>

@@ -112,6 +112,94 @@ fn no_efficiency_when_not_pumping_and_values_round_trip() {
     assert!(v["micromotion_converged"].is_null(), "{v}");
 }
 
+/// At 1 rev/min and 150 bar the leakage exceeds the displacement (the mean delivery is
+/// negative): before, `simulate` printed a volumetric efficiency of -2.2 to -10.2 and a
+/// total efficiency of -10.1; now every efficiency is null and the summary says "not
+/// delivering".
+#[test]
+fn no_efficiency_when_the_leakage_exceeds_the_displacement() {
+    let args = [
+        "simulate", "--speed", "1", "--p-out", "150", "--revs", "2", "--dphi", "1",
+    ];
+    let mut cmd = gearpump();
+    cmd.args(args).arg("--json");
+    let out = run_within(cmd, 120);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(v["mean_delivery_flow_l_min"].as_f64().unwrap() < 0.0, "{v}");
+    for key in [
+        "volumetric_efficiency",
+        "hydromechanical_efficiency",
+        "total_efficiency",
+    ] {
+        assert!(v[key].is_null(), "{key}: {v}");
+    }
+    let mut cmd = gearpump();
+    cmd.args(args);
+    let out = run_within(cmd, 120);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("not delivering"), "{text}");
+    assert!(!text.contains("efficiency      -"), "{text}");
+}
+
+/// A 200 kB text where a number belongs is not echoed whole (before: the whole text was in
+/// the message), and 1e-300 where a whole number belongs is printed as 1e-300, not as its
+/// 300 digits.
+#[test]
+fn messages_cut_echoed_text_and_print_numbers_in_exponent_form() {
+    use gearpump::PumpDefinition;
+    let reference = PumpDefinition::reference().to_toml_string();
+    assert!(reference.contains("teeth = "));
+    let long = "x".repeat(200_000);
+    let text = reference.replacen("teeth = ", &format!("teeth = \"{long}\"\n#"), 1);
+    let e = PumpDefinition::from_toml_str(&text)
+        .unwrap_err()
+        .to_string();
+    assert!(e.len() < 600, "{} characters: {}", e.len(), &e[..600]);
+    assert!(
+        e.contains("200000 characters") && e.contains("teeth"),
+        "{e}"
+    );
+    let text = reference.replacen("teeth = ", "teeth = 1e-300\n#", 1);
+    let e = PumpDefinition::from_toml_str(&text)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("1e-300") && !e.contains("00000000"), "{e}");
+
+    // `check`'s printed copy of a file that passes: 1e-300 in exponent form (before: its
+    // 300 digits), a 200 kB name cut.
+    let text = reference
+        .replacen("backlash_mm = 0.0", "backlash_mm = 1e-300", 1)
+        .replacen("name = \"", &format!("name = \"{long}"), 1);
+    assert!(text.contains("1e-300"));
+    let file = tempfile::NamedTempFile::new().unwrap();
+    std::fs::write(file.path(), &text).unwrap();
+    let out = gearpump()
+        .args(["check", "--pump"])
+        .arg(file.path())
+        .output()
+        .unwrap();
+    let copy = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        copy.contains("backlash_mm = 1e-300") && !copy.contains("00000000"),
+        "{copy}"
+    );
+    assert!(
+        copy.contains("characters)") && copy.len() < 10_000,
+        "{} bytes",
+        copy.len()
+    );
+}
+
 /// Defect 10: a closed pipe and a full disk are one-line errors, not panics (exit 101).
 #[test]
 fn a_closed_pipe_and_a_full_disk_are_one_line_errors() {

@@ -10,6 +10,7 @@
 //! gives the unit-carrying keys in SI units (module `si`), and every other module reads
 //! those; the file itself stays in engineering units.
 
+mod display_copy;
 mod fluid;
 pub mod keys;
 mod sections;
@@ -196,11 +197,13 @@ fn parse_error_in_words(
     message: &str,
 ) -> (String, String) {
     let plain = |m: &str| {
-        m.replace("expected u32", "expected a whole number >= 0")
-            .replace("expected f64", "expected a number")
-            .replace("expected i64", "expected a whole number")
-            .replace("expected a boolean", "expected true or false")
-            .replace("expected a string", "expected a quoted text")
+        readable(
+            &m.replace("expected u32", "expected a whole number >= 0")
+                .replace("expected f64", "expected a number")
+                .replace("expected i64", "expected a whole number")
+                .replace("expected a boolean", "expected true or false")
+                .replace("expected a string", "expected a quoted text"),
+        )
     };
     let Some(span) = span else {
         return (String::new(), plain(message));
@@ -292,6 +295,51 @@ pub fn number(x: f64) -> String {
         format!("{x:e}")
     } else {
         format!("{x}")
+    }
+}
+
+/// A parser's message made readable: a quoted text longer than [`ECHO_CHARS`] is cut
+/// ([`clip_text`]), a number the parser printed in full (serde writes 1e-300 as its 300
+/// digits) is in exponent form ([`number`]).
+pub fn readable(message: &str) -> String {
+    let mut out = String::new();
+    let mut quoted = message.split('"');
+    out.push_str(quoted.next().unwrap_or_default());
+    for (k, part) in quoted.enumerate() {
+        out.push('"');
+        // Odd pieces are inside quotes.
+        out.push_str(&if k % 2 == 0 {
+            clip_text(part)
+        } else {
+            part.to_string()
+        });
+    }
+    // Numbers between backticks (serde: "invalid type: floating point `0.000...1`").
+    let mut result = String::new();
+    for (k, part) in out.split('`').enumerate() {
+        if k > 0 {
+            result.push('`');
+        }
+        match part.parse::<f64>() {
+            Ok(x) if k % 2 == 1 && part.len() > 20 => result.push_str(&number(x)),
+            _ => result.push_str(part),
+        }
+    }
+    result
+}
+
+/// Longest echoed text in a message, in characters.
+pub const ECHO_CHARS: usize = 80;
+
+/// A text as a message echoes it: whole up to [`ECHO_CHARS`] characters, else its head and
+/// its length (a 200 kB value is not printed whole).
+pub fn clip_text(text: &str) -> String {
+    let n = text.chars().count();
+    if n <= ECHO_CHARS {
+        text.to_string()
+    } else {
+        let head: String = text.chars().take(ECHO_CHARS).collect();
+        format!("{head}... ({n} characters)")
     }
 }
 

@@ -62,6 +62,7 @@
 #![forbid(unsafe_code)]
 
 use super::{FmiError, FmuModel, StepOutcome};
+use crate::config::number;
 use crate::line::{DeliveryLine, FarEnd, LineError, LineParams};
 use crate::model::{TEMPERATURE_RANGE_K, ZERO_CELSIUS};
 use crate::variables::{line_vr, ModelInfo, LINE_PARAMETERS};
@@ -401,6 +402,35 @@ impl LineFmu {
         })
     }
 
+    /// Why the line's state is outside the physical range, if it is: a pressure output
+    /// below the lowest absolute pressure a pump port accepts
+    /// ([`crate::model::PORT_PRESSURE_RANGE`], below the vapour pressure), or above the
+    /// line's own pressure bound `P_MAX`: the sign of a diverging coupling (a plain
+    /// coupling without a pump-end volume). A surge above the pump's highest outlet
+    /// pressure is physics (water hammer in TLM coupling), not divergence.
+    fn outside_physical_range(info: &ModelInfo, line: &DeliveryLine) -> Option<String> {
+        let (lo, hi) = (crate::model::PORT_PRESSURE_RANGE.0, P_MAX);
+        [
+            (line_vr::PUMP_P, line.pump_end_pressure()),
+            (line_vr::TAP_P, line.tap_pressure()),
+        ]
+        .into_iter()
+        .find(|&(_, p)| !(lo..=hi).contains(&p))
+        .map(|(vr, p)| {
+            let name = info
+                .variables
+                .iter()
+                .find(|v| v.vr == vr && v.causality == crate::variables::Causality::Output)
+                .map_or("a line pressure", |v| v.name.as_str());
+            format!(
+                "{name} = {} Pa is outside the physical range [{}, {}] Pa (absolute): the coupling diverges (a plain coupling needs a pump-end volume, or use the TLM coupling)",
+                crate::model::number(p),
+                crate::model::number(lo),
+                crate::model::number(hi)
+            )
+        })
+    }
+
     fn outputs_finite(line: &DeliveryLine) -> bool {
         let w = line.pump_end_wave();
         [
@@ -432,7 +462,9 @@ impl LineFmu {
         let (t0, t) = (layer.start_time, layer.elapsed);
         if !(t0.is_finite() && t.is_finite() && (0.0..=1e9).contains(&t)) {
             return Err(FmiError::Invalid(format!(
-                "start time {t0} s, time since start {t} s (need finite, 0 <= t <= 1e9 s)"
+                "start time {} s, time since start {} s (need finite, 0 <= t <= 1e9 s)",
+                number(t0),
+                number(t)
             )));
         }
         let in_range = layer.q_in.is_finite()
@@ -663,7 +695,7 @@ impl FmuModel for LineFmu {
             Ok(()) if !Self::outputs_finite(line) => {
                 Some("non-finite line pressure or flow".into())
             }
-            Ok(()) => None,
+            Ok(()) => Self::outside_physical_range(&self.info, line),
         };
         if let Some(message) = failure {
             *line = backup;
@@ -716,6 +748,8 @@ impl FmuModel for LineFmu {
             bytes,
         )?;
         Self::check_layer(&layer).map_err(|e| FmiError::Implausible(Box::new(e)))?;
+        super::snapshot::check_presence(layer.initialized, line_bytes)
+            .map_err(|e| FmiError::Implausible(Box::new(e)))?;
         let line = if let Some(line_bytes) = line_bytes {
             let params = params_at(&layer.params, layer.temperature)?;
             let mut line = DeliveryLine::new(params).map_err(FmiError::LineState)?;

@@ -2,7 +2,8 @@
 //!
 //! The description is generated from the variable table ([`crate::variables`]): unit
 //! definitions with display units, structured names, explicit variability on every
-//! variable, `ModelStructure` with every output under `Outputs` and, since all outputs are
+//! variable, `ModelStructure` with every output under `Outputs` (with its direct
+//! dependencies on inputs, [`direct_dependencies`]) and, since all outputs are
 //! `initial="calculated"`, under `InitialUnknowns` too (FMI 2.0 section 2.2.8), and a
 //! `DefaultExperiment`. No generation date is written, so the output is reproducible and
 //! `modelDescription/GearPump.xml` and `modelDescription/DeliveryLine.xml` can be compared
@@ -11,7 +12,8 @@
 
 use crate::config::PumpDefinition;
 use crate::variables::{
-    line_model_info, pump_model_info, Causality, ModelInfo, Start, LOG_CATEGORIES, UNITS,
+    direct_dependencies, line_model_info, pump_model_info, Causality, ModelInfo, Start,
+    LOG_CATEGORIES, UNITS,
 };
 use quick_xml::events::{BytesDecl, Event};
 use quick_xml::Writer;
@@ -27,21 +29,33 @@ pub fn model_description_xml(info: &ModelInfo) -> String {
     write_description(info).expect("writing XML into memory cannot fail")
 }
 
-fn write_description(info: &ModelInfo) -> std::io::Result<String> {
+/// A writer with the XML declaration written, and the attributes of `fmiModelDescription`
+/// that both standards write: the version, the model's name, its GUID under `token` (FMI
+/// 2.0 `guid`, FMI 3.0 `instantiationToken`), description, version, tool and naming.
+pub(super) fn started(
+    info: &ModelInfo,
+    fmi_version: &'static str,
+    token: &'static str,
+) -> std::io::Result<(XmlWriter, Vec<(&'static str, String)>)> {
     let mut w = Writer::new_with_indent(Cursor::new(Vec::new()), b' ', 2);
     w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
-    let generation_tool = format!("gearpump {}", info.version);
+    let root = vec![
+        ("fmiVersion", fmi_version.to_string()),
+        ("modelName", info.model_name.to_string()),
+        (token, info.guid.clone()),
+        ("description", info.description.clone()),
+        ("version", info.version.to_string()),
+        ("generationTool", format!("gearpump {}", info.version)),
+        ("variableNamingConvention", "structured".to_string()),
+    ];
+    Ok((w, root))
+}
+
+fn write_description(info: &ModelInfo) -> std::io::Result<String> {
+    let (mut w, mut root) = started(info, "2.0", "guid")?;
+    root.push(("numberOfEventIndicators", "0".to_string()));
     w.create_element("fmiModelDescription")
-        .with_attributes([
-            ("fmiVersion", "2.0"),
-            ("modelName", info.model_name),
-            ("guid", info.guid.as_str()),
-            ("description", info.description.as_str()),
-            ("version", info.version),
-            ("generationTool", generation_tool.as_str()),
-            ("variableNamingConvention", "structured"),
-            ("numberOfEventIndicators", "0"),
-        ])
+        .with_attributes(root.iter().map(|(k, v)| (*k, v.as_str())))
         .write_inner_content(|w| {
             w.create_element("CoSimulation")
                 .with_attributes([
@@ -109,26 +123,39 @@ fn write_description(info: &ModelInfo) -> std::io::Result<String> {
                     .map(|(i, _)| (i + 1).to_string())
                     .collect()
             };
-            let outputs = indices(&|c| c == Causality::Output);
+            let outputs: Vec<(String, String)> = info
+                .variables
+                .iter()
+                .enumerate()
+                .filter(|(_, v)| v.causality == Causality::Output)
+                .map(|(i, v)| ((i + 1).to_string(), output_dependencies(info, &v.name)))
+                .collect();
             // FMI 2.0 section 2.2.8: the initial unknowns of Co-Simulation are the outputs
             // (all initial="calculated" here) and the calculated parameters.
             let initial_unknowns =
                 indices(&|c| c == Causality::Output || c == Causality::CalculatedParameter);
             w.create_element("ModelStructure")
                 .write_inner_content(|w| {
-                    for (section, list) in [
-                        ("Outputs", &outputs),
-                        ("InitialUnknowns", &initial_unknowns),
-                    ] {
-                        w.create_element(section).write_inner_content(|w| {
-                            for i in list {
+                    w.create_element("Outputs").write_inner_content(|w| {
+                        for (i, dependencies) in &outputs {
+                            w.create_element("Unknown")
+                                .with_attribute(("index", i.as_str()))
+                                .with_attribute(("dependencies", dependencies.as_str()))
+                                .write_empty()?;
+                        }
+                        Ok(())
+                    })?;
+                    // Initial unknowns without `dependencies`: their values at
+                    // initialisation depend on the inputs and parameters set before it.
+                    w.create_element("InitialUnknowns")
+                        .write_inner_content(|w| {
+                            for i in &initial_unknowns {
                                 w.create_element("Unknown")
                                     .with_attribute(("index", i.as_str()))
                                     .write_empty()?;
                             }
                             Ok(())
                         })?;
-                    }
                     Ok(())
                 })?;
             Ok(())
@@ -138,7 +165,24 @@ fn write_description(info: &ModelInfo) -> std::io::Result<String> {
     Ok(text)
 }
 
-type XmlWriter = Writer<Cursor<Vec<u8>>>;
+/// The `dependencies` attribute of an output: the indices of the inputs it depends on
+/// directly ("" where it depends on none).
+fn output_dependencies(info: &ModelInfo, output: &str) -> String {
+    direct_dependencies(info, output)
+        .into_iter()
+        .map(|input| {
+            let i = info
+                .variables
+                .iter()
+                .position(|v| std::ptr::eq(v, input))
+                .expect("an input of the model");
+            (i + 1).to_string()
+        })
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+pub(super) type XmlWriter = Writer<Cursor<Vec<u8>>>;
 
 /// `<UnitDefinitions>` with the units of [`UNITS`] named in `used` (the same element in
 /// FMI 2.0 and 3.0).

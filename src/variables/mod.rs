@@ -16,6 +16,7 @@
 //! when their GUIDs do.
 #![forbid(unsafe_code)]
 
+mod dependencies;
 mod guid;
 mod line;
 mod markdown;
@@ -26,6 +27,7 @@ mod pump_view;
 mod report;
 mod units;
 
+pub use dependencies::direct_dependencies;
 pub use line::*;
 pub use markdown::variables_markdown;
 pub use output_values::*;

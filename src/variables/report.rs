@@ -46,8 +46,9 @@ impl Section {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Shown {
     Always,
-    /// Where the machine pumps (p_out > p_in): an efficiency, which is no efficiency when
-    /// the pressure difference drives the gears.
+    /// Where the machine delivers (p_out > p_in and eta_v > 0): an efficiency, which is no
+    /// efficiency when the pressure difference drives the gears or the leakage exceeds the
+    /// displacement.
     Pumping,
     /// Where a film carries the mean load of the bearings of the output's gear (its
     /// `bearing.carried` output): a bearing operating point.
@@ -61,7 +62,9 @@ impl Shown {
     pub fn why_none(self) -> &'static str {
         match self {
             Shown::Always => "none",
-            Shown::Pumping => "none (p_out <= p_in: not pumping)",
+            Shown::Pumping => {
+                "none: not delivering (p_out <= p_in, or the leakage exceeds the displacement)"
+            }
             Shown::FilmCarries => "none (no film carries the load)",
             Shown::Micromotion => "none (centres fixed: no --micromotion)",
         }
@@ -138,7 +141,8 @@ impl Report {
 /// parameters.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct ReportConditions {
-    /// p_out > p_in.
+    /// The machine delivers: p_out > p_in and the mean delivery exceeds the leakage
+    /// (eta_v > 0).
     pub pumping: bool,
     /// The micromotion loop ran.
     pub micromotion: bool,
@@ -240,7 +244,7 @@ pub fn sweep_columns_python() -> String {
          #\n\
          # REPORTED: (key of `gearpump simulate --json`, FMU output variable, factor from the SI\n\
          # value to the key's unit, FMI type, when the value is a figure of the pump: always,\n\
-         # pumping (p_out > p_in), film (the Boolean output named last), micromotion (the\n\
+         # pumping (p_out > p_in and eta_v > 0), film (the Boolean output named last), micromotion (the\n\
          # parameter `micromotion`)), in the order of the catalogue.\n\n\
          REPORTED = (\n",
     );

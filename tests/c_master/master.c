@@ -1,70 +1,12 @@
-/* A small FMI 2.0 Co-Simulation master in C (issue 15), run under valgrind by
- * tests/c_master.rs: it loads the FMU's shared library with dlopen, steps GearPump and
- * DeliveryLine, gets and sets and serializes states, and frees everything but one state
- * per instance, which fmi2FreeInstance must free. Any status but fmi2OK where OK is due
- * ends it with exit code 1.
+/* A small FMI 2.0 Co-Simulation master in C, run under valgrind by tests/fmu_binary.rs: it
+ * loads the FMU's shared library with dlopen, steps GearPump and DeliveryLine, gets and sets
+ * and serializes states, rolls back at every step for ten steps (in memory and through
+ * bytes, each replay bit for bit), and frees everything but one state per instance, which
+ * fmi2FreeInstance must free. Any status but fmi2OK where OK is due ends it with exit
+ * code 1.
  *
  * usage: master LIBRARY PUMP_GUID PUMP_RESOURCES PUMP_VR LINE_GUID LINE_VR TABLE_STEP_VR */
-#include <dlfcn.h>
-#include <stdarg.h>
-#include <stdio.h>
-#include <stdlib.h>
-
-typedef void *C;
-typedef void *S;
-typedef unsigned int VR;
-typedef void (*Logger)(void *, const char *, int, const char *, const char *, ...);
-typedef struct {
-    Logger logger;
-    void *(*allocate)(size_t, size_t);
-    void (*release)(void *);
-    void (*step_finished)(void *, int);
-    void *environment;
-} Callbacks;
-
-static void logger(void *env, const char *name, int status, const char *category,
-                   const char *format, ...) {
-    (void)env;
-    va_list ap;
-    va_start(ap, format);
-    fprintf(stderr, "[%s status %d %s] ", name, status, category);
-    vfprintf(stderr, format, ap);
-    fputc('\n', stderr);
-    va_end(ap);
-}
-
-static void *lib;
-static void *sym(const char *name) {
-    void *p = dlsym(lib, name);
-    if (!p) {
-        fprintf(stderr, "missing symbol %s\n", name);
-        exit(1);
-    }
-    return p;
-}
-
-#define CHECK(call)                                                       \
-    do {                                                                  \
-        int st_ = (call);                                                 \
-        if (st_ != 0) {                                                   \
-            fprintf(stderr, "%s:%d: %s returned %d\n", __FILE__, __LINE__, #call, st_); \
-            exit(1);                                                      \
-        }                                                                 \
-    } while (0)
-
-typedef C (*Instantiate)(const char *, int, const char *, const char *, const Callbacks *,
-                         int, int);
-typedef int (*Setup)(C, int, double, double, int, double);
-typedef int (*Fn)(C);
-typedef int (*DoStep)(C, double, double, int);
-typedef int (*Reals)(C, const VR *, size_t, double *);
-typedef int (*SetReals)(C, const VR *, size_t, const double *);
-typedef int (*GetState)(C, S *);
-typedef int (*SetState)(C, S);
-typedef int (*SizeState)(C, S, size_t *);
-typedef int (*Serialize)(C, S, char *, size_t);
-typedef int (*Deserialize)(C, const char *, size_t, S *);
-typedef void (*FreeInstance)(C);
+#include "fmi2_master.h"
 
 static void run(const char *name, const char *guid, const char *resources, VR out,
                 VR table_step, double h) {
@@ -120,6 +62,36 @@ static void run(const char *name, const char *guid, const char *resources, VR ou
         fprintf(stderr, "%s: output is NaN\n", name);
         exit(1);
     }
+    /* A rollback at every step, as a variable-step master does: take a state (in place),
+       step, restore it (in memory, or through bytes every other step), step again; the
+       replay must give the same output bit for bit. */
+    S roll = NULL, roll_bytes = NULL;
+    for (int k = 0; k < 10; k++, t += h) {
+        double first = 0.0, again = 0.0;
+        CHECK(get_state(c, &roll));
+        CHECK(step(c, t, h, 1));
+        CHECK(get(c, &out, 1, &first));
+        if (k % 2) {
+            size_t m = 0;
+            CHECK(size_state(c, roll, &m));
+            char *b = malloc(m);
+            CHECK(serialize(c, roll, b, m));
+            CHECK(deserialize(c, b, m, &roll_bytes));
+            free(b);
+            CHECK(set_state(c, roll_bytes));
+        } else {
+            CHECK(set_state(c, roll));
+        }
+        CHECK(step(c, t, h, 1));
+        CHECK(get(c, &out, 1, &again));
+        if (memcmp(&first, &again, sizeof first) != 0) {
+            fprintf(stderr, "%s: step %d replayed %.17g, first %.17g\n", name, k, again, first);
+            exit(1);
+        }
+    }
+    CHECK(free_state(c, &roll));
+    CHECK(free_state(c, &roll_bytes));
+    printf("%s: 10 rollbacks, every replay bit for bit\n", name);
     CHECK(get_state(c, &kept)); /* left for fmi2FreeInstance to free */
     CHECK(free_state(c, &saved));
     CHECK(free_state(c, &restored));
@@ -141,6 +113,10 @@ int main(int argc, char **argv) {
     }
     run("pump", argv[2], argv[3], (VR)atoi(argv[4]), (VR)atoi(argv[7]), 1e-4);
     run("line", argv[5], NULL, (VR)atoi(argv[6]), 0, 1e-4);
-    dlclose(lib);
+    /* The library stays loaded until the process exits, as in a master that runs it:
+       its one-time tables (the parameter list, built at first use) stay reachable from
+       its statics, so that valgrind's "definitely lost" counts only what an instance or
+       a state leaves behind. */
+    (void)lib;
     return 0;
 }

@@ -10,7 +10,7 @@
  *
  * usage: master3 LIBRARY PUMP_TOKEN PUMP_RESOURCES LINE_TOKEN OUT_VR ARRAY_VR ARRAY_SIZE
  *                COUNT_VR BOOL_VR STRING_VR TABLE_STEP_VR LINE_OUT_VR */
-#include <dlfcn.h>
+#include "library.h"
 #include <stdbool.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -27,16 +27,6 @@ static int logged; /* messages of status Error seen since the last reset */
 static void log_message(void *env, int status, const char *category, const char *message) {
     fprintf(stderr, "[%s status %d %s] %s\n", (const char *)env, status, category, message);
     if (status == ERROR) logged++;
-}
-
-static void *lib;
-static void *sym(const char *name) {
-    void *p = dlsym(lib, name);
-    if (!p) {
-        fprintf(stderr, "missing symbol %s\n", name);
-        exit(1);
-    }
-    return p;
 }
 
 #define EXPECT(want, call)                                                            \
@@ -228,6 +218,10 @@ int main(int argc, char **argv) {
     run("pump", argv[2], argv[3], (VR)atoi(argv[5]), (VR)atoi(argv[6]), n,
         (VR)atoi(argv[8]), (VR)atoi(argv[9]), (VR)atoi(argv[10]), (VR)atoi(argv[11]), 1e-4);
     run("line", argv[4], NULL, (VR)atoi(argv[12]), 0, 0, 0, 0, 0, 0, 1e-4);
-    dlclose(lib);
+    /* The library stays loaded until the process exits, as in a master that runs it:
+       its one-time tables (the parameter list, built at first use) stay reachable from
+       its statics, so that valgrind's "definitely lost" counts only what an instance or
+       a state leaves behind. */
+    (void)lib;
     return 0;
 }

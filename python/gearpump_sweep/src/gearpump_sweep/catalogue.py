@@ -5,7 +5,7 @@
 #
 # REPORTED: (key of `gearpump simulate --json`, FMU output variable, factor from the SI
 # value to the key's unit, FMI type, when the value is a figure of the pump: always,
-# pumping (p_out > p_in), film (the Boolean output named last), micromotion (the
+# pumping (p_out > p_in and eta_v > 0), film (the Boolean output named last), micromotion (the
 # parameter `micromotion`)), in the order of the catalogue.
 
 REPORTED = (

@@ -51,8 +51,11 @@ def _reported(key: str, variable: str, factor: float, ty: str, shown: str,
     if shown == "always":
         return Output(key, (variable,), convert)
     if shown == "pumping":
-        return Output(key, (variable, "inlet.p", "outlet.p"),
-                      lambda v, p_in, p_out: convert(v) if p_out > p_in else NAN)
+        # Delivering, as the CLI says it: pumping against the pressure difference and
+        # delivering more than the leakage (eta_v > 0).
+        return Output(key, (variable, "inlet.p", "outlet.p", "eta_v"),
+                      lambda v, p_in, p_out, eta_v: convert(v)
+                      if p_out > p_in and eta_v > 0 else NAN)
     if shown == "film":
         return Output(key, (variable, film), lambda v, c: convert(v) if c else NAN)
     if shown == "micromotion":

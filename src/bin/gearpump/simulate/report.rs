@@ -12,7 +12,7 @@ use gearpump::model::{Inputs, ModelParameters, PumpModel, RevolutionStats, Stead
 use gearpump::solver::SolverStatistics;
 use gearpump::variables::{
     reported, OutputName, OutputValues, PumpView, ReportConditions, Reported, Value,
-    BEARING_CARRIED, BEARING_LOAD, DISPLACEMENT, REVOLUTIONS, SOLVER_RHS, SOLVER_STEPS,
+    BEARING_CARRIED, BEARING_LOAD, DISPLACEMENT, ETA_V, REVOLUTIONS, SOLVER_RHS, SOLVER_STEPS,
 };
 use serde::ser::{Serialize, SerializeMap, Serializer};
 
@@ -210,7 +210,9 @@ impl PointReport {
     fn from_outputs(o: &OutputValues, run: RunFacts) -> Self {
         let rpm = as_given(REV_PER_MIN.from_si(run.omega));
         let conditions = ReportConditions {
-            pumping: run.p_outlet > run.p_inlet,
+            // Delivering: pumping against the pressure difference and delivering more than
+            // the leakage; otherwise the efficiencies are no figures of a pump.
+            pumping: run.p_outlet > run.p_inlet && o.get(ETA_V) > 0.0,
             micromotion: run.micromotion,
         };
         let count = |name: OutputName<i32>| o.get(name).max(0) as f64;
