@@ -123,7 +123,7 @@ fn reported_outputs_table_is_the_generated_one() {
 fn sweep_catalogue_is_the_generated_one() {
     let text = sweep_columns_python();
     assert!(
-        text.contains("(\"volumetric_efficiency\", \"eta_v\", 1.0, \"Real\", \"always\", \"\")"),
+        text.contains("(\"volumetric_efficiency\", \"eta_v\", 1.0, \"Real\", \"pumping\", \"\")"),
         "{text}"
     );
     check_generated_text(

@@ -203,7 +203,7 @@ fn flow_outputs() -> Vec<PumpOutput> {
             "Volumetric efficiency of the last completed revolution (0 before the first)".into(),
             Read::Real(|v| per_rev(v, |r| r.volumetric_efficiency)),
         )
-        .reported(report("volumetric_efficiency", "volumetric efficiency", None, Fixed(5), Flow)),
+        .reported(report("volumetric_efficiency", "volumetric efficiency", None, Fixed(5), Flow).shown(Shown::Pumping)),
         output(
             vr::FLOW_NONUNIFORMITY,
             FLOW_NONUNIFORMITY.name,

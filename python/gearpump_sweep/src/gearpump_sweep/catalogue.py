@@ -10,7 +10,7 @@
 
 REPORTED = (
     ("mean_delivery_flow_l_min", "Q_mean", 60000.0, "Real", "always", ""),
-    ("volumetric_efficiency", "eta_v", 1.0, "Real", "always", ""),
+    ("volumetric_efficiency", "eta_v", 1.0, "Real", "pumping", ""),
     ("flow_nonuniformity", "flow_nonuniformity", 1.0, "Real", "always", ""),
     ("max_chamber_pressure_bar", "p_chamber_max", 1e-5, "Real", "always", ""),
     ("drive_centre_offset_x_um", "G.centre.x", 1000000.0, "Real", "always", ""),
