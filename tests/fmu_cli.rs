@@ -126,6 +126,14 @@ fn fmu_run_prints_the_summary_of_simulate_from_the_fmu_outputs() {
             _ => 1e-4,
         };
         match (expected.as_f64(), got.as_f64()) {
+            // The released-gas span counts whole 0.25 deg sample windows: one window apart
+            // where a chamber's gas dissolves within the step's error of the other run.
+            (Some(e), Some(g)) if key == "released_gas_span_deg" => {
+                assert!(
+                    (g - e).abs() <= 0.25 + 1e-9,
+                    "`{key}`: fmu --run {g}, simulate {e}"
+                )
+            }
             (Some(e), Some(g)) => assert!(
                 (g - e).abs() <= tolerance * e.abs().max(1e-3),
                 "`{key}`: fmu --run {g}, simulate {e}"
