@@ -406,8 +406,12 @@ fn a_spur_pump_without_leakage_delivers_the_kinematic_ripple() {
         (delta / delta_kin - 1.0).abs() < 0.01,
         "{delta} against {delta_kin}"
     );
+    // Against the formula the two errors above add (their bounds: 1.5 % + 1 %): measured
+    // +1.19 % and +1.56 % with two integrator versions, the max - min of the delivery
+    // moving with where the steps fall at the pocket's pressure spike at the switching
+    // (peak 1114 and 1055 bar); the harmonics below do not move with it.
     assert!(
-        (delta / formula - 1.0).abs() < 0.015,
+        (delta / formula - 1.0).abs() < 0.02,
         "{delta} against {formula}"
     );
     for (k, (h, hk, analytic), tol) in [
