@@ -220,9 +220,13 @@ fn plain_coupling_is_stable_with_the_port_volume_in_the_line_and_diverges_withou
         c.failure, c.steps
     );
     let failure = c.failure.expect("the explicit exchange diverges");
-    // The line's pressure left the pump's accepted outlet range (1e3..1e8 Pa) within a few
-    // revolutions.
-    assert!(failure.contains("pump fmi2SetReal"), "{failure}");
+    // The line's pressure leaves the physical range within a few revolutions: the line
+    // discards its step (outside 1e3..1e9 Pa) before the pump would refuse the value as its
+    // outlet pressure.
+    assert!(
+        failure.contains("line fmi2DoStep") && failure.contains("Discard"),
+        "{failure}"
+    );
     assert!(c.steps < 2000, "{}", c.steps);
 }
 
