@@ -153,8 +153,8 @@ fn a_c_master_runs_both_fmus_clean_under_valgrind() {
     );
 }
 
-/// The soak as a C master (tests/c_master/soak.c; docs/fmu-states.md): 400 communication
-/// steps of the random walk over the envelope, a state taken before every step, a rollback
+/// The soak as a C master (tests/c_master/soak.c; docs/fmu-states.md): 1400 communication
+/// steps of the random walk over the envelope (seed 27: more than 2 s of simulated time), a state taken before every step, a rollback
 /// after 20 % of them (in memory, through bytes, into a fresh instance) replayed bit for
 /// bit, and the heap in use (malloc'd, not freed) from the warm-up to the end, the ring of
 /// states full at both readings, grows by less than 1 MB. Without an interpreter in the
@@ -188,13 +188,20 @@ fn a_c_master_soak_replays_bit_for_bit_and_keeps_the_heap_flat() {
         .arg(&so)
         .arg(pump_model_info(&PumpDefinition::reference()).guid)
         .arg(&resources)
-        .args(["400", "27"])
+        .args(["1400", "27"])
         .output()
         .unwrap();
     let stdout = String::from_utf8_lossy(&output.stdout);
     let stderr = String::from_utf8_lossy(&output.stderr);
     eprintln!("{stdout}{stderr}");
     assert!(output.status.success(), "the soak failed: {stderr}");
+    let simulated: f64 = stdout
+        .lines()
+        .find_map(|l| l.strip_prefix("soak: 1400 steps to t = "))
+        .and_then(|l| l.split(' ').next())
+        .and_then(|t| t.parse().ok())
+        .unwrap_or_else(|| panic!("no simulated time in {stdout}"));
+    assert!(simulated >= 2.0, "the soak simulated {simulated} s");
     let memory = stdout.lines().find(|l| l.starts_with("memory:")).unwrap();
     let growth: i64 = memory
         .split("growth ")
