@@ -25,6 +25,7 @@ mod pump;
 mod pump_outputs;
 mod pump_view;
 mod report;
+mod reported;
 mod units;
 
 pub use dependencies::direct_dependencies;
@@ -35,6 +36,7 @@ pub use pump::*;
 pub use pump_outputs::pump_outputs;
 pub use pump_view::*;
 pub use report::*;
+pub use reported::*;
 pub use units::*;
 
 /// FMI 2.0 base types of a variable.
