@@ -335,31 +335,31 @@
     <ScalarVariable name="flows.windowed" valueReference="33" description="outlet.Q and inlet.Q are means over the last one to two table steps of rotation (true), or the instantaneous orifice flows at the present pressures (false): at t = 0, where they reflect the start pressures (a delivery flow of about -78 L/min at the default inputs), and with the shaft at rest. Skip samples with false when plotting the flow ripple" causality="output" variability="discrete" initial="calculated">
       <Boolean/>
     </ScalarVariable>
-    <ScalarVariable name="fluid.rho" valueReference="100" description="Liquid density at atmospheric pressure" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="fluid.rho" valueReference="100" description="Liquid density at atmospheric pressure and 40 deg C (thesis Table 4)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg/m3" start="851.0"/>
     </ScalarVariable>
-    <ScalarVariable name="fluid.mu" valueReference="101" description="Dynamic viscosity at atmospheric pressure" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="fluid.mu" valueReference="101" description="Dynamic viscosity at atmospheric pressure and 40 deg C (Table 4: 44.2 mm2/s with its density); left out with `grade` or the kinematic viscosities" causality="parameter" variability="fixed" initial="exact">
       <Real unit="Pa.s" start="0.03763"/>
     </ScalarVariable>
-    <ScalarVariable name="fluid.beta0" valueReference="102" description="Liquid bulk modulus at zero gauge pressure" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="fluid.beta0" valueReference="102" description="Liquid bulk modulus at zero gauge pressure and 40 deg C, beta_0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="Pa" displayUnit="bar" start="1100000000.0"/>
     </ScalarVariable>
-    <ScalarVariable name="fluid.K_beta" valueReference="103" description="Bulk-modulus pressure coefficient (beta = beta0 + K_beta p)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="fluid.K_beta" valueReference="103" description="Bulk-modulus pressure coefficient K_l (beta = beta_0 + K_l p)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" start="9.0"/>
     </ScalarVariable>
     <ScalarVariable name="fluid.air_fraction" valueReference="104" description="Volume fraction of undissolved air at atmospheric pressure" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" start="0.001"/>
     </ScalarVariable>
-    <ScalarVariable name="fluid.p_vapour" valueReference="105" description="Vapour (saturation) pressure, absolute" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="fluid.p_vapour" valueReference="105" description="Vapour (saturation) pressure, absolute (Table 4): the gas bubbles hold saturated vapour, and the mixture pressure stays above it" causality="parameter" variability="fixed" initial="exact">
       <Real unit="Pa" displayUnit="bar" start="0.09999999999999999"/>
     </ScalarVariable>
-    <ScalarVariable name="fluid.alpha_mu" valueReference="106" description="Viscosity-pressure coefficient of the Barus law mu = mu0 exp(alpha p)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="fluid.alpha_mu" valueReference="106" description="Viscosity-pressure coefficient alpha of the Barus law mu = mu_0 exp(alpha p) (Table 4 gives a constant viscosity)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1/Pa" displayUnit="1/bar" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="fluid.gas_fraction" valueReference="107" description="Mass of gas dissolved per mass of oil at saturation, released in equilibrium (Henry&apos;s law) below fluid.p_gas_sat" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="fluid.gas_fraction" valueReference="107" description="Mass of gas dissolved per mass of oil at saturation (Table 4), released in equilibrium (Henry&apos;s law) below the gas saturation pressure" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" start="2.94e-5"/>
     </ScalarVariable>
-    <ScalarVariable name="fluid.p_gas_sat" valueReference="108" description="Gas saturation pressure (dissolved-gas reference pressure), absolute" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="fluid.p_gas_sat" valueReference="108" description="Gas saturation pressure, absolute: the pressure at which that gas content is the equilibrium one (Table 4&apos;s dissolved-gas reference pressure)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="Pa" displayUnit="bar" start="25000.0"/>
     </ScalarVariable>
     <ScalarVariable name="gap.tip" valueReference="110" description="Radial gap between the tooth tips and the housing bore, gears centred" causality="parameter" variability="fixed" initial="exact">

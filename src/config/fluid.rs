@@ -14,95 +14,97 @@
 //! 40 deg C density); the bulk modulus an exponential decrease with temperature (Bair's form
 //! of the Tait equation's K_0(T)). `temperature_c` is the fluid's temperature in the
 //! simulation.
+//!
+//! Each key is declared once below ([`pump_section!`]: name, unit, default, range, meaning,
+//! and for the fluid parameters of GearPump.fmu their name and value reference); the rules
+//! that tie keys together (one way of giving the oil, not two) follow in
+//! [`Fluid::validate`].
 
-use super::check_range;
+use super::keys::{pump_section, Range::Depends, Range::Within};
+use super::units::{BAR, PER_BAR};
 use crate::error::ConfigError;
-use serde::{Deserialize, Serialize};
 
-/// `[fluid]`: the working fluid (defaults: thesis Table 4, near ISO VG 46, at 40 C, viscosity
-/// index 100).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct Fluid {
-    /// Liquid density at atmospheric pressure and 40 deg C [kg/m3]. Default 851 (Table 4).
-    pub density_kg_m3: f64,
-    /// Liquid density at atmospheric pressure and 15 deg C [kg/m3], instead of
-    /// `density_kg_m3`. Default: not given.
-    pub density_15c_kg_m3: Option<f64>,
-    /// Volumetric thermal expansion coefficient alpha of the liquid, rho(T) = rho_15 / (1 +
-    /// alpha (T - 15 C)) [1/K]. Default 7e-4 (mineral oils: 6.5e-4 to 7.5e-4).
-    pub thermal_expansion_per_k: f64,
-    /// Dynamic viscosity at 40 deg C [Pa s]. Default 0.03763 (Table 4: 44.2 mm2/s with its
-    /// density). Leave it out with `grade` or the kinematic viscosities.
-    pub viscosity_pa_s: f64,
-    /// ISO 3448 viscosity grade, e.g. "ISO VG 46" (its midpoint viscosity at 40 deg C).
-    /// Default: not given (the viscosity is `viscosity_pa_s`).
-    pub grade: Option<String>,
-    /// Viscosity index (ASTM D2270), with `grade` or `viscosity_pa_s`: fixes the 100 deg C
-    /// viscosity. Default 100 (the thesis names an ISO VG 46 HL oil and no index).
-    pub viscosity_index: f64,
-    /// Kinematic viscosity at 40 deg C [mm2/s], with `kinematic_viscosity_100c_mm2_s`
-    /// (instead of a grade or `viscosity_pa_s`). Default: not given.
-    pub kinematic_viscosity_40c_mm2_s: Option<f64>,
-    /// Kinematic viscosity at 100 deg C [mm2/s]. Default: not given.
-    pub kinematic_viscosity_100c_mm2_s: Option<f64>,
-    /// Whether the properties follow the temperature (true) or are the 40 deg C state at
-    /// every temperature (false: one fixed fluid, the former behaviour). Default true.
-    pub temperature_dependent: bool,
-    /// Fluid temperature [deg C]: of the liquid and of the released gas (ideal gas,
-    /// isothermal). Default 40 (Table 4: 313.15 K).
-    pub temperature_c: f64,
-    /// Liquid bulk modulus at zero gauge pressure and 40 deg C, beta_0 \[bar\]. Default 11000.
-    pub bulk_modulus_bar: f64,
-    /// Temperature coefficient beta_K of the bulk modulus, beta_0(T) = beta_0(40 C)
-    /// exp(-beta_K (T - 40 C)) [1/K]. Default 6.5e-3 (Bair's Tait parameters of mineral
-    /// oils: 6e-3 to 7e-3).
-    pub bulk_modulus_temperature_coefficient_per_k: f64,
-    /// Linear bulk-modulus pressure coefficient K_l (beta = beta_0 + K_l p) [-]. Default 9.
-    pub bulk_modulus_pressure_coefficient: f64,
-    /// Volume fraction of undissolved air at atmospheric pressure [-]. Default 1e-3.
-    pub air_volume_fraction: f64,
-    /// Vapour (saturation) pressure, absolute \[bar\]. Default 1e-6 (Table 4). The gas
-    /// bubbles hold saturated vapour: the mixture pressure stays above it (`fluid.rs`).
-    pub vapour_pressure_bar: f64,
-    /// Mass of gas dissolved in the oil per mass of oil when saturated [-]. Default 2.94e-5
-    /// (Table 4); released in equilibrium below the saturation pressure (Henry's law).
-    pub dissolved_gas_mass_fraction: f64,
-    /// Gas saturation pressure: the absolute pressure at which that gas content is the
-    /// equilibrium one (Table 4's dissolved-gas reference pressure) \[bar\]. Default 0.25.
-    pub dissolved_gas_reference_pressure_bar: f64,
-    /// Viscosity-pressure coefficient alpha of the Barus law mu = mu_0 exp(alpha p) [1/bar].
-    /// Default 0 (Table 4 gives a constant viscosity).
-    pub viscosity_pressure_coefficient_per_bar: f64,
+pump_section! {
+    /// `[fluid]`: the working fluid (defaults: thesis Table 4, near ISO VG 46, at 40 C,
+    /// viscosity index 100).
+    section Fluid in "[fluid]" at fluid, impl Default {
+        /// Liquid density at atmospheric pressure and 40 deg C (thesis Table 4).
+        density_kg_m3: f64 [default = 851.0], in "kg/m3", range Within(500.0, 2000.0),
+            fmu 100 "fluid.rho";
+        /// Or: the liquid density at atmospheric pressure and 15 deg C, instead of
+        /// `density_kg_m3`.
+        density_15c_kg_m3: Option<f64> [optional = "none"], in "kg/m3",
+            range Within(500.0, 2000.0);
+        /// Volumetric thermal expansion coefficient alpha of the liquid, rho(T) = rho_15 /
+        /// (1 + alpha (T - 15 C)) (mineral oils: 6.5e-4 to 7.5e-4).
+        thermal_expansion_per_k: f64 [default = 7e-4], in "1/K", range Within(0.0, 2e-3);
+        /// Dynamic viscosity at atmospheric pressure and 40 deg C (Table 4: 44.2 mm2/s with
+        /// its density); left out with `grade` or the kinematic viscosities.
+        // From light fuels (0.5 mPa s) to heavy gear oils.
+        viscosity_pa_s: f64 [default = TABLE4_VISCOSITY_PA_S], in "Pa.s",
+            range Within(1e-4, 10.0), fmu 101 "fluid.mu";
+        /// Or: an ISO 3448 viscosity grade, e.g. "ISO VG 46" (its midpoint viscosity at 40
+        /// deg C), instead of `viscosity_pa_s`.
+        grade: Option<String> [optional = "none"];
+        /// Viscosity index (ASTM D2270), with `grade` or `viscosity_pa_s`: fixes the 100 deg
+        /// C viscosity (the thesis names an ISO VG 46 HL oil and no index).
+        viscosity_index: f64 [default = 100.0], range Within(0.0, 400.0);
+        /// Or: the kinematic viscosity at 40 deg C, with `kinematic_viscosity_100c_mm2_s`
+        /// (the two points of the ASTM D341 line), instead of a grade or `viscosity_pa_s`.
+        kinematic_viscosity_40c_mm2_s: Option<f64> [optional = "none"], in "mm2/s",
+            range Within(2.0, 1e5);
+        /// The kinematic viscosity at 100 deg C, with `kinematic_viscosity_40c_mm2_s`.
+        kinematic_viscosity_100c_mm2_s: Option<f64> [optional = "none"], in "mm2/s",
+            range Depends(
+                |f| (2.0, f.kinematic_viscosity_40c_mm2_s.unwrap_or(1e5)),
+                "2 .. kinematic_viscosity_40c_mm2_s"
+            );
+        /// Whether the properties follow the temperature (true) or are the 40 deg C state
+        /// at every temperature (false: one fixed fluid).
+        temperature_dependent: bool [default = true];
+        /// Fluid temperature: of the liquid and of the released gas (ideal gas,
+        /// isothermal; Table 4: 313.15 K).
+        temperature_c: f64 [default = 40.0], in "deg C",
+            range Within(TEMPERATURE_RANGE_C.0, TEMPERATURE_RANGE_C.1);
+        /// Liquid bulk modulus at zero gauge pressure and 40 deg C, beta_0.
+        bulk_modulus_bar: f64 [default = 11000.0], unit BAR => bulk_modulus,
+            range Within(1000.0, 1e6), fmu 102 "fluid.beta0";
+        /// Temperature coefficient beta_K of the bulk modulus, beta_0(T) = beta_0(40 C)
+        /// exp(-beta_K (T - 40 C)) (Bair's Tait parameters of mineral oils: 6e-3 to 7e-3).
+        bulk_modulus_temperature_coefficient_per_k: f64 [default = 6.5e-3], in "1/K",
+            range Within(0.0, 0.02);
+        /// Bulk-modulus pressure coefficient K_l (beta = beta_0 + K_l p).
+        bulk_modulus_pressure_coefficient: f64 [default = 9.0], range Within(0.0, 20.0),
+            fmu 103 "fluid.K_beta";
+        /// Volume fraction of undissolved air at atmospheric pressure.
+        air_volume_fraction: f64 [default = 1e-3], range Within(0.0, 0.2),
+            fmu 104 "fluid.air_fraction";
+        /// Vapour (saturation) pressure, absolute (Table 4): the gas bubbles hold saturated
+        /// vapour, and the mixture pressure stays above it.
+        vapour_pressure_bar: f64 [default = 1e-6], unit BAR => vapour_pressure,
+            range Within(0.0, 0.5), fmu 105 "fluid.p_vapour";
+        /// Mass of gas dissolved per mass of oil at saturation (Table 4), released in
+        /// equilibrium (Henry's law) below the gas saturation pressure.
+        dissolved_gas_mass_fraction: f64 [default = 2.94e-5], range Within(0.0, 1e-2),
+            fmu 107 "fluid.gas_fraction";
+        /// Gas saturation pressure, absolute: the pressure at which that gas content is the
+        /// equilibrium one (Table 4's dissolved-gas reference pressure).
+        // Above the vapour pressure, so that the gas comes out of solution before the
+        // liquid boils.
+        dissolved_gas_reference_pressure_bar: f64 [default = 0.25],
+            unit BAR => dissolved_gas_reference_pressure,
+            range Depends(|f| (f.vapour_pressure_bar, 50.0), "vapour_pressure_bar .. 50"),
+            fmu 108 "fluid.p_gas_sat";
+        /// Viscosity-pressure coefficient alpha of the Barus law mu = mu_0 exp(alpha p)
+        /// (Table 4 gives a constant viscosity).
+        viscosity_pressure_coefficient_per_bar: f64 [default = 0.0],
+            unit PER_BAR => viscosity_pressure_coefficient, range Within(0.0, 0.01),
+            fmu 106 "fluid.alpha_mu";
+    }
 }
 
 /// `viscosity_pa_s`'s default (Table 4), to tell whether a file sets it beside a grade.
 pub const TABLE4_VISCOSITY_PA_S: f64 = 0.03763;
-
-impl Default for Fluid {
-    fn default() -> Self {
-        Self {
-            density_kg_m3: 851.0,
-            density_15c_kg_m3: None,
-            thermal_expansion_per_k: 7e-4,
-            viscosity_pa_s: TABLE4_VISCOSITY_PA_S,
-            grade: None,
-            viscosity_index: 100.0,
-            kinematic_viscosity_40c_mm2_s: None,
-            kinematic_viscosity_100c_mm2_s: None,
-            temperature_dependent: true,
-            temperature_c: 40.0,
-            bulk_modulus_bar: 11000.0,
-            bulk_modulus_temperature_coefficient_per_k: 6.5e-3,
-            bulk_modulus_pressure_coefficient: 9.0,
-            air_volume_fraction: 1e-3,
-            vapour_pressure_bar: 1e-6,
-            dissolved_gas_mass_fraction: 2.94e-5,
-            dissolved_gas_reference_pressure_bar: 0.25,
-            viscosity_pressure_coefficient_per_bar: 0.0,
-        }
-    }
-}
 
 /// Lowest and highest fluid temperature the laws are used at [deg C].
 pub const TEMPERATURE_RANGE_C: (f64, f64) = (-40.0, 200.0);
@@ -158,10 +160,12 @@ impl Fluid {
         }
     }
 
+    /// Every key within its declared range, then the rules between keys: the oil given one
+    /// way (a grade, the two kinematic viscosities, or `viscosity_pa_s`), one density, and
+    /// an index that some oil of that 40 deg C viscosity has.
     pub(crate) fn validate(&self) -> Result<(), ConfigError> {
-        check_range("fluid.density_kg_m3", self.density_kg_m3, 500.0, 2000.0)?;
+        self.check_keys("fluid")?;
         if let Some(rho_15) = self.density_15c_kg_m3 {
-            check_range("fluid.density_15c_kg_m3", rho_15, 500.0, 2000.0)?;
             if self.density_kg_m3 != Self::default().density_kg_m3 {
                 return Err(conflict(
                     "fluid.density_15c_kg_m3",
@@ -170,14 +174,6 @@ impl Fluid {
                 ));
             }
         }
-        check_range(
-            "fluid.thermal_expansion_per_k",
-            self.thermal_expansion_per_k,
-            0.0,
-            2e-3,
-        )?;
-        // From light fuels (0.5 mPa s) to heavy gear oils.
-        check_range("fluid.viscosity_pa_s", self.viscosity_pa_s, 1e-4, 10.0)?;
         let by_viscosity = self.viscosity_pa_s != TABLE4_VISCOSITY_PA_S;
         let kinematic = (
             self.kinematic_viscosity_40c_mm2_s,
@@ -202,9 +198,7 @@ impl Fluid {
             }
         }
         match kinematic {
-            (Some(nu40), Some(nu100)) => {
-                check_range("fluid.kinematic_viscosity_40c_mm2_s", nu40, 2.0, 1e5)?;
-                check_range("fluid.kinematic_viscosity_100c_mm2_s", nu100, 2.0, nu40)?;
+            (Some(_), Some(_)) => {
                 if by_viscosity {
                     return Err(conflict(
                         "fluid.viscosity_pa_s",
@@ -227,7 +221,6 @@ impl Fluid {
                 ));
             }
         }
-        check_range("fluid.viscosity_index", self.viscosity_index, 0.0, 400.0)?;
         if let ViscositySpec::Index { nu40, vi } = self.viscosity_spec() {
             if crate::fluid::viscosity::nu100_from_vi(nu40, vi).is_none() {
                 return Err(conflict(
@@ -238,57 +231,6 @@ impl Fluid {
                 ));
             }
         }
-        check_range(
-            "fluid.temperature_c",
-            self.temperature_c,
-            TEMPERATURE_RANGE_C.0,
-            TEMPERATURE_RANGE_C.1,
-        )?;
-        check_range("fluid.bulk_modulus_bar", self.bulk_modulus_bar, 1000.0, 1e6)?;
-        check_range(
-            "fluid.bulk_modulus_temperature_coefficient_per_k",
-            self.bulk_modulus_temperature_coefficient_per_k,
-            0.0,
-            0.02,
-        )?;
-        check_range(
-            "fluid.bulk_modulus_pressure_coefficient",
-            self.bulk_modulus_pressure_coefficient,
-            0.0,
-            20.0,
-        )?;
-        check_range(
-            "fluid.air_volume_fraction",
-            self.air_volume_fraction,
-            0.0,
-            0.2,
-        )?;
-        check_range(
-            "fluid.vapour_pressure_bar",
-            self.vapour_pressure_bar,
-            0.0,
-            0.5,
-        )?;
-        check_range(
-            "fluid.dissolved_gas_mass_fraction",
-            self.dissolved_gas_mass_fraction,
-            0.0,
-            1e-2,
-        )?;
-        // Above the vapour pressure, so that the gas comes out of solution before the
-        // liquid boils.
-        check_range(
-            "fluid.dissolved_gas_reference_pressure_bar",
-            self.dissolved_gas_reference_pressure_bar,
-            self.vapour_pressure_bar,
-            50.0,
-        )?;
-        check_range(
-            "fluid.viscosity_pressure_coefficient_per_bar",
-            self.viscosity_pressure_coefficient_per_bar,
-            0.0,
-            0.01,
-        )?;
         Ok(())
     }
 }

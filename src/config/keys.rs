@@ -104,6 +104,12 @@ impl KeyValue for u32 {
     }
 }
 
+impl KeyValue for bool {
+    fn text(&self) -> String {
+        self.to_string()
+    }
+}
+
 impl KeyValue for String {
     fn text(&self) -> String {
         format!("\"{self}\"")

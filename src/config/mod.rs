@@ -139,8 +139,8 @@ impl PumpDefinition {
         toml::to_string_pretty(self).expect("a pump definition always serialises")
     }
 
-    /// Every declared key, section by section in the order of the file (`[fluid]` is not
-    /// declared yet: its keys are written out in `fluid.rs` and `docs/pump-file.md`).
+    /// Every declared key, section by section in the order of the file (the top-level
+    /// `name` is written out in this struct and in `docs/pump-file.md`).
     pub fn declared_keys() -> Vec<keys::KeyDoc> {
         [
             Gears::keys(),
@@ -148,6 +148,7 @@ impl PumpDefinition {
             Ports::keys(),
             Groove::keys(),
             Bearings::keys(),
+            Fluid::keys(),
             Orifice::keys(),
             Leakage::keys(),
         ]
@@ -162,6 +163,7 @@ impl PumpDefinition {
             Ports::fmu_keys(),
             Groove::fmu_keys(),
             Bearings::fmu_keys(),
+            Fluid::fmu_keys(),
             Orifice::fmu_keys(),
             Leakage::fmu_keys(),
         ]

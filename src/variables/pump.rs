@@ -6,7 +6,7 @@
 use super::{
     pump_outputs, real, Causality, Initial, ModelInfo, Start, VarType, Variability, Variable,
 };
-use crate::config::units::{BAR, CM3, DEG, PER_BAR, REV_PER_MIN};
+use crate::config::units::{BAR, CM3, DEG, REV_PER_MIN};
 use crate::config::PumpDefinition;
 use crate::model::ModelParameters;
 
@@ -191,87 +191,6 @@ fn pump_parameters() -> Vec<PumpParameter> {
         })
         .collect();
     list.extend([
-        written(
-            100,
-            "fluid.rho",
-            "kg/m3",
-            None,
-            "Liquid density at atmospheric pressure",
-            |d, _| d.fluid.density_kg_m3,
-            |d, _, v| d.fluid.density_kg_m3 = v,
-        ),
-        written(
-            101,
-            "fluid.mu",
-            "Pa.s",
-            None,
-            "Dynamic viscosity at atmospheric pressure",
-            |d, _| d.fluid.viscosity_pa_s,
-            |d, _, v| d.fluid.viscosity_pa_s = v,
-        ),
-        written(
-            102,
-            "fluid.beta0",
-            "Pa",
-            Some(BAR.name),
-            "Liquid bulk modulus at zero gauge pressure",
-            |d, _| BAR.to_si(d.fluid.bulk_modulus_bar),
-            |d, _, v| d.fluid.bulk_modulus_bar = BAR.from_si(v),
-        ),
-        written(
-            103,
-            "fluid.K_beta",
-            "1",
-            None,
-            "Bulk-modulus pressure coefficient (beta = beta0 + K_beta p)",
-            |d, _| d.fluid.bulk_modulus_pressure_coefficient,
-            |d, _, v| d.fluid.bulk_modulus_pressure_coefficient = v,
-        ),
-        written(
-            104,
-            "fluid.air_fraction",
-            "1",
-            None,
-            "Volume fraction of undissolved air at atmospheric pressure",
-            |d, _| d.fluid.air_volume_fraction,
-            |d, _, v| d.fluid.air_volume_fraction = v,
-        ),
-        written(
-            105,
-            "fluid.p_vapour",
-            "Pa",
-            Some(BAR.name),
-            "Vapour (saturation) pressure, absolute",
-            |d, _| BAR.to_si(d.fluid.vapour_pressure_bar),
-            |d, _, v| d.fluid.vapour_pressure_bar = BAR.from_si(v),
-        ),
-        written(
-            106,
-            "fluid.alpha_mu",
-            "1/Pa",
-            Some(PER_BAR.name),
-            "Viscosity-pressure coefficient of the Barus law mu = mu0 exp(alpha p)",
-            |d, _| PER_BAR.to_si(d.fluid.viscosity_pressure_coefficient_per_bar),
-            |d, _, v| d.fluid.viscosity_pressure_coefficient_per_bar = PER_BAR.from_si(v),
-        ),
-        written(
-            107,
-            "fluid.gas_fraction",
-            "1",
-            None,
-            "Mass of gas dissolved per mass of oil at saturation, released in equilibrium (Henry's law) below fluid.p_gas_sat",
-            |d, _| d.fluid.dissolved_gas_mass_fraction,
-            |d, _, v| d.fluid.dissolved_gas_mass_fraction = v,
-        ),
-        written(
-            108,
-            "fluid.p_gas_sat",
-            "Pa",
-            Some(BAR.name),
-            "Gas saturation pressure (dissolved-gas reference pressure), absolute",
-            |d, _| BAR.to_si(d.fluid.dissolved_gas_reference_pressure_bar),
-            |d, _, v| d.fluid.dissolved_gas_reference_pressure_bar = BAR.from_si(v),
-        ),
         written(
             130,
             "solver.rtol",
