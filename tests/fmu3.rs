@@ -9,6 +9,9 @@
 //! * the library exports every fmi3 function by name, and the committed FMI 3 descriptions
 //!   and the variable tables of docs/fmi3.md are what the code generates.
 
+mod common;
+
+use common::c_master;
 use fmi::fmi3::import::Fmi3Import;
 use fmi::fmi3::{CoSimulation, Common, Fmi3Model, GetSet};
 use fmi::traits::FmiImport;
@@ -20,7 +23,6 @@ use gearpump::fmu::{
 use gearpump::variables::{line_model_info, line_vr, pump_model_info, vr, VarType};
 use gearpump::PumpDefinition;
 use std::path::{Path, PathBuf};
-use std::process::Command;
 use std::sync::OnceLock;
 
 const H: f64 = 1e-4;
@@ -222,29 +224,11 @@ fn unzipped(fmu: &Path, tag: &str) -> PathBuf {
     out
 }
 
-fn tool(name: &str) -> PathBuf {
-    let found = std::env::var_os("PATH")
-        .into_iter()
-        .flat_map(|p| std::env::split_paths(&p).collect::<Vec<_>>())
-        .map(|d| d.join(name))
-        .find(|p| p.is_file());
-    found.unwrap_or_else(|| panic!("`{name}` not found on PATH: bash scripts/setup.sh installs it"))
-}
-
 #[test]
 fn a_c_master_runs_both_fmi3_fmus_clean_under_valgrind() {
     let dir = unzipped(&fmus().pump3, "valgrind");
     let so = dir.join("binaries/x86_64-linux/GearPump.so");
-    let exe = dir.join("master3");
-    let source = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/c_master/master3.c");
-    let status = Command::new(tool("cc"))
-        .args(["-O1", "-g", "-Wall", "-Werror", "-o"])
-        .arg(&exe)
-        .arg(&source)
-        .arg("-ldl")
-        .status()
-        .unwrap();
-    assert!(status.success(), "cc failed on {}", source.display());
+    let exe = c_master::build(&dir, "master3.c", "master3");
     let pump = pump_model_info(&PumpDefinition::reference());
     let z = PumpDefinition::reference().gears.teeth;
     let table_step = gearpump::variables::PUMP_PARAMETERS
@@ -254,40 +238,26 @@ fn a_c_master_runs_both_fmi3_fmus_clean_under_valgrind() {
         .vr;
     // FMI 3.0: resourcePath is the directory's path with a trailing separator.
     let resources = format!("{}/", dir.join("resources").display());
-    let output = Command::new(tool("valgrind"))
-        .args([
-            "--error-exitcode=1",
-            "--leak-check=full",
-            "--errors-for-leak-kinds=definite",
-            "--quiet",
-        ])
-        .arg(&exe)
-        .arg(&so)
-        .arg(&pump.guid)
-        .arg(&resources)
-        .arg(line_model_info().guid)
-        .args(
-            [
-                vr::OUTLET_Q,
-                vr::PG0,
-                z,
-                vr_of(VarType::Integer, vr::REVOLUTIONS),
-                vr_of(VarType::Boolean, vr::FLOWS_WINDOWED),
-                vr_of(VarType::String, vr::PUMP_FILE),
-                table_step,
-                line_vr::PUMP_P,
-            ]
-            .map(|x| x.to_string()),
-        )
-        .output()
-        .unwrap();
-    let stdout = String::from_utf8_lossy(&output.stdout);
-    let stderr = String::from_utf8_lossy(&output.stderr);
-    eprintln!("{stdout}{stderr}");
-    assert!(
-        output.status.success(),
-        "valgrind or the master failed: {stderr}"
+    let mut args: Vec<String> = vec![
+        so.display().to_string(),
+        pump.guid.clone(),
+        resources,
+        line_model_info().guid,
+    ];
+    args.extend(
+        [
+            vr::OUTLET_Q,
+            vr::PG0,
+            z,
+            vr_of(VarType::Integer, vr::REVOLUTIONS),
+            vr_of(VarType::Boolean, vr::FLOWS_WINDOWED),
+            vr_of(VarType::String, vr::PUMP_FILE),
+            table_step,
+            line_vr::PUMP_P,
+        ]
+        .map(|x| x.to_string()),
     );
+    let (stdout, stderr) = c_master::run_under_valgrind(&exe, args);
     assert!(stdout.contains("pump: output") && stdout.contains("continuations equal"));
     assert!(stdout.contains("line: output"));
     // The refusals named what was wrong.

@@ -4,6 +4,9 @@
 //! gets, sets, serializes and frees states under `valgrind --error-exitcode=1`: no invalid
 //! access and no definitely lost bytes, including the state it leaves to fmi2FreeInstance.
 
+mod common;
+
+use common::c_master;
 use gearpump::fmu::{default_library, package_pump_fmu};
 use gearpump::variables::{line_model_info, line_vr, pump_model_info, vr};
 use gearpump::PumpDefinition;
@@ -85,15 +88,6 @@ fn the_packaged_library_exports_all_34_fmi2_functions() {
     assert_eq!(v.to_str().unwrap(), "2.0");
 }
 
-fn tool(name: &str) -> PathBuf {
-    let found = std::env::var_os("PATH")
-        .into_iter()
-        .flat_map(|p| std::env::split_paths(&p).collect::<Vec<_>>())
-        .map(|d| d.join(name))
-        .find(|p| p.is_file());
-    found.unwrap_or_else(|| panic!("`{name}` not found on PATH: bash scripts/setup.sh installs it"))
-}
-
 fn table_step_vr() -> u32 {
     gearpump::variables::PUMP_PARAMETERS
         .iter()
@@ -102,48 +96,22 @@ fn table_step_vr() -> u32 {
         .vr
 }
 
-fn build_master(dir: &Path) -> PathBuf {
-    let exe = dir.join("master");
-    let source = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/c_master/master.c");
-    let status = Command::new(tool("cc"))
-        .args(["-O1", "-g", "-Wall", "-Werror", "-o"])
-        .arg(&exe)
-        .arg(&source)
-        .arg("-ldl")
-        .status()
-        .unwrap();
-    assert!(status.success(), "cc failed on {}", source.display());
-    exe
-}
-
 #[test]
 fn a_c_master_runs_both_fmus_clean_under_valgrind() {
     let (_tmp, dir, so) = unpacked("valgrind");
-    let master = build_master(&dir);
+    let master = c_master::build(&dir, "master.c", "master");
     let resources = format!("file://{}", dir.join("resources").display());
-    let output = Command::new(tool("valgrind"))
-        .args([
-            "--error-exitcode=1",
-            "--leak-check=full",
-            "--errors-for-leak-kinds=definite",
-            "--quiet",
-        ])
-        .arg(&master)
-        .arg(&so)
-        .arg(pump_model_info(&PumpDefinition::reference()).guid)
-        .arg(&resources)
-        .arg(vr::OUTLET_Q.to_string())
-        .arg(line_model_info().guid)
-        .arg(line_vr::PUMP_P.to_string())
-        .arg(table_step_vr().to_string())
-        .output()
-        .unwrap();
-    let stdout = String::from_utf8_lossy(&output.stdout);
-    let stderr = String::from_utf8_lossy(&output.stderr);
-    eprintln!("{stdout}{stderr}");
-    assert!(
-        output.status.success(),
-        "valgrind or the master failed: {stderr}"
+    let (stdout, _) = c_master::run_under_valgrind(
+        &master,
+        [
+            so.into_os_string(),
+            pump_model_info(&PumpDefinition::reference()).guid.into(),
+            resources.into(),
+            vr::OUTLET_Q.to_string().into(),
+            line_model_info().guid.into(),
+            line_vr::PUMP_P.to_string().into(),
+            table_step_vr().to_string().into(),
+        ],
     );
     assert!(stdout.contains("pump: output") && stdout.contains("line: output"));
     assert!(
@@ -173,7 +141,7 @@ fn a_c_master_soak_replays_bit_for_bit_and_keeps_the_heap_flat() {
         ("VR_Q_MEAN", vr::Q_MEAN),
     ]
     .map(|(name, v)| format!("-D{name}={v}"));
-    let status = Command::new(tool("cc"))
+    let status = Command::new(c_master::tool("cc"))
         .args(["-O2", "-Wall", "-Werror"])
         .args(&defines)
         .arg("-o")

@@ -7,6 +7,7 @@
 
 mod common;
 
+use common::log_capture::{assert_logged, capture_logs};
 use common::pump_fmu as fmu_path;
 use fmi::fmi2::binding as b;
 use fmi::fmi2::import::Fmi2Import;
@@ -18,7 +19,7 @@ use gearpump::model::{Inputs, ModelParameters, PumpModel};
 use gearpump::variables::{pump_model_info, vr, PUMP_PARAMETERS};
 use gearpump::PumpDefinition;
 use std::ffi::CString;
-use std::sync::{Arc, Mutex, OnceLock};
+use std::sync::Arc;
 
 const H: f64 = 1e-4;
 
@@ -32,52 +33,6 @@ fn rig() -> Inputs {
 
 fn import() -> Fmi2Import {
     fmi::import::from_path(fmu_path()).unwrap()
-}
-
-// ---- log capture -------------------------------------------------------------------------
-
-static LOG: Mutex<Vec<(String, log::Level, String)>> = Mutex::new(Vec::new());
-
-struct Capture;
-impl log::Log for Capture {
-    fn enabled(&self, _: &log::Metadata) -> bool {
-        true
-    }
-    fn log(&self, record: &log::Record) {
-        LOG.lock().unwrap().push((
-            record.target().to_string(),
-            record.level(),
-            record.args().to_string(),
-        ));
-    }
-    fn flush(&self) {}
-}
-
-fn capture_logs() {
-    static INIT: OnceLock<()> = OnceLock::new();
-    INIT.get_or_init(|| {
-        log::set_logger(&Capture).unwrap();
-        log::set_max_level(log::LevelFilter::Trace);
-    });
-}
-
-/// Messages logged by the FMU for the instance `name`.
-fn messages(name: &str) -> Vec<String> {
-    LOG.lock()
-        .unwrap()
-        .iter()
-        .filter(|(t, _, _)| t == name)
-        .map(|(_, _, m)| m.clone())
-        .collect()
-}
-
-/// Assert that the instance logged a message containing every fragment.
-fn assert_logged(name: &str, fragments: &[&str]) {
-    let all = messages(name);
-    assert!(
-        all.iter().any(|m| fragments.iter().all(|f| m.contains(f))),
-        "no message of `{name}` contains {fragments:?}; messages: {all:#?}"
-    );
 }
 
 // ---- helpers -----------------------------------------------------------------------------

@@ -6,6 +6,8 @@
 
 mod common;
 
+use common::log_capture::{assert_logged, capture_logs, messages as logged};
+
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 use fmi::fmi2::Fmi2Error;
@@ -13,7 +15,6 @@ use fmi::traits::FmiStatus;
 use gearpump::variables::{line_vr, pump_model_info, vr, Causality, VarType};
 use gearpump::PumpDefinition;
 use serde_json::Value;
-use std::sync::{Mutex, OnceLock};
 
 const H: f64 = 1e-4;
 
@@ -23,48 +24,6 @@ fn pump() -> Fmi2Import {
 
 fn line() -> Fmi2Import {
     fmi::import::from_path(common::line_fmu()).unwrap()
-}
-
-// ---- log capture (as tests/line_fmu.rs) ---------------------------------------------------
-
-static LOG: Mutex<Vec<(String, String)>> = Mutex::new(Vec::new());
-
-struct Capture;
-impl log::Log for Capture {
-    fn enabled(&self, _: &log::Metadata) -> bool {
-        true
-    }
-    fn log(&self, record: &log::Record) {
-        LOG.lock()
-            .unwrap()
-            .push((record.target().to_string(), record.args().to_string()));
-    }
-    fn flush(&self) {}
-}
-
-fn capture_logs() {
-    static INIT: OnceLock<()> = OnceLock::new();
-    INIT.get_or_init(|| {
-        log::set_logger(&Capture).unwrap();
-        log::set_max_level(log::LevelFilter::Trace);
-    });
-}
-
-fn logged(name: &str) -> Vec<String> {
-    LOG.lock()
-        .unwrap()
-        .iter()
-        .filter(|(t, _)| t == name)
-        .map(|(_, m)| m.clone())
-        .collect()
-}
-
-fn assert_logged(name: &str, fragments: &[&str]) {
-    let all = logged(name);
-    assert!(
-        all.iter().any(|m| fragments.iter().all(|f| m.contains(f))),
-        "no message of `{name}` contains {fragments:?}; messages: {all:#?}"
-    );
 }
 
 // ---- helpers -----------------------------------------------------------------------------

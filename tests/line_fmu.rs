@@ -8,6 +8,7 @@
 mod common;
 
 use common::line_fmu as fmu_path;
+use common::log_capture::{assert_logged, capture_logs};
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 use fmi::fmi2::Fmi2Error;
@@ -16,7 +17,6 @@ use gearpump::fmu::{default_library, package_pump_fmu};
 use gearpump::line::{DeliveryLine, LineParams};
 use gearpump::variables::{line_vr, LINE_PARAMETERS};
 use gearpump::PumpDefinition;
-use std::sync::{Mutex, OnceLock};
 
 const P_TANK: f64 = 1.0e5;
 /// 24 L/min, the reference pump's flow at 1500 rev/min.
@@ -24,45 +24,6 @@ const Q0: f64 = 4.0e-4;
 
 fn import() -> Fmi2Import {
     fmi::import::from_path(fmu_path()).unwrap()
-}
-
-// ---- log capture (as tests/fmu_ffi.rs) ---------------------------------------------------
-
-static LOG: Mutex<Vec<(String, String)>> = Mutex::new(Vec::new());
-
-struct Capture;
-impl log::Log for Capture {
-    fn enabled(&self, _: &log::Metadata) -> bool {
-        true
-    }
-    fn log(&self, record: &log::Record) {
-        LOG.lock()
-            .unwrap()
-            .push((record.target().to_string(), record.args().to_string()));
-    }
-    fn flush(&self) {}
-}
-
-fn capture_logs() {
-    static INIT: OnceLock<()> = OnceLock::new();
-    INIT.get_or_init(|| {
-        log::set_logger(&Capture).unwrap();
-        log::set_max_level(log::LevelFilter::Trace);
-    });
-}
-
-fn assert_logged(name: &str, fragments: &[&str]) {
-    let all: Vec<String> = LOG
-        .lock()
-        .unwrap()
-        .iter()
-        .filter(|(t, _)| t == name)
-        .map(|(_, m)| m.clone())
-        .collect();
-    assert!(
-        all.iter().any(|m| fragments.iter().all(|f| m.contains(f))),
-        "no message of `{name}` contains {fragments:?}; messages: {all:#?}"
-    );
 }
 
 // ---- helpers -----------------------------------------------------------------------------

@@ -33,18 +33,7 @@ fn rpm(n: f64) -> f64 {
 }
 
 fn tables() -> Arc<SurfaceTables> {
-    static TABLES: OnceLock<Arc<SurfaceTables>> = OnceLock::new();
-    TABLES
-        .get_or_init(|| {
-            Arc::new(
-                build_tables(
-                    &PumpDefinition::reference(),
-                    ModelParameters::default().table_step,
-                )
-                .unwrap(),
-            )
-        })
-        .clone()
+    common::reference_tables()
 }
 
 fn settings() -> IdentifySettings {

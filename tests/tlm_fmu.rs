@@ -19,7 +19,7 @@ mod common;
 
 use fmi::fmi2::instance::{CoSimulation, Common};
 use gearpump::fmu::{run_coupled, CoupledResult, CoupledSettings, Coupling};
-use gearpump::geometry::{build_tables, SurfaceTables};
+use gearpump::geometry::SurfaceTables;
 use gearpump::line::LineParams;
 use gearpump::model::{Inputs, ModelParameters, OutletCoupling, PumpModel};
 use gearpump::rig::{harmonic_amplitude, rig_line, run_rig, RigResult, RigSettings};
@@ -45,18 +45,7 @@ fn fmus() -> &'static (PathBuf, PathBuf) {
 }
 
 fn tables() -> Arc<SurfaceTables> {
-    static TABLES: OnceLock<Arc<SurfaceTables>> = OnceLock::new();
-    TABLES
-        .get_or_init(|| {
-            Arc::new(
-                build_tables(
-                    &PumpDefinition::reference(),
-                    ModelParameters::default().table_step,
-                )
-                .unwrap(),
-            )
-        })
-        .clone()
+    common::reference_tables()
 }
 
 fn rig_settings() -> RigSettings {

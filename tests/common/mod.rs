@@ -9,6 +9,9 @@
 //! independently of the gear geometry.
 #![allow(dead_code)]
 
+pub mod c_master;
+pub mod log_capture;
+
 use gearpump::geometry::*;
 use std::f64::consts::{PI, TAU};
 
@@ -114,6 +117,23 @@ pub fn ideal_pump_tables(
         },
         displacement_m3: 2.0 * teeth as f64 * dv,
     }
+}
+
+/// The reference pump's surface tables at the default table step, built once per test
+/// process.
+pub fn reference_tables() -> std::sync::Arc<SurfaceTables> {
+    static TABLES: std::sync::OnceLock<std::sync::Arc<SurfaceTables>> = std::sync::OnceLock::new();
+    TABLES
+        .get_or_init(|| {
+            std::sync::Arc::new(
+                build_tables(
+                    &gearpump::PumpDefinition::reference(),
+                    gearpump::model::ModelParameters::default().table_step,
+                )
+                .unwrap(),
+            )
+        })
+        .clone()
 }
 
 /// GearPump.fmu of the reference pump, packaged once per test process from the release
