@@ -10,7 +10,7 @@
 #![allow(non_snake_case)]
 #![allow(clippy::missing_safety_doc)]
 
-use super::c_boundary::{c_string, guarded, panic_text, require, slice, slice_mut};
+use super::c_boundary::{c_string, free_component, guarded, panic_text, require, slice, slice_mut};
 use super::state_handles as states;
 use super::{registry, FmiError, Function, Instance, Status};
 use fmi_sys::fmi2::*;
@@ -23,6 +23,12 @@ const COMPONENT_MAGIC: u64 = 0x4750_4d50_464d_4932; // "GPMPFMI2"
 struct Component {
     magic: u64,
     instance: Instance,
+}
+
+impl Component {
+    fn parts(&mut self) -> (&mut Instance, &mut u64) {
+        (&mut self.instance, &mut self.magic)
+    }
 }
 
 /// The importer's logger and environment; called only from the thread that calls the FMU.
@@ -264,21 +270,16 @@ const _: fmi2InstantiateTYPE = Some(fmi2Instantiate);
 
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
-    let Some(ptr) = (unsafe { instance_ptr(c) }) else {
+    if unsafe { instance_ptr(c) }.is_none() {
         return;
+    }
+    unsafe {
+        free_component(
+            c as *mut Component,
+            Function::fmi2FreeInstance,
+            Component::parts,
+        )
     };
-    let component = c as *mut Component;
-    let _ = catch_unwind(AssertUnwindSafe(|| {
-        let inst = unsafe { &mut *ptr };
-        if inst.allowed(Function::fmi2FreeInstance).is_ok() {
-            // The states the master did not free are the instance's to free.
-            unsafe { states::free_all(inst) };
-            // Clear the magic first: a second free of the same pointer is then ignored as
-            // long as the memory was not reused.
-            unsafe { (*component).magic = 0 };
-            drop(unsafe { Box::from_raw(component) });
-        }
-    }));
 }
 const _: fmi2FreeInstanceTYPE = Some(fmi2FreeInstance);
 

@@ -17,7 +17,9 @@
 
 use super::access;
 use super::catalogue::Catalogue3;
-use crate::fmi2::c_boundary::{c_string, guarded, panic_text, require, slice, slice_mut};
+use crate::fmi2::c_boundary::{
+    c_string, free_component, guarded, panic_text, require, slice, slice_mut,
+};
 use crate::fmi2::state_handles as states;
 use crate::fmi2::{registry, FmiError, Function, Instance, Status};
 use fmi_sys::fmi3::*;
@@ -32,6 +34,12 @@ struct Component {
     magic: u64,
     instance: Instance,
     catalogue: Catalogue3,
+}
+
+impl Component {
+    fn parts(&mut self) -> (&mut Instance, &mut u64) {
+        (&mut self.instance, &mut self.magic)
+    }
 }
 
 /// The importer's logMessage callback and environment (FMI 3.0 passes no instance name).
@@ -276,16 +284,7 @@ pub unsafe extern "C" fn fmi3FreeInstance(instance: fmi3Instance) {
     let Some(component) = (unsafe { component_ptr(instance) }) else {
         return;
     };
-    let _ = catch_unwind(AssertUnwindSafe(|| {
-        let inst = unsafe { &mut (*component).instance };
-        if inst.allowed(Function::fmi3FreeInstance).is_ok() {
-            unsafe { states::free_all(inst) };
-            // A second free of the same pointer is then ignored while the memory is not
-            // reused.
-            unsafe { (*component).magic = 0 };
-            drop(unsafe { Box::from_raw(component) });
-        }
-    }));
+    unsafe { free_component(component, Function::fmi3FreeInstance, Component::parts) };
 }
 const _: fmi3FreeInstanceTYPE = Some(fmi3FreeInstance);
 
@@ -343,131 +342,37 @@ const _: fmi3ResetTYPE = Some(fmi3Reset);
 // ---------------------------------------------------------------------------------------
 // Getting and setting variable values.
 
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3GetFloat64(
-    instance: fmi3Instance,
-    valueReferences: *const fmi3ValueReference,
-    nValueReferences: usize,
-    values: *mut fmi3Float64,
-    nValues: usize,
-) -> fmi3Status {
-    boundary!(fmi3GetFloat64, instance, |inst, cat, f| {
-        let vrs = require!(
-            inst,
-            f,
-            unsafe { slice(valueReferences, nValueReferences) },
-            "valueReferences"
-        );
-        let out = require!(inst, f, unsafe { slice_mut(values, nValues) }, "values");
-        access::get_float64(inst, cat, f, vrs, out)
-    })
+/// Get and set of the types this FMU has variables of: the value references and the values
+/// checked (`$slice` reads the values or the array they are written to), then the typed
+/// access of `access.rs`. String, whose values are C strings, is written out below.
+macro_rules! typed_values {
+    ($($function:ident($values:ty) = $slice:ident, $access:path, $signature:ident;)*) => {$(
+        #[unsafe(no_mangle)]
+        pub unsafe extern "C" fn $function(
+            instance: fmi3Instance,
+            valueReferences: *const fmi3ValueReference,
+            nValueReferences: usize,
+            values: $values,
+            nValues: usize,
+        ) -> fmi3Status {
+            boundary!($function, instance, |inst, cat, f| {
+                let vrs = require!(inst, f, unsafe { slice(valueReferences, nValueReferences) }, "valueReferences");
+                let values = require!(inst, f, unsafe { $slice(values, nValues) }, "values");
+                $access(inst, cat, f, vrs, values)
+            })
+        }
+        const _: $signature = Some($function);
+    )*};
 }
-const _: fmi3GetFloat64TYPE = Some(fmi3GetFloat64);
 
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3SetFloat64(
-    instance: fmi3Instance,
-    valueReferences: *const fmi3ValueReference,
-    nValueReferences: usize,
-    values: *const fmi3Float64,
-    nValues: usize,
-) -> fmi3Status {
-    boundary!(fmi3SetFloat64, instance, |inst, cat, f| {
-        let vrs = require!(
-            inst,
-            f,
-            unsafe { slice(valueReferences, nValueReferences) },
-            "valueReferences"
-        );
-        let v = require!(inst, f, unsafe { slice(values, nValues) }, "values");
-        access::set_float64(inst, cat, f, vrs, v)
-    })
+typed_values! {
+    fmi3GetFloat64(*mut fmi3Float64) = slice_mut, access::get_float64, fmi3GetFloat64TYPE;
+    fmi3SetFloat64(*const fmi3Float64) = slice, access::set_float64, fmi3SetFloat64TYPE;
+    fmi3GetUInt64(*mut fmi3UInt64) = slice_mut, access::get_uint64, fmi3GetUInt64TYPE;
+    fmi3SetUInt64(*const fmi3UInt64) = slice, access::set_uint64, fmi3SetUInt64TYPE;
+    fmi3GetBoolean(*mut fmi3Boolean) = slice_mut, access::get_boolean, fmi3GetBooleanTYPE;
+    fmi3SetBoolean(*const fmi3Boolean) = slice, access::set_boolean, fmi3SetBooleanTYPE;
 }
-const _: fmi3SetFloat64TYPE = Some(fmi3SetFloat64);
-
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3GetUInt64(
-    instance: fmi3Instance,
-    valueReferences: *const fmi3ValueReference,
-    nValueReferences: usize,
-    values: *mut fmi3UInt64,
-    nValues: usize,
-) -> fmi3Status {
-    boundary!(fmi3GetUInt64, instance, |inst, cat, f| {
-        let vrs = require!(
-            inst,
-            f,
-            unsafe { slice(valueReferences, nValueReferences) },
-            "valueReferences"
-        );
-        let out = require!(inst, f, unsafe { slice_mut(values, nValues) }, "values");
-        access::get_uint64(inst, cat, f, vrs, out)
-    })
-}
-const _: fmi3GetUInt64TYPE = Some(fmi3GetUInt64);
-
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3SetUInt64(
-    instance: fmi3Instance,
-    valueReferences: *const fmi3ValueReference,
-    nValueReferences: usize,
-    values: *const fmi3UInt64,
-    nValues: usize,
-) -> fmi3Status {
-    boundary!(fmi3SetUInt64, instance, |inst, cat, f| {
-        let vrs = require!(
-            inst,
-            f,
-            unsafe { slice(valueReferences, nValueReferences) },
-            "valueReferences"
-        );
-        let v = require!(inst, f, unsafe { slice(values, nValues) }, "values");
-        access::set_uint64(inst, cat, f, vrs, v)
-    })
-}
-const _: fmi3SetUInt64TYPE = Some(fmi3SetUInt64);
-
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3GetBoolean(
-    instance: fmi3Instance,
-    valueReferences: *const fmi3ValueReference,
-    nValueReferences: usize,
-    values: *mut fmi3Boolean,
-    nValues: usize,
-) -> fmi3Status {
-    boundary!(fmi3GetBoolean, instance, |inst, cat, f| {
-        let vrs = require!(
-            inst,
-            f,
-            unsafe { slice(valueReferences, nValueReferences) },
-            "valueReferences"
-        );
-        let out = require!(inst, f, unsafe { slice_mut(values, nValues) }, "values");
-        access::get_boolean(inst, cat, f, vrs, out)
-    })
-}
-const _: fmi3GetBooleanTYPE = Some(fmi3GetBoolean);
-
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3SetBoolean(
-    instance: fmi3Instance,
-    valueReferences: *const fmi3ValueReference,
-    nValueReferences: usize,
-    values: *const fmi3Boolean,
-    nValues: usize,
-) -> fmi3Status {
-    boundary!(fmi3SetBoolean, instance, |inst, cat, f| {
-        let vrs = require!(
-            inst,
-            f,
-            unsafe { slice(valueReferences, nValueReferences) },
-            "valueReferences"
-        );
-        let v = require!(inst, f, unsafe { slice(values, nValues) }, "values");
-        access::set_boolean(inst, cat, f, vrs, v)
-    })
-}
-const _: fmi3SetBooleanTYPE = Some(fmi3SetBoolean);
 
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3GetString(
