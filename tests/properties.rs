@@ -23,7 +23,7 @@ use gearpump::PumpDefinition;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
 use std::ffi::CString;
-use std::sync::{Arc, Mutex, OnceLock};
+use std::sync::{Arc, OnceLock};
 use std::time::{Duration, Instant};
 
 fn runner(cases: u32) -> TestRunner {
@@ -144,27 +144,9 @@ fn a_pump_file_that_passes_the_loader_simulates() {
 
 // ---- random FMI call sequences -------------------------------------------------------------
 
-static LOG: Mutex<Vec<(String, String)>> = Mutex::new(Vec::new());
-
-struct Capture;
-impl log::Log for Capture {
-    fn enabled(&self, _: &log::Metadata) -> bool {
-        true
-    }
-    fn log(&self, r: &log::Record) {
-        LOG.lock()
-            .unwrap()
-            .push((r.target().to_string(), r.args().to_string()));
-    }
-    fn flush(&self) {}
-}
-
+/// The number of messages logged for the instance `name`.
 fn logged(name: &str) -> usize {
-    LOG.lock()
-        .unwrap()
-        .iter()
-        .filter(|(t, _)| t == name)
-        .count()
+    common::log_capture::messages(name).len()
 }
 
 #[derive(Debug, Clone)]
@@ -225,8 +207,7 @@ fn call() -> impl Strategy<Value = Call> {
 fn fmu() -> &'static std::path::PathBuf {
     static FMU: OnceLock<std::path::PathBuf> = OnceLock::new();
     FMU.get_or_init(|| {
-        log::set_logger(&Capture).unwrap();
-        log::set_max_level(log::LevelFilter::Trace);
+        common::log_capture::capture_logs();
         common::pump_fmu().clone()
     })
 }
