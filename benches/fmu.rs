@@ -6,7 +6,8 @@
 //! `model_direct` is the same span with `PumpModel` called directly (the cost of the FMI
 //! layer is the difference). `source_level_*`: the same FMU at `fidelity = source` and
 //! `mean` (a table of 1500 rev/min x 100, 250 bar, 10 harmonics identified first, some
-//! 20 s), stepped at 1e-4 s over SOURCE_SPAN.
+//! 20 s), stepped at 1e-4 s over SOURCE_SPAN; their real-time factor is printed on the wall
+//! time and on the stepping thread's CPU time (Linux), the cost on a shared machine.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use fmi::fmi2::import::Fmi2Import;
@@ -34,9 +35,22 @@ fn rig() -> Inputs {
     }
 }
 
+/// CPU time of the calling thread \[ns\] (Linux: the first field of
+/// /proc/thread-self/schedstat), `None` where there is none. On a shared machine the wall
+/// time counts the time the thread waits for a core; the CPU time is the cost.
+fn thread_cpu_ns() -> Option<u64> {
+    std::fs::read_to_string("/proc/thread-self/schedstat")
+        .ok()?
+        .split_whitespace()
+        .next()?
+        .parse()
+        .ok()
+}
+
 /// The timed loop of every FMU benchmark: `iters` spans of `n` steps of `step` from the
 /// state `saved` at time `t0`, one fmi2DoStep and one fmi2GetReal of two outputs per step
-/// (what a master does at least); the restores are not timed.
+/// (what a master does at least); the restores are not timed. The wall time is returned,
+/// the thread's CPU time added to `cpu_ns`.
 fn time_spans(
     inst: &mut InstanceCS,
     saved: &FmuState,
@@ -44,11 +58,13 @@ fn time_spans(
     step: f64,
     n: usize,
     iters: u64,
+    cpu_ns: &mut Option<u64>,
 ) -> Duration {
     let mut q = [0.0; 2];
     let mut elapsed = Duration::ZERO;
     for _ in 0..iters {
         inst.set_fmu_state(saved);
+        let cpu = thread_cpu_ns();
         let start = Instant::now();
         let mut t = t0;
         for _ in 0..n {
@@ -58,6 +74,10 @@ fn time_spans(
             t += step;
         }
         elapsed += start.elapsed();
+        *cpu_ns = match (*cpu_ns, cpu, thread_cpu_ns()) {
+            (Some(total), Some(a), Some(b)) => Some(total + (b - a)),
+            _ => None,
+        };
     }
     elapsed
 }
@@ -93,9 +113,10 @@ fn bench(c: &mut Criterion) {
         let n = (SPAN / step).round() as usize;
         let mut total = Duration::ZERO;
         let mut count = 0u64;
+        let mut cpu = Some(0);
         g.bench_function(format!("span_0.01s_step_{step:e}"), |b| {
             b.iter_custom(|iters| {
-                let elapsed = time_spans(&mut inst, &saved, t, step, n, iters);
+                let elapsed = time_spans(&mut inst, &saved, t, step, n, iters, &mut cpu);
                 total += elapsed;
                 count += iters;
                 elapsed
@@ -107,6 +128,7 @@ fn bench(c: &mut Criterion) {
     }
 
     let mut source_figures = Vec::new();
+    let mut source_cpu_figures = Vec::new();
     {
         let pump = PumpDefinition::reference();
         let tables = Arc::new(build_tables(&pump, ModelParameters::default().table_step).unwrap());
@@ -188,10 +210,10 @@ fn bench(c: &mut Criterion) {
             let step = 1e-4;
             let saved = inst.get_fmu_state().unwrap();
             let n = (SOURCE_SPAN / step).round() as usize;
-            let (mut total, mut count) = (Duration::ZERO, 0u64);
+            let (mut total, mut count, mut cpu) = (Duration::ZERO, 0u64, Some(0));
             g.bench_function(format!("source_level_{level}_span_1s_step_1e-4"), |b| {
                 b.iter_custom(|iters| {
-                    let elapsed = time_spans(&mut inst, &saved, 0.0, step, n, iters);
+                    let elapsed = time_spans(&mut inst, &saved, 0.0, step, n, iters, &mut cpu);
                     total += elapsed;
                     count += iters;
                     elapsed
@@ -199,6 +221,10 @@ fn bench(c: &mut Criterion) {
             });
             if count > 0 {
                 source_figures.push((level, SOURCE_SPAN / (total.as_secs_f64() / count as f64)));
+                if let Some(ns) = cpu {
+                    source_cpu_figures
+                        .push((level, SOURCE_SPAN / (ns as f64 * 1e-9 / count as f64)));
+                }
             }
         }
     }
@@ -243,6 +269,11 @@ fn bench(c: &mut Criterion) {
     }
     for (level, rtf) in source_figures {
         eprintln!("  FMU at fidelity = {level}, communication step 1e-4 s: {rtf:.0}");
+    }
+    for (level, rtf) in source_cpu_figures {
+        eprintln!(
+            "  FMU at fidelity = {level}, communication step 1e-4 s, on the thread's CPU time: {rtf:.0}"
+        );
     }
     if count > 0 {
         eprintln!(

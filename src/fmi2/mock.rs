@@ -68,15 +68,15 @@ impl Mock {
             ),
         ];
         Self {
-            info: ModelInfo {
-                model_name: "Mock",
-                model_identifier: "Mock",
-                description: String::new(),
-                version: "0",
+            info: ModelInfo::new(
+                "Mock",
+                "Mock",
+                String::new(),
+                "0",
                 variables,
-                default_experiment: (0.0, 1.0, 1e-6, 0.1),
-                guid: "{mock}".into(),
-            },
+                (0.0, 1.0, 1e-6, 0.1),
+                "{mock}".into(),
+            ),
             x: 1.0,
             y: 0.0,
             k: 2.0,

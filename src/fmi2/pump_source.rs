@@ -190,6 +190,7 @@ impl SourceLevel {
             s.state.phi,
             s.state.p_outlet,
             s.state.p_filtered,
+            s.state.dp_anchor,
         ]
         .iter()
         .all(|v| v.is_finite());

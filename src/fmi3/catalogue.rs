@@ -14,7 +14,7 @@
 //! * `time` (value reference [`TIME_VR`]) is the independent variable FMI 3.0 requires.
 #![forbid(unsafe_code)]
 
-use crate::variables::{Causality, ModelInfo, Start, VarType, Variability, Variable};
+use crate::variables::{Causality, ModelInfo, Start, VarType, Variability, Variable, VrIndex};
 
 /// The FMI 3.0 types the catalogue maps to.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -101,6 +101,14 @@ impl Variable3 {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Catalogue3 {
     pub variables: Vec<Variable3>,
+    /// Position in `variables` by value reference (type slot vr / TYPE_OFFSET, then
+    /// vr % TYPE_OFFSET), built with the list.
+    index: VrIndex,
+}
+
+/// The key of an FMI 3 value reference in a [`VrIndex`].
+fn key(vr: u32) -> (usize, u32) {
+    ((vr / TYPE_OFFSET) as usize, vr % TYPE_OFFSET)
 }
 
 /// The array a structured element name `base[k]` belongs to, with `k` (1-based).
@@ -154,12 +162,18 @@ impl Catalogue3 {
             });
             i += n;
         }
-        Catalogue3 { variables }
+        let index = VrIndex::new(variables.iter().enumerate().map(|(i, v)| {
+            let (slot, vr) = key(v.vr);
+            (slot, vr, i)
+        }));
+        Catalogue3 { variables, index }
     }
 
     /// The variable of FMI 3 value reference `vr`.
+    #[inline]
     pub fn find(&self, vr: u32) -> Option<&Variable3> {
-        self.variables.iter().find(|v| v.vr == vr)
+        let (slot, vr) = key(vr);
+        self.index.get(slot, vr).map(|i| &self.variables[i])
     }
 }
 
@@ -279,6 +293,16 @@ mod tests {
             assert_eq!(elements, catalogue, "{}", info.model_name);
             let vrs: BTreeSet<u32> = view.variables.iter().map(|v| v.vr).collect();
             assert_eq!(vrs.len(), view.variables.len(), "{}", info.model_name);
+            // The index finds what a search finds, the value references of the view and
+            // their neighbours that are none.
+            let top = info.variables.iter().map(|v| v.vr).max().unwrap();
+            for base in (0..4).map(|k| k * TYPE_OFFSET) {
+                for vr in base..base + top + 3 {
+                    let searched = view.variables.iter().find(|v| v.vr == vr);
+                    assert_eq!(view.find(vr), searched, "{} {vr}", info.model_name);
+                }
+            }
+            assert_eq!(view.find(u32::MAX), None);
             assert_eq!(
                 view.variables
                     .iter()

@@ -12,6 +12,7 @@
 //! The documentation (what each fidelity level is for, its cost and measured error, the
 //! schema) is `docs/source.md`.
 
+pub mod harmonics;
 pub mod identify;
 pub mod norton;
 pub mod table;

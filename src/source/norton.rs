@@ -18,11 +18,16 @@
 //!   with sinusoidal forcing, and is integrated exactly (exponential of the homogeneous part
 //!   plus the particular solution of each harmonic): no stability limit, any step size.
 //!
-//! The ripple coefficients, compliances and decay factors are cached per (omega, step,
-//! Zc) and refreshed when p_f moves by more than [`REFRESH_FRACTION`] of its cell's width
-//! or leaves the cell; the mean flows and torque are linear in dp within a cell and follow
-//! p_f exactly.
+//! The table is read at a pressure rise that is part of the state, the anchor: the
+//! operating point's when it was last refreshed, moved to it when p_f - p_in leaves the
+//! anchor's cell or moves by more than [`REFRESH_FRACTION`] of its width; the mean flows and
+//! torque are linear in dp within a cell and follow p_f exactly. The coefficients read at
+//! (omega, anchor) for a step size and a line impedance are cached, and being a function of
+//! the state, a restored state replays bit for bit. Per step the ripple costs one sine and
+//! cosine of the angle and the sums of [`harmonics`]; the sums at a step's start are the
+//! previous step's end.
 
+use super::harmonics::{self, Row, SERIES};
 use super::table::{SourceAt, SourceError, SourceTable};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::TAU;
@@ -42,6 +47,9 @@ pub struct NortonState {
     pub p_outlet: f64,
     /// Operating-point pressure \[Pa\].
     pub p_filtered: f64,
+    /// The pressure rise the table's coefficients are read at \[Pa\]: the operating
+    /// point's when it was last refreshed (see [`REFRESH_FRACTION`]).
+    pub dp_anchor: f64,
     /// Volumes delivered and sucked since the start \[m3\].
     pub delivered: f64,
     pub sucked: f64,
@@ -67,22 +75,55 @@ struct Cache {
     omega: f64,
     h: f64,
     zc: f64,
-    p_c: f64,
-    /// The pressure-rise cell [lo, hi] of p_c.
+    /// The pressure rise the table was read at, and its cell [lo, hi].
+    anchor: f64,
     cell: (f64, f64),
     at: SourceAt,
     /// Slopes in dp of the mean suction flow and torque within the cell.
     suction_slope: f64,
     torque_slope: f64,
-    /// 1 / (j omega_k h) of each harmonic (re, im), zero at rest.
-    avg: Vec<[f64; 2]>,
-    /// With a line: the particular solution's coefficient of each harmonic, Q_k / (G + 1/Zc
-    /// + j omega_k C_tot), the rate lambda = (G + 1/Zc) / C_tot and e^{-lambda h}.
-    particular: Vec<[f64; 2]>,
+    /// Per harmonic, the series evaluated at an angle ([`harmonics::sums`]), in the slots
+    /// [`A`], [`A_AVG`], [`S`], [`S_AVG`], [`T`]: A the delivery-flow ripple Q_k (prescribed
+    /// outlet pressure) or the port pressure's particular solution Q_k / (G + 1/Zc + j
+    /// omega_k C_tot) (transmission line); S the suction-flow ripple, T the torque ripple;
+    /// X_AVG = X_k / (j omega_k h), whose difference between the step's ends is the mean
+    /// over the step. Empty without ripple.
+    rows: Vec<Row>,
+    /// The harmonics at rest over a step (omega_k h below 1e-12: their mean over the step is
+    /// their value), with A_k and S_k in the average slots; empty when none is.
+    frozen: Vec<Row>,
+    /// With a line, the rate lambda = (G + 1/Zc) / C_tot and e^{-lambda h}.
     lambda: f64,
     decay: f64,
     /// e^{-h / tau} of the operating-point lag.
     lag: f64,
+}
+
+/// Whether the anchor `anchor` of cell `cell` serves the pressure rise `dp`.
+fn keeps(cell: (f64, f64), anchor: f64, dp: f64) -> bool {
+    let width = (cell.1 - cell.0).max(1.0);
+    dp >= cell.0 && dp <= cell.1 && (dp - anchor).abs() <= REFRESH_FRACTION * width
+}
+
+impl Cache {
+    fn keeps(&self, dp: f64) -> bool {
+        keeps(self.cell, self.anchor, dp)
+    }
+}
+
+/// Slots of the series in a [`Row`] (the sixth is not used).
+const A: usize = 0;
+const A_AVG: usize = 1;
+const S: usize = 2;
+const S_AVG: usize = 3;
+const T: usize = 4;
+
+/// The series' sums at the end of the last step, the start of the next one.
+#[derive(Debug, Clone, Copy)]
+struct Last {
+    phi: f64,
+    generation: u64,
+    sums: [f64; SERIES],
 }
 
 /// The Norton source.
@@ -93,13 +134,12 @@ pub struct NortonSource {
     z: f64,
     state: NortonState,
     outputs: NortonOutputs,
+    /// The table read at the state's anchor: a function of (omega, h, Zc, anchor) only, so
+    /// a restored state finds the same coefficients whatever the instance did before.
     cache: Option<Cache>,
-    /// e^{j z phi} at the last step's end angle (phi, value): the next step starts there.
-    last_phasor: (f64, [f64; 2]),
-}
-
-fn cmul(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
-    [a[0] * b[0] - a[1] * b[1], a[0] * b[1] + a[1] * b[0]]
+    /// Rebuilds of the cache, to tell whose coefficients `last` was summed with.
+    generation: u64,
+    last: Option<Last>,
 }
 
 fn cdiv(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
@@ -108,6 +148,10 @@ fn cdiv(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
         (a[0] * b[0] + a[1] * b[1]) / d,
         (a[1] * b[0] - a[0] * b[1]) / d,
     ]
+}
+
+fn cmul(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
+    [a[0] * b[0] - a[1] * b[1], a[0] * b[1] + a[1] * b[0]]
 }
 
 /// How the outlet is held over a step.
@@ -141,13 +185,15 @@ impl NortonSource {
             state: NortonState {
                 p_outlet,
                 p_filtered: p_outlet,
+                dp_anchor: p_outlet - p_inlet,
                 ..Default::default()
             },
             outputs: NortonOutputs::default(),
             cache: None,
-            last_phasor: (0.0, [1.0, 0.0]),
+            generation: 0,
+            last: None,
         };
-        s.outputs = s.instant(omega, p_inlet, p_outlet, 0.0)?;
+        s.outputs = s.instant(omega, p_inlet, p_outlet)?;
         Ok(s)
     }
 
@@ -163,133 +209,153 @@ impl NortonSource {
         &self.outputs
     }
 
+    /// Install a saved state. The cache of the table's coefficients stays: it is keyed by
+    /// what it was read at, so it serves the restored state exactly as a fresh read would.
     pub fn restore(&mut self, state: NortonState, outputs: NortonOutputs) {
         self.state = state;
         self.outputs = outputs;
-        self.cache = None;
-        self.last_phasor = (f64::NAN, [1.0, 0.0]);
+        self.last = None;
     }
 
-    fn refresh(
-        &mut self,
-        omega: f64,
-        p_inlet: f64,
-        h: f64,
-        zc: f64,
-    ) -> Result<&Cache, SourceError> {
-        let p_f = self.state.p_filtered;
-        let dp = p_f - p_inlet;
-        let stale = match &self.cache {
-            None => true,
-            Some(c) => {
-                let width = (c.cell.1 - c.cell.0).max(1.0);
-                c.omega != omega
-                    || c.h != h
-                    || c.zc != zc
-                    || !(dp >= c.cell.0 && dp <= c.cell.1)
-                    || (p_f - c.p_c).abs() > REFRESH_FRACTION * width
+    /// The cell [lo, hi] of the pressure-rise axis that holds `dp`.
+    fn cell_of(&self, dp: f64) -> (f64, f64) {
+        let axis = &self.table.pressure_rises_pa;
+        if axis.len() == 1 {
+            (axis[0], axis[0])
+        } else {
+            let i = axis.partition_point(|&a| a <= dp).clamp(1, axis.len() - 1) - 1;
+            (axis[i], axis[i + 1])
+        }
+    }
+
+    /// The anchor of a step from the state's: kept while the operating point's pressure
+    /// rise `dp` stays in its cell and within [`REFRESH_FRACTION`] of the cell's width of
+    /// it, else moved to `dp`. A function of the state and the inputs only.
+    fn anchor_for(&self, dp: f64, omega: f64, h: f64, zc: f64) -> f64 {
+        let anchor = self.state.dp_anchor;
+        let cell = match &self.cache {
+            Some(c) if c.anchor == anchor && c.omega == omega && c.h == h && c.zc == zc => c.cell,
+            _ => self.cell_of(anchor),
+        };
+        if keeps(cell, anchor, dp) {
+            anchor
+        } else {
+            dp
+        }
+    }
+
+    /// The coefficients at (omega, anchor) for steps of `h` with a line of impedance `zc`
+    /// (infinite: prescribed pressure), read from the table unless the cache holds them.
+    #[inline(never)]
+    fn refresh(&mut self, omega: f64, anchor: f64, h: f64, zc: f64) -> Result<(), SourceError> {
+        let fresh = matches!(&self.cache, Some(c)
+            if c.anchor == anchor && c.omega == omega && c.h == h && c.zc == zc);
+        if fresh {
+            return Ok(());
+        }
+        let table = &self.table;
+        let at = table.at(omega, anchor)?;
+        let cell = self.cell_of(anchor);
+        let slope = |f: fn(&SourceAt) -> f64| -> Result<f64, SourceError> {
+            if cell.1 > cell.0 {
+                let a = table.at(omega, cell.0)?;
+                let b = table.at(omega, cell.1)?;
+                Ok((f(&b) - f(&a)) / (cell.1 - cell.0))
+            } else {
+                Ok(0.0)
             }
         };
-        if stale {
-            let table = &self.table;
-            let at = table.at(omega, dp)?;
-            let axis = &table.pressure_rises_pa;
-            let cell = if axis.len() == 1 {
-                (axis[0], axis[0])
-            } else {
-                let i = axis.partition_point(|&a| a <= dp).clamp(1, axis.len() - 1) - 1;
-                (axis[i], axis[i + 1])
-            };
-            let slope = |f: fn(&SourceAt) -> f64| -> Result<f64, SourceError> {
-                if cell.1 > cell.0 {
-                    let a = table.at(omega, cell.0)?;
-                    let b = table.at(omega, cell.1)?;
-                    Ok((f(&b) - f(&a)) / (cell.1 - cell.0))
+        let suction_slope = slope(|a| a.suction_flow)?;
+        let torque_slope = slope(|a| a.torque)?;
+        let c_tot = at.compliance + at.port_compliance;
+        let a = at.conductance + 1.0 / zc;
+        let line = zc.is_finite();
+        let (mut rows, mut frozen) = (Vec::new(), Vec::new());
+        if self.ripple {
+            for k in 0..at.delivery_ripple.len() {
+                let wk = (k + 1) as f64 * self.z * omega;
+                let first = if line {
+                    cdiv(at.delivery_ripple[k], [a, wk * c_tot])
                 } else {
-                    Ok(0.0)
+                    at.delivery_ripple[k]
+                };
+                let (s, t) = (at.suction_ripple[k], at.torque_ripple[k]);
+                let moving = wk * h > 1e-12;
+                let avg = if moving {
+                    [0.0, -1.0 / (wk * h)]
+                } else {
+                    [0.0, 0.0]
+                };
+                let mut row = Row::default();
+                row.set(A, first);
+                row.set(A_AVG, cmul(first, avg));
+                row.set(S, s);
+                row.set(S_AVG, cmul(s, avg));
+                row.set(T, t);
+                rows.push(row);
+                let mut still = Row::default();
+                if !moving {
+                    still.set(A_AVG, first);
+                    still.set(S_AVG, s);
                 }
-            };
-            let suction_slope = slope(|a| a.suction_flow)?;
-            let torque_slope = slope(|a| a.torque)?;
-            let k = table.harmonics as usize;
-            let w: Vec<f64> = (1..=k).map(|k| k as f64 * self.z * omega).collect();
-            let avg = w
-                .iter()
-                .map(|&wk| {
-                    if wk * h > 1e-12 {
-                        [0.0, -1.0 / (wk * h)]
-                    } else {
-                        [0.0, 0.0]
-                    }
-                })
-                .collect();
-            let c_tot = at.compliance + at.port_compliance;
-            let a = at.conductance + 1.0 / zc;
-            let particular = w
-                .iter()
-                .zip(&at.delivery_ripple)
-                .map(|(&wk, &q)| cdiv(q, [a, wk * c_tot]))
-                .collect();
-            let lambda = a / c_tot;
-            let tau = if omega > 0.0 {
-                TAU / omega
-            } else {
-                f64::INFINITY
-            };
-            self.cache = Some(Cache {
-                omega,
-                h,
-                zc,
-                p_c: p_f,
-                cell,
-                at,
-                suction_slope,
-                torque_slope,
-                avg,
-                particular,
-                lambda,
-                decay: (-lambda * h).exp(),
-                lag: (-h / tau).exp(),
-            });
+                frozen.push(still);
+            }
+            if frozen.iter().all(|r| *r == Row::default()) {
+                frozen.clear();
+            }
         }
-        Ok(self.cache.as_ref().expect("cache just filled"))
+        let lambda = a / c_tot;
+        let tau = if omega > 0.0 {
+            TAU / omega
+        } else {
+            f64::INFINITY
+        };
+        self.cache = Some(Cache {
+            omega,
+            h,
+            zc,
+            anchor,
+            cell,
+            at,
+            suction_slope,
+            torque_slope,
+            rows,
+            frozen,
+            lambda,
+            decay: (-lambda * h).exp(),
+            lag: (-h / tau).exp(),
+        });
+        self.generation += 1;
+        Ok(())
+    }
+
+    /// e^{j z phi}.
+    fn phasor(&self, phi: f64) -> [f64; 2] {
+        let (s, c) = (self.z * phi).sin_cos();
+        [c, s]
     }
 
     /// Outputs at the present state with the outlet at `p` (no step behind: averages are
     /// the instantaneous values).
-    fn instant(
-        &mut self,
-        omega: f64,
-        p_inlet: f64,
-        p: f64,
-        dpdt: f64,
-    ) -> Result<NortonOutputs, SourceError> {
-        let (ripple, z, phi, p_f) = (self.ripple, self.z, self.state.phi, self.state.p_filtered);
-        let c = self.refresh(omega, p_inlet, 0.0, f64::INFINITY)?.clone();
-        let dpf = p_f - c.p_c;
+    fn instant(&mut self, omega: f64, p_inlet: f64, p: f64) -> Result<NortonOutputs, SourceError> {
+        let (phi, p_f) = (self.state.phi, self.state.p_filtered);
+        let anchor = self.state.dp_anchor;
+        self.refresh(omega, anchor, 0.0, f64::INFINITY)?;
+        let e = self.phasor(phi);
+        let c = self.cache.as_ref().expect("cache just filled");
+        let dpf = (p_f - p_inlet) - c.anchor;
         let mean_q = c.at.delivery_flow - c.at.conductance * dpf;
         let mean_s = c.at.suction_flow + c.suction_slope * dpf;
         let mean_t = c.at.torque + c.torque_slope * dpf;
-        let (mut rq, mut rs, mut rt) = (0.0, 0.0, 0.0);
-        if ripple {
-            let e = [(z * phi).cos(), (z * phi).sin()];
-            let mut ek = [1.0, 0.0];
-            for h in 0..c.at.delivery_ripple.len() {
-                ek = cmul(ek, e);
-                rq += cmul(c.at.delivery_ripple[h], ek)[0];
-                rs += cmul(c.at.suction_ripple[h], ek)[0];
-                rt += cmul(c.at.torque_ripple[h], ek)[0];
-            }
-        }
-        let q = mean_q - c.at.conductance * (p - p_f) + rq - c.at.compliance * dpdt;
-        let s = mean_s + rs;
-        self.cache = None;
+        let r = harmonics::sums(&c.rows, e);
+        let q = mean_q - c.at.conductance * (p - p_f) + r[A];
+        let s = mean_s + r[S];
         Ok(NortonOutputs {
             delivery_flow: q,
             suction_flow: s,
             delivery_flow_avg: q,
             suction_flow_avg: s,
-            torque: mean_t + rt,
+            torque: mean_t + r[T],
             outlet_pressure: p,
             mean_delivery_flow: mean_q,
             mean_suction_flow: mean_s,
@@ -312,96 +378,98 @@ impl NortonSource {
             OutletStep::Line { zc, .. } => zc,
             OutletStep::Pressure { .. } => f64::INFINITY,
         };
-        let (ripple, z) = (self.ripple, self.z);
         let st = self.state;
-        let e0 = if self.last_phasor.0 == st.phi {
-            self.last_phasor.1
-        } else {
-            let (s, c) = (z * st.phi).sin_cos();
-            [c, s]
+        let dp = st.p_filtered - p_inlet;
+        // The common case first: the cache holds the state's anchor for these inputs, and
+        // the operating point has not moved off it.
+        let hit = match &self.cache {
+            Some(c) => {
+                c.anchor == st.dp_anchor
+                    && c.omega == omega
+                    && c.h == h
+                    && c.zc == zc
+                    && c.keeps(dp)
+            }
+            None => false,
         };
-        let c = self.refresh(omega, p_inlet, h, zc)?;
-        let dpf = st.p_filtered - c.p_c;
+        let anchor = if hit {
+            st.dp_anchor
+        } else {
+            let anchor = self.anchor_for(dp, omega, h, zc);
+            self.refresh(omega, anchor, h, zc)?;
+            anchor
+        };
+        let phi1 = st.phi + omega * h;
+        let generation = self.generation;
+        let c = self.cache.as_ref().expect("refreshed");
+        let (mut r0, mut r1) = ([0.0; SERIES], [0.0; SERIES]);
+        let (mut a_avg, mut s_avg) = (0.0, 0.0);
+        if !c.rows.is_empty() {
+            let e1 = self.phasor(phi1);
+            r1 = harmonics::sums(&c.rows, e1);
+            // The series at the step's start: the last step's end, unless the coefficients
+            // or the angle changed since (a refresh, a restored state), then summed again.
+            r0 = match self.last {
+                Some(l) if l.phi == st.phi && l.generation == generation => l.sums,
+                _ => harmonics::sums(&c.rows, self.phasor(st.phi)),
+            };
+            // Means over the step: differences of the average series, plus the harmonics
+            // at rest at their value.
+            a_avg = r1[A_AVG] - r0[A_AVG];
+            s_avg = r1[S_AVG] - r0[S_AVG];
+            if !c.frozen.is_empty() {
+                let f = harmonics::sums(&c.frozen, e1);
+                a_avg += f[A_AVG];
+                s_avg += f[S_AVG];
+            }
+        }
+        let dpf = dp - c.anchor;
         let at = &c.at;
         let mean_q = at.delivery_flow - at.conductance * dpf;
         let mean_s = at.suction_flow + c.suction_slope * dpf;
         let mean_t = at.torque + c.torque_slope * dpf;
-        let phi1 = st.phi + omega * h;
-        let (s1, c1) = (z * phi1).sin_cos();
-        let e1 = [c1, s1];
-        // Sums over the harmonics: at phi1 and averaged over the step, of the delivery,
-        // suction and torque ripple and (with a line) of the port pressure's particular
-        // solution at phi0 and phi1 and averaged.
-        let (mut q1, mut qa, mut s1, mut sa, mut t1) = (0.0, 0.0, 0.0, 0.0, 0.0);
-        let (mut pp0, mut pp1, mut ppa) = (0.0, 0.0, 0.0);
-        let line = matches!(outlet, OutletStep::Line { .. });
-        if ripple {
-            let (mut k0, mut k1) = ([1.0, 0.0], [1.0, 0.0]);
-            for h in 0..at.delivery_ripple.len() {
-                k0 = cmul(k0, e0);
-                k1 = cmul(k1, e1);
-                let diff = cmul([k1[0] - k0[0], k1[1] - k0[1]], c.avg[h]);
-                // At rest (avg = 0) the ripple is frozen: its mean is its value.
-                let mean_factor = if c.avg[h] == [0.0, 0.0] { k1 } else { diff };
-                let (dq, ds, dt) = (
-                    at.delivery_ripple[h],
-                    at.suction_ripple[h],
-                    at.torque_ripple[h],
-                );
-                q1 += cmul(dq, k1)[0];
-                qa += cmul(dq, mean_factor)[0];
-                s1 += cmul(ds, k1)[0];
-                sa += cmul(ds, mean_factor)[0];
-                t1 += cmul(dt, k1)[0];
-                if line {
-                    let pk = c.particular[h];
-                    pp0 += cmul(pk, k0)[0];
-                    pp1 += cmul(pk, k1)[0];
-                    ppa += cmul(pk, mean_factor)[0];
-                }
-            }
-        }
         let g = at.conductance;
         let (p1, p_avg, q_end, q_avg) = match outlet {
             OutletStep::Pressure { start, end } => {
                 let p_avg = 0.5 * (start + end);
                 let jump = end - st.p_outlet;
                 let q_end =
-                    mean_q - g * (end - st.p_filtered) + q1 - at.compliance * (end - start) / h;
-                let q_avg = mean_q - g * (p_avg - st.p_filtered) + qa - at.compliance * jump / h;
+                    mean_q - g * (end - st.p_filtered) + r1[A] - at.compliance * (end - start) / h;
+                let q_avg = mean_q - g * (p_avg - st.p_filtered) + a_avg - at.compliance * jump / h;
                 (end, p_avg, q_end, q_avg)
             }
             OutletStep::Line { c: wave, zc } => {
                 let a = g + 1.0 / zc;
                 let p_eq = (mean_q + g * st.p_filtered + wave / zc) / a;
-                let offset = st.p_outlet - (p_eq + pp0);
+                let offset = st.p_outlet - (p_eq + r0[A]);
                 let lh = c.lambda * h;
                 let mean_decay = if lh > 1e-12 {
                     (1.0 - c.decay) / lh
                 } else {
                     1.0
                 };
-                let p1 = p_eq + pp1 + offset * c.decay;
-                let p_avg = p_eq + ppa + offset * mean_decay;
+                let p1 = p_eq + r1[A] + offset * c.decay;
+                let p_avg = p_eq + a_avg + offset * mean_decay;
                 (p1, p_avg, (p1 - wave) / zc, (p_avg - wave) / zc)
             }
         };
-        let lag = c.lag;
         let outputs = NortonOutputs {
             delivery_flow: q_end,
-            suction_flow: mean_s + s1,
+            suction_flow: mean_s + r1[S],
             delivery_flow_avg: q_avg,
-            suction_flow_avg: mean_s + sa,
-            torque: mean_t + t1,
+            suction_flow_avg: mean_s + s_avg,
+            torque: mean_t + r1[T],
             outlet_pressure: p1,
             mean_delivery_flow: mean_q,
             mean_suction_flow: mean_s,
             mean_torque: mean_t,
         };
-        let p_filtered = p_avg + (st.p_filtered - p_avg) * lag;
+        let p_filtered = p_avg + (st.p_filtered - p_avg) * c.lag;
+        // x * 0 is 0 for a finite x and NaN for an infinite or NaN one: one test for all.
         let finite = [p1, p_avg, q_end, q_avg, outputs.torque, p_filtered]
             .iter()
-            .all(|v| v.is_finite());
+            .fold(0.0, |acc, v| acc + v * 0.0)
+            == 0.0;
         if !finite {
             return Err(SourceError::Invalid {
                 file: "the source table".into(),
@@ -411,18 +479,27 @@ impl NortonSource {
                 ),
             });
         }
-        // The new operating point must lie in the table too.
-        self.table.check(omega, p_filtered - p_inlet)?;
+        // The new operating point must lie in the table too (it does when it stays in the
+        // anchor's cell, at the speed the cache was read at).
+        let dp1 = p_filtered - p_inlet;
+        if !(dp1 >= c.cell.0 && dp1 <= c.cell.1) {
+            self.table.check(omega, dp1)?;
+        }
         self.state = NortonState {
             time: st.time + h,
             phi: phi1,
             p_outlet: p1,
             p_filtered,
+            dp_anchor: anchor,
             delivered: st.delivered + q_avg * h,
             sucked: st.sucked + outputs.suction_flow_avg * h,
         };
         self.outputs = outputs;
-        self.last_phasor = (phi1, e1);
+        self.last = Some(Last {
+            phi: phi1,
+            generation,
+            sums: r1,
+        });
         Ok(&self.outputs)
     }
 }

@@ -302,13 +302,13 @@ pub fn line_model_info() -> ModelInfo {
     });
     let version = env!("CARGO_PKG_VERSION");
     let guid = ModelInfo::compute_guid(LINE_MODEL_IDENTIFIER, version, &v);
-    ModelInfo {
-        model_name: "DeliveryLine",
-        model_identifier: LINE_MODEL_IDENTIFIER,
-        description: "Delivery line: method of characteristics with Zielke unsteady friction, flow boundary at the pump end, fixed orifice to tank at the far end, pressure tap".into(),
+    ModelInfo::new(
+        "DeliveryLine",
+        LINE_MODEL_IDENTIFIER,
+        "Delivery line: method of characteristics with Zielke unsteady friction, flow boundary at the pump end, fixed orifice to tank at the far end, pressure tap".into(),
         version,
-        variables: v,
-        default_experiment: (0.0, 0.1, 1e-6, 1e-4),
+        v,
+        (0.0, 0.1, 1e-6, 1e-4),
         guid,
-    }
+    )
 }

@@ -158,6 +158,76 @@ pub struct ModelInfo {
     /// (start, stop, tolerance, step) of the DefaultExperiment.
     pub default_experiment: (f64, f64, f64, f64),
     pub guid: String,
+    /// Position in `variables` by (type, value reference), built with the table.
+    index: VrIndex,
+}
+
+/// Positions in a variable list by (type slot, value reference), built once from the list:
+/// a get or set resolves each of its value references at every call, so the lookup is a
+/// load from a table indexed by the value reference (value references of this crate are
+/// small and dense), not a search. A key beyond [`VrIndex::DENSE`] (none of this crate's)
+/// is kept in a sorted list and found by bisection.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct VrIndex {
+    /// Per type slot, position + 1 by value reference (0: none).
+    dense: Vec<Vec<u32>>,
+    /// (slot, value reference, position) of the keys beyond `DENSE`, sorted.
+    sparse: Vec<(usize, u32, usize)>,
+}
+
+impl VrIndex {
+    /// Largest value reference held in the dense table.
+    pub const DENSE: u32 = 1 << 16;
+
+    /// From (type slot, value reference, position) triples; a repeated key keeps its first
+    /// position.
+    pub fn new(entries: impl IntoIterator<Item = (usize, u32, usize)>) -> Self {
+        let mut index = VrIndex::default();
+        for (slot, vr, position) in entries {
+            if vr <= Self::DENSE {
+                if index.dense.len() <= slot {
+                    index.dense.resize(slot + 1, Vec::new());
+                }
+                let table = &mut index.dense[slot];
+                if table.len() <= vr as usize {
+                    table.resize(vr as usize + 1, 0);
+                }
+                if table[vr as usize] == 0 {
+                    table[vr as usize] = position as u32 + 1;
+                }
+            } else if index.get(slot, vr).is_none() {
+                index.sparse.push((slot, vr, position));
+                index.sparse.sort_unstable();
+            }
+        }
+        index
+    }
+
+    /// The position of (`slot`, `vr`).
+    #[inline]
+    pub fn get(&self, slot: usize, vr: u32) -> Option<usize> {
+        if vr <= Self::DENSE {
+            let p = *self.dense.get(slot)?.get(vr as usize)?;
+            (p != 0).then(|| p as usize - 1)
+        } else {
+            self.sparse
+                .binary_search_by(|&(s, v, _)| (s, v).cmp(&(slot, vr)))
+                .ok()
+                .map(|i| self.sparse[i].2)
+        }
+    }
+}
+
+impl VarType {
+    /// The slot of the type in a [`VrIndex`].
+    pub fn slot(self) -> usize {
+        match self {
+            VarType::Real => 0,
+            VarType::Integer => 1,
+            VarType::Boolean => 2,
+            VarType::String => 3,
+        }
+    }
 }
 
 /// Log categories, named as FMI 2.0 section 2.2.4 recommends.
@@ -183,9 +253,38 @@ pub const LOG_CATEGORIES: &[(&str, &str)] = &[
 ];
 
 impl ModelInfo {
+    /// The model's facts and its variable table, indexed by value reference.
+    pub fn new(
+        model_name: &'static str,
+        model_identifier: &'static str,
+        description: String,
+        version: &'static str,
+        variables: Vec<Variable>,
+        default_experiment: (f64, f64, f64, f64),
+        guid: String,
+    ) -> Self {
+        let index = VrIndex::new(
+            variables
+                .iter()
+                .enumerate()
+                .map(|(i, v)| (v.ty.slot(), v.vr, i)),
+        );
+        Self {
+            model_name,
+            model_identifier,
+            description,
+            version,
+            variables,
+            default_experiment,
+            guid,
+            index,
+        }
+    }
+
     /// The variable of type `ty` with value reference `vr`.
+    #[inline]
     pub fn find(&self, ty: VarType, vr: u32) -> Option<&Variable> {
-        self.variables.iter().find(|v| v.ty == ty && v.vr == vr)
+        self.index.get(ty.slot(), vr).map(|i| &self.variables[i])
     }
 }
 
@@ -266,6 +365,38 @@ mod tests {
                 );
             }
         }
+    }
+
+    /// The index finds what a search of the list finds, for every variable and for value
+    /// references next to them that are not in the table; keys beyond the dense table too.
+    #[test]
+    fn the_index_finds_what_a_search_finds() {
+        for info in [
+            pump_model_info(&PumpDefinition::reference()),
+            line_model_info(),
+        ] {
+            let top = info.variables.iter().map(|v| v.vr).max().unwrap();
+            for ty in [
+                VarType::Real,
+                VarType::Integer,
+                VarType::Boolean,
+                VarType::String,
+            ] {
+                for vr in 0..top + 3 {
+                    let searched = info.variables.iter().find(|v| v.ty == ty && v.vr == vr);
+                    assert_eq!(info.find(ty, vr), searched, "{ty:?} {vr}");
+                }
+                assert_eq!(info.find(ty, u32::MAX), None);
+            }
+        }
+        let far = VrIndex::DENSE + 7;
+        let index = VrIndex::new([(0, 3, 0), (1, far, 1), (0, far, 2), (0, 3, 3)]);
+        assert_eq!(index.get(0, 3), Some(0));
+        assert_eq!(index.get(1, far), Some(1));
+        assert_eq!(index.get(0, far), Some(2));
+        assert_eq!(index.get(2, far), None);
+        assert_eq!(index.get(1, 3), None);
+        assert_eq!(index.get(7, 3), None);
     }
 
     #[test]

@@ -453,10 +453,10 @@ pub fn pump_model_info(pump: &PumpDefinition) -> ModelInfo {
     });
     let version = env!("CARGO_PKG_VERSION");
     let guid = ModelInfo::compute_guid(PUMP_MODEL_IDENTIFIER, version, &v);
-    ModelInfo {
-        model_name: "GearPump",
-        model_identifier: PUMP_MODEL_IDENTIFIER,
-        description: format!(
+    ModelInfo::new(
+        "GearPump",
+        PUMP_MODEL_IDENTIFIER,
+        format!(
             "External gear pump, lumped parameters per tooth-space volume: {} (z = {z}{})",
             pump.name,
             crate::geometry::layout(pump).map_or(String::new(), |lay| format!(
@@ -467,8 +467,8 @@ pub fn pump_model_info(pump: &PumpDefinition) -> ModelInfo {
             )),
         ),
         version,
-        variables: v,
-        default_experiment: (0.0, 0.2, parameters.rtol, 1e-4),
+        v,
+        (0.0, 0.2, parameters.rtol, 1e-4),
         guid,
-    }
+    )
 }
