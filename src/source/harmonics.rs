@@ -5,25 +5,20 @@
 //! call: nothing is carried from one call to the next, so nothing drifts over a run); its
 //! powers are products in two interleaved chains, e^{j(k+2)x} = e^{j k x} e^{j 2 x}, half
 //! the dependency chain of one, with an error growing like k ulp (no cosine per harmonic).
-//! Each sum is two: of Re(c) cos(k x) and of Im(c) sin(k x), subtracted at the end.
+//! Each sum is two, of Re(c) cos(k x) and of Im(c) sin(k x), subtracted at the end: the
+//! two lanes of one vector operation per series and harmonic (SSE2).
 
 /// Series evaluated together.
-pub const SERIES: usize = 6;
+pub const SERIES: usize = 5;
 
-/// One harmonic's coefficients: the real and the imaginary parts of each series apart (so
-/// that the sums vectorise as two lanes of the same operation on neighbouring series).
+/// One harmonic's coefficients: (re, im) of each series.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-#[repr(C, align(16))]
-pub struct Row {
-    pub re: [f64; SERIES],
-    pub im: [f64; SERIES],
-}
+pub struct Row(pub [[f64; 2]; SERIES]);
 
 impl Row {
     /// Series `j` of the row is the complex `c`.
     pub fn set(&mut self, j: usize, c: [f64; 2]) {
-        self.re[j] = c[0];
-        self.im[j] = c[1];
+        self.0[j] = c;
     }
 }
 
@@ -31,36 +26,41 @@ fn cmul(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
     [a[0] * b[0] - a[1] * b[1], a[0] * b[1] + a[1] * b[0]]
 }
 
-/// re += Re(c) E_re, im += Im(c) E_im per series: Re(c E) is re - im at the end.
+/// (re c E_re, im c E_im) added per series: one two-lane multiply and add each.
 #[inline(always)]
-fn accumulate(re: &mut [f64; SERIES], im: &mut [f64; SERIES], row: &Row, e: [f64; 2]) {
-    for j in 0..SERIES {
-        re[j] += row.re[j] * e[0];
-        im[j] += row.im[j] * e[1];
+fn accumulate(acc: &mut [[f64; 2]; SERIES], row: &Row, e: [f64; 2]) {
+    for (a, c) in acc.iter_mut().zip(&row.0) {
+        a[0] += c[0] * e[0];
+        a[1] += c[1] * e[1];
     }
 }
 
-/// The sums of the series of `rows` (row k-1 holds harmonic k) at the angle whose
-/// e^{j x} = `e` = (cos x, sin x).
-pub fn sums(rows: &[Row], e: [f64; 2]) -> [f64; SERIES] {
+/// Per series, the sums of re c_k cos(k x) and of im c_k sin(k x). Kept out of line: with
+/// the differences below in the same function the compiler regroups the lanes (the real
+/// parts of neighbouring series together), which costs a third more instructions.
+#[inline(never)]
+fn halves(rows: &[Row], e: [f64; 2]) -> [[f64; 2]; SERIES] {
     let e2 = cmul(e, e);
     let (mut odd, mut even) = (e, e2);
-    let (mut re, mut im) = ([0.0; SERIES], [0.0; SERIES]);
+    let mut acc = [[0.0; 2]; SERIES];
     let mut pairs = rows.chunks_exact(2);
     for pair in &mut pairs {
-        accumulate(&mut re, &mut im, &pair[0], odd);
-        accumulate(&mut re, &mut im, &pair[1], even);
+        accumulate(&mut acc, &pair[0], odd);
+        accumulate(&mut acc, &pair[1], even);
         odd = cmul(odd, e2);
         even = cmul(even, e2);
     }
     if let [last] = pairs.remainder() {
-        accumulate(&mut re, &mut im, last, odd);
+        accumulate(&mut acc, last, odd);
     }
-    let mut out = [0.0; SERIES];
-    for (j, o) in out.iter_mut().enumerate() {
-        *o = re[j] - im[j];
-    }
-    out
+    acc
+}
+
+/// The sums of the series of `rows` (row k-1 holds harmonic k) at the angle whose
+/// e^{j x} = `e` = (cos x, sin x).
+#[inline]
+pub fn sums(rows: &[Row], e: [f64; 2]) -> [f64; SERIES] {
+    halves(rows, e).map(|[re, im]| re - im)
 }
 
 #[cfg(test)]
@@ -95,7 +95,7 @@ mod tests {
                 .iter()
                 .map(|r| {
                     (0..SERIES)
-                        .map(|j| r.re[j].hypot(r.im[j]))
+                        .map(|j| r.0[j][0].hypot(r.0[j][1]))
                         .fold(0.0, f64::max)
                 })
                 .sum();
@@ -112,7 +112,7 @@ mod tests {
                     let direct: f64 = rows
                         .iter()
                         .zip(&cs)
-                        .map(|(r, c)| r.re[j] * c[0] - r.im[j] * c[1])
+                        .map(|(r, c)| r.0[j][0] * c[0] - r.0[j][1] * c[1])
                         .sum();
                     worst = worst.max((g - direct).abs() / amplitude);
                 }

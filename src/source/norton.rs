@@ -111,7 +111,7 @@ impl Cache {
     }
 }
 
-/// Slots of the series in a [`Row`] (the sixth is not used).
+/// Slots of the series in a [`Row`].
 const A: usize = 0;
 const A_AVG: usize = 1;
 const S: usize = 2;
@@ -501,5 +501,135 @@ impl NortonSource {
             sums: r1,
         });
         Ok(&self.outputs)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::source::table::{
+        Harmonic, Identification, ImpedanceFit, SourcePoint, INTERPOLATION, SCHEMA,
+    };
+
+    const TEETH: u32 = 12;
+    const K: u32 = 10;
+
+    /// A table of one speed and two pressure rises with K harmonics of arbitrary amplitude
+    /// and phase (an input to the evaluator's arithmetic, not a pump).
+    fn table(omega: f64) -> SourceTable {
+        let harmonics = |scale: f64, seed: f64| -> Vec<Harmonic> {
+            (1..=K)
+                .map(|k| Harmonic {
+                    k,
+                    frequency_hz: 0.0,
+                    amplitude: scale / k as f64,
+                    phase_rad: (seed * k as f64).sin() * 3.0,
+                })
+                .collect()
+        };
+        let point = |dp: f64, q: f64| SourcePoint {
+            speed_rad_s: omega,
+            p_outlet_pa: dp + 1e5,
+            pressure_rise_pa: dp,
+            delivery_flow_m3_s: q,
+            suction_flow_m3_s: q * 1.01,
+            torque_n_m: dp * 2e-6,
+            volumetric_efficiency: 0.97,
+            hydromechanical_efficiency: 0.95,
+            delivery_ripple: harmonics(2e-5 * dp / 1e7, 1.3),
+            suction_ripple: harmonics(1e-5, 2.1),
+            torque_ripple: harmonics(3.0, 0.7),
+            impedance: Vec::new(),
+            fit: ImpedanceFit {
+                conductance: 2e-12,
+                compliance: 2e-15,
+                residual: 0.0,
+                static_conductance: 2e-12,
+                residual_static_g: 0.0,
+            },
+            port_compliance: 1e-14,
+            steady_revolutions: 1,
+            steady_converged: true,
+        };
+        SourceTable {
+            schema: SCHEMA.into(),
+            pump_hash: String::new(),
+            teeth: TEETH,
+            displacement_m3: 1.5e-5,
+            outlet_port_volume_m3: 1e-5,
+            p_inlet_pa: 1e5,
+            harmonics: K,
+            speeds_rad_s: vec![omega],
+            pressure_rises_pa: vec![100e5, 200e5],
+            points: vec![point(100e5, 3.7e-4), point(200e5, 3.6e-4)],
+            interpolation: INTERPOLATION.into(),
+            centre_checks: Vec::new(),
+            identification: Identification {
+                rtol: 1e-6,
+                table_step_rad: 1e-3,
+                samples_per_revolution: 1440,
+                settle_revolutions: 1,
+                record_revolutions: 1,
+                modulation_fraction: 0.01,
+            },
+        }
+    }
+
+    /// Re(sum_k c_k e^{j k x}) and its mean over [x0, x1], one cosine and one sine per
+    /// harmonic: the direct formula.
+    fn direct(c: &[[f64; 2]], x0: f64, x1: f64) -> (f64, f64) {
+        let (mut value, mut mean) = (0.0, 0.0);
+        for (k, c) in c.iter().enumerate() {
+            let k = (k + 1) as f64;
+            let (s1, c1) = (k * x1).sin_cos();
+            let (s0, c0) = (k * x0).sin_cos();
+            value += c[0] * c1 - c[1] * s1;
+            // Mean of Re(c e^{j k x}) = Im(c e^{j k x}) / (k (x1 - x0)) between the ends.
+            mean += ((c[0] * s1 + c[1] * c1) - (c[0] * s0 + c[1] * c0)) / (k * (x1 - x0));
+        }
+        (value, mean)
+    }
+
+    /// A million steps of 2^-13 s at 128 rad/s (the angle advances by 2^-6 rad a step, so
+    /// that every k z phi is exact in floating point and the direct formula is a reference
+    /// to rounding), 2 500 revolutions: the delivery flow, suction flow and torque at each
+    /// step's end and the flows' means over the step against the direct formula, within
+    /// 1e-12 of the sum of the harmonics' amplitudes, and no growth with the revolutions.
+    #[test]
+    fn the_ripple_matches_the_direct_formula_over_a_million_steps() {
+        let omega = 128.0;
+        let h = 2f64.powi(-13);
+        let table = Arc::new(table(omega));
+        let (p_in, p) = (1e5, 1e5 + 150e5);
+        let at = table.at(omega, p - p_in).unwrap();
+        let amplitude = |c: &[[f64; 2]]| c.iter().map(|c| c[0].hypot(c[1])).sum::<f64>();
+        let mut s = NortonSource::new(table.clone(), true, p_in, p, omega).unwrap();
+        let outlet = OutletStep::Pressure { start: p, end: p };
+        let z = TEETH as f64;
+        let mut worst = [0.0f64; 5];
+        for n in 0..1_000_000u64 {
+            let o = *s.step(h, omega, p_in, outlet).unwrap();
+            let (x0, x1) = (z * n as f64 / 64.0, z * (n + 1) as f64 / 64.0);
+            assert_eq!(s.state().phi, (n + 1) as f64 / 64.0);
+            let (q, qa) = direct(&at.delivery_ripple, x0, x1);
+            let (sq, sa) = direct(&at.suction_ripple, x0, x1);
+            let (t, _) = direct(&at.torque_ripple, x0, x1);
+            let errors = [
+                (o.delivery_flow - o.mean_delivery_flow - q) / amplitude(&at.delivery_ripple),
+                (o.delivery_flow_avg - o.mean_delivery_flow - qa) / amplitude(&at.delivery_ripple),
+                (o.suction_flow - o.mean_suction_flow - sq) / amplitude(&at.suction_ripple),
+                (o.suction_flow_avg - o.mean_suction_flow - sa) / amplitude(&at.suction_ripple),
+                (o.torque - o.mean_torque - t) / amplitude(&at.torque_ripple),
+            ];
+            for (w, e) in worst.iter_mut().zip(errors) {
+                *w = w.max(e.abs());
+            }
+        }
+        eprintln!(
+            "largest errors over 1e6 steps, of the amplitude sum: delivery {:.1e}, its mean \
+             {:.1e}, suction {:.1e}, its mean {:.1e}, torque {:.1e}",
+            worst[0], worst[1], worst[2], worst[3], worst[4]
+        );
+        assert!(worst.iter().all(|&w| w < 1e-12), "{worst:?}");
     }
 }
