@@ -405,9 +405,12 @@ impl LineFmu {
     /// Why the line's state is outside the physical range, if it is: a pressure output
     /// below the lowest absolute pressure a pump port accepts
     /// ([`crate::model::PORT_PRESSURE_RANGE`], below the vapour pressure), or above the
-    /// line's own pressure bound `P_MAX`: the sign of a diverging coupling (a plain
-    /// coupling without a pump-end volume). A surge above the pump's highest outlet
-    /// pressure is physics (water hammer in TLM coupling), not divergence.
+    /// line's own pressure bound `P_MAX`. Below: the line is linear acoustics without
+    /// cavitation, so a flow drop faster than it can follow (a pump stopping against a low
+    /// tank pressure, in TLM coupling too) takes it under the vapour pressure, where the
+    /// real line would cavitate; a diverging plain coupling (no pump-end volume) ends there
+    /// as well. Above: only a diverging coupling gets there; a surge above the pump's
+    /// highest outlet pressure is physics (water hammer in TLM coupling), not refused.
     fn outside_physical_range(info: &ModelInfo, line: &DeliveryLine) -> Option<String> {
         let (lo, hi) = (crate::model::PORT_PRESSURE_RANGE.0, P_MAX);
         [
@@ -422,8 +425,13 @@ impl LineFmu {
                 .iter()
                 .find(|v| v.vr == vr && v.causality == crate::variables::Causality::Output)
                 .map_or("a line pressure", |v| v.name.as_str());
+            let why = if p < lo {
+                "below the vapour pressure, where the line (no cavitation model) would cavitate: a flow drop too fast for the line (a pump stop against a low tank pressure), or a diverging plain coupling (which needs a pump-end volume; or use the TLM coupling); a shorter step may pass"
+            } else {
+                "the coupling diverges (a plain coupling needs a pump-end volume, or use the TLM coupling)"
+            };
             format!(
-                "{name} = {} Pa is outside the physical range [{}, {}] Pa (absolute): the coupling diverges (a plain coupling needs a pump-end volume, or use the TLM coupling)",
+                "{name} = {} Pa is outside the physical range [{}, {}] Pa (absolute): {why}",
                 crate::model::number(p),
                 crate::model::number(lo),
                 crate::model::number(hi)
