@@ -13,12 +13,12 @@ bit. A step that returns fmi2Discard (documented: the solver cannot meet its tol
 the line leaves the physical range) is rolled back and retried with half the step, as a
 variable-step master does. Checked at every step: no fmi2Error, finite outputs, the pump's
 per-revolution mass balance, bit-for-bit replays; over the run: the heap in use (malloc'd,
-not freed; its smallest reading in the second half of the run after the warm-up against the
-first half's) grows by less than 1 MB; the resident memory, trimmed before each reading, is
-printed the same way.
+not freed; its smallest reading in the second half of the run after the warm-up, the first
+quarter, against the first half's) grows by less than 1 MB; the resident memory, trimmed
+before each reading, is printed the same way.
 
     .venv/bin/python scripts/soak.py --seconds 60 --seed 27      # the release soak
-    .venv/bin/python scripts/soak.py --seconds 2                 # what the test runs
+    .venv/bin/python scripts/soak.py --seconds 2 --seed 2027 --only coupled  # the test's
 
 The FMUs are packaged from target/release (cargo build --release first) unless --fmus DIR
 names a directory with GearPump.fmu and DeliveryLine.fmu. Prints the seed, and at the end
@@ -43,8 +43,12 @@ ROOT = pathlib.Path(__file__).resolve().parent.parent
 BAR = 1e5
 RPM = 2.0 * math.pi / 60.0
 RING = 8
-# Warm-up before the memory baseline [simulated s]: surface, EOS and bearing tables are
-# built and cached on first use.
+# Warm-up before the memory baseline: a quarter of the run (as tests/c_master/soak.c), at
+# least WARMUP_S [simulated s]. Surface, EOS and bearing tables are built and cached on first
+# use, and the states grow with the revolution traces of the first revolutions: with seed
+# 2027 the heap in use still rose from 14.0 to 18.9 MB over t = 0.17-0.19 s, then stayed
+# within 18.8-19.2 MB (the ring full) to 2 s, so a baseline taken at 0.15 s reported a
+# growth of 4.9 MB that was no leak.
 WARMUP_S = 0.15
 MAX_GROWTH_KB = 1024
 # Mass balance of a completed revolution, relative to the delivered mass.
@@ -231,6 +235,7 @@ def soak(fmus, seconds, seed, coupled, log=print, trace=0.0):
     heap_floor, rss_max = [math.inf, math.inf], [0, 0]
     start = time.time()
     spare = []  # freed states' slots reused in place
+    warmup = max(WARMUP_S, seconds / 4)
     while t < seconds:
         # Memory is read with the same number of states alive (RING in the ring, one
         # spare; each holds some 0.8 MB, and right after a rollback into a fresh instance
@@ -238,8 +243,8 @@ def soak(fmus, seconds, seed, coupled, log=print, trace=0.0):
         # second half of the run after the warm-up: a state's size follows the revolution
         # in progress, so the readings swing by MBs with the states the ring holds, while a
         # leak raises every reading, the smallest too.
-        if t >= WARMUP_S and len(ring) == RING and len(spare) == 1:
-            half = 1 if t >= WARMUP_S + (seconds - WARMUP_S) / 2 else 0
+        if t >= warmup and len(ring) == RING and len(spare) == 1:
+            half = 1 if t >= warmup + (seconds - warmup) / 2 else 0
             heap_floor[half] = min(heap_floor[half], heap_kb())
             rss_max[half] = max(rss_max[half], rss_kb())
         if trace and t >= next_trace:
