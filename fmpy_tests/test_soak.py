@@ -8,10 +8,11 @@ GearPump.fmu with DeliveryLine.fmu in TLM: 2 s of simulated time (seed 2027: 140
 of states full, second half of the run after the warm-up against the first) grows by less
 than 1 MB. GearPump.fmu alone: 0.25 s here (the heap is not judged over so short a run);
 its 2 s soak with the heap bound is the C master's (tests/fmu_binary.rs,
-tests/c_master/soak.c), without an interpreter in the process. Measured on the 2-core
-machine under a load average of 13: the coupled 2 s some 33 s of wall time (7 s of CPU), the
-pump's 0.25 s 3 s. The release soak (`scripts/soak.py --seconds 60`) runs both systems
-for 60 s. The seed is fixed and printed."""
+tests/c_master/soak.c), without an interpreter in the process. Measured back to back on
+the 2-core machine under a load average of 7-9: this file 34.6 s of wall time (11.8 s of
+CPU; the coupled 2 s 27 s of it), against 11.5 s (3.6 s) for 0.25 s of both systems. The
+release soak (`scripts/soak.py --seconds 60`) runs both systems for 60 s. The seed is fixed
+and printed."""
 
 import importlib.util
 import pathlib
