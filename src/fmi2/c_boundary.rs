@@ -1,7 +1,6 @@
 //! The pieces of the C boundary that both standards' exported functions share
 //! (`crate::fmi2::ffi`, `crate::fmi3::ffi`): the panic guard ([`guarded`]), the pointer
-//! checks ([`slice`], [`slice_mut`], [`require`]), C strings, and freeing an instance
-//! ([`free_component`]).
+//! checks ([`slice`], [`slice_mut`], [`require`]) and C strings.
 #![allow(unsafe_code)]
 #![allow(clippy::missing_safety_doc)]
 
@@ -73,23 +72,3 @@ macro_rules! require {
     };
 }
 pub(crate) use require;
-
-/// fmi2FreeInstance and fmi3FreeInstance, given the component and how to reach its
-/// instance and magic number: unless the instance's state forbids the call, free the states
-/// the importer did not free, clear the magic (a second free of the same pointer is then
-/// ignored while the memory is not reused) and drop the component. A panic is caught: the
-/// function returns no status to report it by.
-pub(crate) unsafe fn free_component<C>(
-    component: *mut C,
-    function: Function,
-    parts: fn(&mut C) -> (&mut Instance, &mut u64),
-) {
-    let _ = catch_unwind(AssertUnwindSafe(|| {
-        let (inst, magic) = parts(unsafe { &mut *component });
-        if inst.allowed(function).is_ok() {
-            unsafe { super::state_handles::free_all(inst) };
-            *magic = 0;
-            drop(unsafe { Box::from_raw(component) });
-        }
-    }));
-}

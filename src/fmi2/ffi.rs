@@ -10,7 +10,8 @@
 #![allow(non_snake_case)]
 #![allow(clippy::missing_safety_doc)]
 
-use super::c_boundary::{c_string, free_component, guarded, panic_text, require, slice, slice_mut};
+use super::c_boundary::{c_string, guarded, panic_text, require, slice, slice_mut};
+use super::free_instance::free_component;
 use super::state_handles as states;
 use super::{registry, FmiError, Function, Instance, Status};
 use fmi_sys::fmi2::*;

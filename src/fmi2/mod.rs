@@ -27,6 +27,7 @@ pub(crate) mod c_boundary;
 mod error;
 pub mod ffi;
 mod fmu_state;
+pub(crate) mod free_instance;
 mod instance;
 pub mod line;
 #[cfg(test)]

@@ -17,9 +17,8 @@
 
 use super::access;
 use super::catalogue::Catalogue3;
-use crate::fmi2::c_boundary::{
-    c_string, free_component, guarded, panic_text, require, slice, slice_mut,
-};
+use crate::fmi2::c_boundary::{c_string, guarded, panic_text, require, slice, slice_mut};
+use crate::fmi2::free_instance::free_component;
 use crate::fmi2::state_handles as states;
 use crate::fmi2::{registry, FmiError, Function, Instance, Status};
 use fmi_sys::fmi3::*;
