@@ -122,7 +122,7 @@ impl PumpModel {
             p.clear();
             p.extend_from_slice(&s.pressure);
             let inputs = s.ramp.at(t);
-            let suction = (s.network).suction_dissipation(p, &inputs.operating(), &s.scratch);
+            let suction = (s.network).suction_dissipation(p, &inputs.operating(), &mut s.scratch);
             s.swap_scratch();
             (inputs, p_outlet, suction)
         };

@@ -316,7 +316,9 @@ impl PumpModel {
         s.swap_scratch();
         s.pressures(y, t);
         let op = s.ramp.at(t).operating();
-        let suction = s.network.suction_dissipation(&s.pressure, &op, &s.scratch);
+        let suction = s
+            .network
+            .suction_dissipation(&s.pressure, &op, &mut s.scratch);
         s.swap_scratch();
         suction
     }

@@ -37,10 +37,12 @@ impl Network {
             SmoothTip::new(&tables.driven, dphi),
         ]);
         let pitch_rotations = pitch_rotations(z, tables.pitch());
-        let candidates = Arc::new(Self::flow_candidates(&compiled, &orifices, &tips, &tables));
+        let candidates = Self::flow_candidates(&compiled, &orifices, &tips, &tables);
+        let suction_candidates = Arc::new(Self::suction_candidates(&compiled, &candidates, z));
         Self {
             pitch_rotations,
-            candidates,
+            candidates: Arc::new(candidates),
+            suction_candidates,
             orifices: Arc::new(orifices),
             compiled,
             tips,
@@ -99,6 +101,30 @@ impl Network {
                         }
                     })
                     .map(|(index, _)| index as u32)
+                    .collect()
+            })
+            .collect()
+    }
+
+    /// Of each interval's candidates, the orifices between a chamber and the inlet port,
+    /// in connection order (for [`Network::suction_dissipation`]; every orifice to a port
+    /// runs from a chamber (a) to the port (b)).
+    fn suction_candidates(
+        compiled: &[Compiled],
+        candidates: &[Vec<u32>],
+        teeth: usize,
+    ) -> Vec<Vec<u32>> {
+        let inlet = 2 * teeth as u32;
+        candidates
+            .iter()
+            .map(|interval| {
+                interval
+                    .iter()
+                    .copied()
+                    .filter(|&i| {
+                        let c = &compiled[i as usize];
+                        matches!(c.kind, Kind::Orifice(_)) && c.b == inlet
+                    })
                     .collect()
             })
             .collect()

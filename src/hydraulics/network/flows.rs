@@ -251,22 +251,27 @@ impl Network {
         }
     }
 
-    /// The suction at chamber pressures `p` (the volumes and densities in `scratch` as for
-    /// [`Network::connection_flows`]): the volume flow from the inlet port into the chambers
-    /// through the openings that join them (the port and the grooves on the inlet side,
-    /// Eq. 2-5) [m3/s], and the power dissipated in those openings, sum Q (p_a - p_b) \[W\]:
-    /// positive whichever way an opening flows. Their ratio is the pressure the suction
-    /// loses between the port and the chambers.
-    pub fn suction_dissipation(&self, p: &[f64], op: &Operating, scratch: &Scratch) -> [f64; 2] {
-        let inlet = self.chambers() as u32;
-        let rho_inlet = self.fluid.density(op.p_inlet).rho;
+    /// The suction at chamber pressures `p` (the volumes, located phases and densities in
+    /// `scratch` as for [`Network::connection_flows`]): the volume flow from the inlet port
+    /// into the chambers through the openings that join them (the port and the grooves on
+    /// the inlet side, Eq. 2-5) [m3/s], and the power dissipated in those openings,
+    /// sum Q (p_a - p_b) \[W\]: positive whichever way an opening flows. Their ratio is the
+    /// pressure the suction loses between the port and the chambers. Only the inlet
+    /// orifices among the candidates of the angle's interval are visited (the others have
+    /// no area there), in connection order, as the sums over all connections would be.
+    pub fn suction_dissipation(
+        &self,
+        p: &[f64],
+        op: &Operating,
+        scratch: &mut Scratch,
+    ) -> [f64; 2] {
+        let rho_inlet = scratch.boundary_density(&self.fluid, 0, op.p_inlet).rho;
+        let t = &self.tables;
+        let shaft = PeriodicTable::locate(t.samples(), t.dphi, scratch.phi).0;
         let (mut flow, mut power) = (0.0, 0.0);
-        for c in &self.compiled {
+        for &index in &self.suction_candidates[shaft] {
+            let c = &self.compiled[index as usize];
             let Kind::Orifice(t) = c.kind else { continue };
-            // Every orifice to a port runs from a chamber (a) to the port (b).
-            if c.b != inlet {
-                continue;
-            }
             let loc = scratch.loc[c.phase as usize];
             let table = &self.orifices[t as usize];
             let area = table.area.at(loc);

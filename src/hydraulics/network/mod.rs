@@ -153,6 +153,8 @@ pub struct Network {
     /// For each sample interval of the shaft angle, the connections that can carry flow
     /// there, in connection order (see [`Network::flow_candidates`]).
     candidates: Arc<Vec<Vec<u32>>>,
+    /// Of those, the orifices between a chamber and the inlet port.
+    suction_candidates: Arc<Vec<Vec<u32>>>,
 }
 
 /// A connection laid out for the right-hand side: ends as indices into the extended node
