@@ -144,6 +144,9 @@ impl Shared {
         }
     }
 
+    // Called through the solver's boxed closure (n times per Jacobian, 6.5 times per step):
+    // inlined there, as `evaluate` is not (its body is the larger).
+    #[inline]
     pub(super) fn jvp(&mut self, y: &[f64], t: f64, v: &[f64], out: &mut [f64]) {
         let n = self.network.chambers();
         let fresh = matches!(&self.linearised_at, Some((tt, yy)) if *tt == t && yy.as_slice() == y);
