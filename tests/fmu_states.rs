@@ -1,6 +1,7 @@
 //! FMU states as a master that rolls back uses them (docs/fmu-states.md): a state of any
 //! instant restores, taking one changes nothing, a rollback of any number of steps replays
-//! bit for bit (in memory and through bytes, in the same and a fresh instance), forged
+//! bit for bit (in memory and through bytes, in the same and a fresh instance; during a
+//! warm-up of `fluid.T` too), forged
 //! states are refused at set time with the field named, and a line driven outside the
 //! physical range discards instead of returning absurd pressures with fmi2OK.
 
@@ -234,6 +235,68 @@ fn a_rollback_of_any_number_of_steps_replays_bit_for_bit() {
         let copy = fresh.deserialize_fmu_state(&bytes).unwrap();
         fresh.set_fmu_state(&copy).ok().unwrap();
         let replay = run(&mut fresh, &refs, k0, 20, |_| {});
+        assert_eq!(
+            first_difference(&reference[k0..], &replay),
+            None,
+            "(step, outputs that differ) from bytes in a fresh instance, {back} back"
+        );
+    }
+}
+
+// ---- 3b: rollbacks during a warm-up ------------------------------------------------------
+
+/// `fluid.T` at the end of step `k` of a fast warm-up from 40 deg C: 0.2 K per step of 1e-4 s
+/// (2000 K/s), so that a run of 70 steps crosses 50 deg C, a node temperature of the inverse
+/// equation of state (`src/hydraulics/eos_thermal.rs`).
+fn warm_temperature(k: usize) -> f64 {
+    313.15 + 0.2 * (k + 1) as f64
+}
+
+/// [`run`] with `fluid.T` set before every step to [`warm_temperature`].
+fn warm_run(inst: &mut InstanceCS, refs: &[u32], k0: usize, n: usize) -> Vec<Vec<u64>> {
+    (k0..k0 + n)
+        .map(|k| {
+            inst.set_real(&[vr::FLUID_T], &[warm_temperature(k)])
+                .ok()
+                .unwrap();
+            inst.do_step(k as f64 * H, H, true).unwrap();
+            outputs(inst, refs)
+        })
+        .collect()
+}
+
+/// Within a step `fluid.T` moves on a straight line from the value of the step before to
+/// the new one (docs/fluid.md), so where that line starts is part of the state. A rollback
+/// of 1 or 4 steps in the middle of a warm-up (across the node at 50 deg C) replays the
+/// original run bit for bit: in memory, and through bytes in a fresh instance; and the
+/// warm-up does move the outputs (against the same steps at a fixed 40 deg C).
+#[test]
+fn a_rollback_during_a_warm_up_replays_bit_for_bit() {
+    let imp = pump();
+    let refs = real_outputs();
+    let mut plain = started(&imp, "warm-plain", 157.0);
+    let reference = warm_run(&mut plain, &refs, 0, 70);
+    let mut fixed = started(&imp, "warm-fixed", 157.0);
+    let held = run(&mut fixed, &refs, 0, 70, |_| {});
+    assert!(first_difference(&reference, &held).is_some());
+    let k0 = 45;
+    for back in [1usize, 4] {
+        let mut inst = started(&imp, &format!("warm-rollback-{back}"), 157.0);
+        warm_run(&mut inst, &refs, 0, k0);
+        let state = inst.get_fmu_state().unwrap();
+        let bytes = inst.serialize_fmu_state(&state).unwrap();
+        warm_run(&mut inst, &refs, k0, back);
+        inst.set_fmu_state(&state).ok().unwrap();
+        let replay = warm_run(&mut inst, &refs, k0, 25);
+        assert_eq!(
+            first_difference(&reference[k0..], &replay),
+            None,
+            "(step, outputs that differ) after rolling back {back} steps of the warm-up"
+        );
+        let mut fresh = started(&imp, &format!("warm-rollback-{back}-fresh"), 157.0);
+        let copy = fresh.deserialize_fmu_state(&bytes).unwrap();
+        fresh.set_fmu_state(&copy).ok().unwrap();
+        let replay = warm_run(&mut fresh, &refs, k0, 25);
         assert_eq!(
             first_difference(&reference[k0..], &replay),
             None,

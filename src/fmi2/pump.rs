@@ -902,7 +902,8 @@ impl FmuModel for PumpFmu {
             model.set_outlet_wave(c, zc)?;
         }
         if let Some(t) = temperature {
-            model.set_temperature(t)?;
+            // Reached at the end of the step, on a straight line from the last value.
+            model.ramp_temperature(t, target)?;
         }
         let applied = if linear {
             model.ramp_inputs(inputs, target)

@@ -98,8 +98,8 @@ pub struct PressureTable {
 }
 
 impl Segment {
-    fn new(fluid: &Fluid, log: bool, c_lo: f64, c_hi: f64, intervals: usize) -> Self {
-        let mut segment = Self::empty(log, c_lo, c_hi, intervals);
+    fn new(fluid: &Fluid, log: bool, grid: [f64; 2], intervals: usize) -> Self {
+        let mut segment = Self::empty(log, grid, intervals);
         segment.nodes = (0..=intervals).map(|i| segment.node(fluid, i)).collect();
         segment.accurate = (0..intervals)
             .map(|i| segment.midpoint_error(fluid, i) <= 1.0)
@@ -107,12 +107,11 @@ impl Segment {
         segment
     }
 
-    /// The grid of `intervals` intervals from `c_lo` to `c_hi`, without nodes.
-    fn empty(log: bool, c_lo: f64, c_hi: f64, intervals: usize) -> Self {
-        let dc = (c_hi - c_lo) / intervals as f64;
+    /// The grid of `intervals` intervals from c0 in steps of dc (`grid`), without nodes.
+    fn empty(log: bool, [c0, dc]: [f64; 2], intervals: usize) -> Self {
         Self {
             log,
-            c0: c_lo,
+            c0,
             dc,
             inv_dc: 1.0 / dc,
             x_max: intervals as f64,
@@ -179,33 +178,81 @@ impl Segment {
     #[inline(always)]
     fn lookup(&self, c: f64) -> Option<(f64, f64, usize)> {
         let x = (c - self.c0) * self.inv_dc;
+        let (i, t) = self.locate(x)?;
+        let (p, dp) = hermite(self.nodes[i], self.nodes[i + 1], t);
+        Some((p, dp * self.inv_dc, i))
+    }
+
+    /// The interval i and the position t in it of the grid position x (in intervals from
+    /// c0), None outside the segment.
+    #[inline(always)]
+    fn locate(&self, x: f64) -> Option<(usize, f64)> {
         if !(x >= 0.0 && x <= self.x_max) {
             return None;
         }
         // x is in [0, x_max]: through i64 the conversions (both ways) are exact and cheaper
         // than those of usize, which x86-64 has no instruction for.
         let i = (x as i64 as usize).min(self.nodes.len() - 2);
-        let t = x - i as i64 as f64;
-        let [y0, m0] = self.nodes[i];
-        let [y1, m1] = self.nodes[i + 1];
-        let t2 = t * t;
-        let t3 = t2 * t;
-        let p = (2.0 * t3 - 3.0 * t2 + 1.0) * y0
-            + (t3 - 2.0 * t2 + t) * m0
-            + (-2.0 * t3 + 3.0 * t2) * y1
-            + (t3 - t2) * m1;
-        let dp = ((6.0 * t2 - 6.0 * t) * (y0 - y1)
-            + (3.0 * t2 - 4.0 * t + 1.0) * m0
-            + (3.0 * t2 - 2.0 * t) * m1)
-            * self.inv_dc;
-        Some((p, dp, i))
+        Some((i, x - i as i64 as f64))
     }
 }
 
-/// Where the segments of a fluid's table lie (the lower in u = ln rho, the upper in rho),
-/// and a gas-free liquid's boiling point: cheap to compute (a few evaluations of the
+/// The cubic Hermite interpolant between nodes (p, dp/dx) at t in [0, 1] of the interval
+/// (x in intervals): p and dp/dx.
+#[inline(always)]
+fn hermite([y0, m0]: [f64; 2], [y1, m1]: [f64; 2], t: f64) -> (f64, f64) {
+    let t2 = t * t;
+    let t3 = t2 * t;
+    let p = (2.0 * t3 - 3.0 * t2 + 1.0) * y0
+        + (t3 - 2.0 * t2 + t) * m0
+        + (-2.0 * t3 + 3.0 * t2) * y1
+        + (t3 - t2) * m1;
+    let dp = (6.0 * t2 - 6.0 * t) * (y0 - y1)
+        + (3.0 * t2 - 4.0 * t + 1.0) * m0
+        + (3.0 * t2 - 2.0 * t) * m1;
+    (p, dp)
+}
+
+/// Where the segments of a table lie: (c0, dc) of the lower in u = ln rho and of the upper
+/// in rho. A fluid's own grid ([`Grid::of`]) is cheap to compute (a few evaluations of the
 /// density law), so a table read back from the disk cache (`eos_cache`) is placed by the
 /// same code that places a built one.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Grid {
+    low: [f64; 2],
+    high: [f64; 2],
+}
+
+impl Grid {
+    /// The grid of `fluid`'s own table: the lower segment from the gas pressure
+    /// [`TABLE_MIN_GAS_PRESSURE`] (a gas-free liquid: from p_v) to the knee, the upper from
+    /// the knee to [`TABLE_MAX_PRESSURE`].
+    pub(crate) fn of(fluid: &Fluid) -> Self {
+        let l = Layout::of(fluid);
+        Self {
+            low: [l.u_lo, (l.u_knee - l.u_lo) / LOW_INTERVALS as f64],
+            high: [l.rho_knee, (l.rho_hi - l.rho_knee) / INTERVALS as f64],
+        }
+    }
+
+    /// This grid with every density times `r`: the grid in reduced density rho / rho_0 of
+    /// one fluid, laid on another whose rho_0 is r times as large (`eos_thermal`: the tables
+    /// at the node temperatures share the start table's reduced grid, so one located
+    /// interval serves both tables of a blend).
+    pub(crate) fn scaled(&self, r: f64) -> Self {
+        Self {
+            low: [self.low[0] + r.ln(), self.low[1]],
+            high: [self.high[0] * r, self.high[1] * r],
+        }
+    }
+
+    /// The grid as bits (what a table on it depends on, besides the density law).
+    pub(crate) fn key(&self) -> [u64; 4] {
+        [self.low[0], self.low[1], self.high[0], self.high[1]].map(f64::to_bits)
+    }
+}
+
+/// The bounds of a fluid's own table and a gas-free liquid's boiling point.
 struct Layout {
     u_lo: f64,
     u_knee: f64,
@@ -247,11 +294,34 @@ impl PressureTable {
     /// Tabulate the inverse of `fluid`'s density law from the gas pressure
     /// [`TABLE_MIN_GAS_PRESSURE`] to [`TABLE_MAX_PRESSURE`].
     pub fn new(fluid: &Fluid) -> Self {
-        let l = Layout::of(fluid);
+        Self::on_grid(fluid, Grid::of(fluid))
+    }
+
+    /// Tabulate the inverse of `fluid`'s density law on `grid` (its own, or another
+    /// fluid's scaled by [`Grid::scaled`]).
+    pub(crate) fn on_grid(fluid: &Fluid, grid: Grid) -> Self {
         Self {
-            low: Segment::new(fluid, true, l.u_lo, l.u_knee, LOW_INTERVALS),
-            high: Segment::new(fluid, false, l.rho_knee, l.rho_hi, INTERVALS),
-            boiling: l.boiling,
+            low: Segment::new(fluid, true, grid.low, LOW_INTERVALS),
+            high: Segment::new(fluid, false, grid.high, INTERVALS),
+            boiling: Self::boiling(fluid),
+        }
+    }
+
+    /// A gas-free liquid's boiling point (ln rho and the state there), None for a fluid
+    /// with gas.
+    fn boiling(fluid: &Fluid) -> Option<(f64, (f64, DensityState))> {
+        if fluid.is_gas_free() {
+            Layout::of(fluid).boiling
+        } else {
+            None
+        }
+    }
+
+    /// The grid of this table.
+    pub(crate) fn grid(&self) -> Grid {
+        Grid {
+            low: [self.low.c0, self.low.dc],
+            high: [self.high.c0, self.high.dc],
         }
     }
 
@@ -264,17 +334,16 @@ impl PressureTable {
     /// the layout of this code's table for that fluid, or when a node differs from the
     /// density law: every 1024th node of each segment (and its last one) is recomputed
     /// and must agree bit for bit.
-    pub(crate) fn from_content(fluid: &Fluid, content: TableContent) -> Option<Self> {
-        let l = Layout::of(fluid);
+    pub(crate) fn from_content(fluid: &Fluid, grid: Grid, content: TableContent) -> Option<Self> {
         let [(low_nodes, low_flags), (high_nodes, high_flags)] = content;
-        let segment = |log, c_lo, c_hi, intervals: usize, nodes: Vec<[f64; 2]>, flags| {
+        let segment = |log, grid, intervals: usize, nodes: Vec<[f64; 2]>, flags| {
             if nodes.len() != intervals + 1 {
                 return None;
             }
             let segment = Segment {
                 nodes,
                 accurate: flags,
-                ..Segment::empty(log, c_lo, c_hi, intervals)
+                ..Segment::empty(log, grid, intervals)
             };
             let checked = (0..=intervals).step_by(1024).chain([intervals]);
             for i in checked {
@@ -285,12 +354,33 @@ impl PressureTable {
             (segment.accurate.len() == intervals).then_some(segment)
         };
         Some(Self {
-            low: segment(true, l.u_lo, l.u_knee, LOW_INTERVALS, low_nodes, low_flags)?,
-            high: segment(
-                false, l.rho_knee, l.rho_hi, INTERVALS, high_nodes, high_flags,
-            )?,
-            boiling: l.boiling,
+            low: segment(true, grid.low, LOW_INTERVALS, low_nodes, low_flags)?,
+            high: segment(false, grid.high, INTERVALS, high_nodes, high_flags)?,
+            boiling: Self::boiling(fluid),
         })
+    }
+
+    /// The blend (1 - w) p_a + w p_b of table a (`self`) and table b on the same grid of the
+    /// upper segment, at the grid position x (in intervals from its c0): the interpolant of
+    /// the blended nodes, located once. p and dp/dx; None outside that segment or on an
+    /// interval either table does not answer (then blend the tables' full answers).
+    #[inline(always)]
+    pub(crate) fn blend_upper(&self, b: &Self, w: f64, x: f64) -> Option<(f64, f64)> {
+        let (a, b) = (&self.high, &b.high);
+        let (i, t) = a.locate(x)?;
+        if !(a.accurate[i] && b.accurate[i]) {
+            return None;
+        }
+        let mix = |k: usize| {
+            let ([pa, ma], [pb, mb]) = (a.nodes[k], b.nodes[k]);
+            [pa + w * (pb - pa), ma + w * (mb - ma)]
+        };
+        Some(hermite(mix(i), mix(i + 1), t))
+    }
+
+    /// The upper segment's c0 and 1 / dc (a blend's grid position is (rho - c0) / dc).
+    pub(crate) fn upper_grid(&self) -> (f64, f64) {
+        (self.high.c0, self.high.inv_dc)
     }
 
     /// Share of the intervals of the upper (liquid-air) segment on which the interpolant

@@ -7,7 +7,8 @@
 //! as a quarter of a whole `gearpump simulate` process to periodic steady state, and the
 //! same again in every process that loads GearPump.fmu. It depends only on the density
 //! law's parameters, so it is computed once per fluid and machine and read back later
-//! (1.5 MB, a few milliseconds). The key hashes those parameters and the source text of
+//! (1.5 MB, a few milliseconds). The key hashes those parameters, the table's grid (a
+//! fluid's own, or another's scaled: `eos_thermal`) and the source text of
 //! `eos.rs` and `fluid.rs`, so a change of the law or of the table's layout is never
 //! answered from a table of the old code; a table read back is spot-checked against the
 //! density law ([`PressureTable::from_content`]) and rebuilt if anything disagrees.
@@ -15,14 +16,14 @@
 //! Format: little-endian, the magic `GPEOS2\0\0`, then per segment the node count n (u64),
 //! 2n f64 (p and dp/dc dc of each node, c = ln rho below the knee and rho above) and n - 1 bytes (1 where the interpolant answers).
 
-use super::eos::{density_law_key, PressureTable, TableContent};
+use super::eos::{density_law_key, Grid, PressureTable, TableContent};
 use crate::cache;
 use crate::fluid::Fluid;
 use std::sync::{Arc, Mutex};
 
-/// The tables of the process, keyed by the density law's parameters (see
+/// The tables of the process, keyed by the density law's parameters and the grid (see
 /// [`PressureTable::shared`]).
-static SHARED: Mutex<Vec<([u64; 8], Arc<PressureTable>)>> = Mutex::new(Vec::new());
+static SHARED: Mutex<Vec<([u64; 12], Arc<PressureTable>)>> = Mutex::new(Vec::new());
 
 /// Drop the process's shared tables (the FMU library calls it when it is unloaded, so that
 /// a master that loads and unloads it does not leak them).
@@ -37,14 +38,20 @@ impl PressureTable {
     /// with the same density law (building it takes some 0.2 s; later processes read it from
     /// the disk cache).
     pub fn shared(fluid: &Fluid) -> Arc<Self> {
-        let key = density_law_key(fluid);
+        Self::shared_on_grid(fluid, Grid::of(fluid))
+    }
+
+    /// [`PressureTable::shared`] on `grid` (another table's, see [`Grid::scaled`]).
+    pub(crate) fn shared_on_grid(fluid: &Fluid, grid: Grid) -> Arc<Self> {
+        let key = cache_key(fluid, &grid);
         let mut cache = SHARED.lock().unwrap_or_else(|e| e.into_inner());
         if let Some((_, t)) = cache.iter().find(|(k, _)| *k == key) {
             return t.clone();
         }
-        let table = Arc::new(load_or_build(fluid));
-        // A handful of fluids per process at most; keep the newest few.
-        if cache.len() >= 8 {
+        let table = Arc::new(load_or_build(fluid, grid));
+        // A handful of fluids per process at most (a warm-up adds one per 10 K of its
+        // span); keep the newest few.
+        if cache.len() >= 16 {
             cache.remove(0);
         }
         cache.push((key, table.clone()));
@@ -60,8 +67,16 @@ const KEEP: usize = 16;
 /// Version 2: the liquid-air segment uniform in rho (version 1: in ln rho).
 const MAGIC: &[u8; 8] = b"GPEOS2\0\0";
 
-fn file_name(fluid: &Fluid) -> String {
-    let law: Vec<u8> = density_law_key(fluid)
+/// What a table depends on: its fluid's density law and its grid, as bits.
+fn cache_key(fluid: &Fluid, grid: &Grid) -> [u64; 12] {
+    let mut key = [0; 12];
+    key[..8].copy_from_slice(&density_law_key(fluid));
+    key[8..].copy_from_slice(&grid.key());
+    key
+}
+
+fn file_name(fluid: &Fluid, grid: &Grid) -> String {
+    let law: Vec<u8> = cache_key(fluid, grid)
         .iter()
         .flat_map(|b| b.to_le_bytes())
         .collect();
@@ -69,16 +84,16 @@ fn file_name(fluid: &Fluid) -> String {
     format!("{PREFIX}{key:016x}.bin")
 }
 
-/// The table of `fluid`, from the cache or built (and stored).
-pub fn load_or_build(fluid: &Fluid) -> PressureTable {
-    let name = file_name(fluid);
+/// The table of `fluid` on `grid`, from the cache or built (and stored).
+pub(crate) fn load_or_build(fluid: &Fluid, grid: Grid) -> PressureTable {
+    let name = file_name(fluid, &grid);
     if let Some(table) = cache::read(&name)
         .and_then(|bytes| decode(&bytes))
-        .and_then(|content| PressureTable::from_content(fluid, content))
+        .and_then(|content| PressureTable::from_content(fluid, grid, content))
     {
         return table;
     }
-    let table = PressureTable::new(fluid);
+    let table = PressureTable::on_grid(fluid, grid);
     cache::store(&name, &encode(&table.content()), PREFIX, KEEP);
     table
 }
@@ -134,7 +149,8 @@ mod tests {
         let fluid = fluid(0.01);
         let built = PressureTable::new(&fluid);
         let bytes = encode(&built.content());
-        let read = PressureTable::from_content(&fluid, decode(&bytes).unwrap()).unwrap();
+        let grid = Grid::of(&fluid);
+        let read = PressureTable::from_content(&fluid, grid, decode(&bytes).unwrap()).unwrap();
         assert_eq!(read.content(), built.content());
         for rho in [700.0, 840.0, 851.0, 880.0, 950.0] {
             let (a, b) = (
@@ -157,11 +173,16 @@ mod tests {
     #[test]
     fn a_table_of_another_fluid_or_a_corrupted_node_is_refused() {
         let (fluid, other) = (fluid(0.01), fluid(0.02));
+        let grid = Grid::of(&fluid);
         let content = PressureTable::new(&fluid).content();
-        assert!(PressureTable::from_content(&other, content.clone()).is_none());
+        assert!(PressureTable::from_content(&other, grid, content.clone()).is_none());
+        // The same nodes on another grid (the density law's values at other densities).
+        let shifted = grid.scaled(1.0 + 1e-6);
+        assert!(PressureTable::from_content(&fluid, shifted, content.clone()).is_none());
         let mut corrupted = content;
         corrupted[1].0[2048][0] *= 1.0 + 1e-12;
-        assert!(PressureTable::from_content(&fluid, corrupted).is_none());
-        assert_ne!(file_name(&fluid), file_name(&other));
+        assert!(PressureTable::from_content(&fluid, grid, corrupted).is_none());
+        assert_ne!(file_name(&fluid, &grid), file_name(&other, &grid));
+        assert_ne!(file_name(&fluid, &grid), file_name(&fluid, &shifted));
     }
 }

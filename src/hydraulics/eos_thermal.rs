@@ -21,12 +21,19 @@
 //! derivative, so the Jacobian stays consistent with the residual, and p is C1 in rho and
 //! continuous in T.
 //!
+//! One interval located serves both tables: every node's table is laid on the start table's
+//! grid in reduced density rho / rho_0 (its densities are the start table's times
+//! rho_0(T_k) / rho_0(T_start)), so rho s_k falls at the same grid position x in each, and
+//! the blend is the Hermite interpolant of the blended nodes at x: one lookup's arithmetic
+//! with twice its loads (where either table's interval is not answered by its interpolant,
+//! the two tables' full answers are blended instead).
+//!
 //! At the start temperature (w = 0, s = 1) the answer is the start table's to the bit: a run
 //! at a fixed temperature is the run without this module. The masses are the states, so a
 //! temperature change moves the pressures of the chambers through this law (a trapped
 //! volume that warms up gains pressure) and needs no restart of the integrator.
 
-use super::eos::PressureTable;
+use super::eos::{Grid, PressureTable};
 use crate::fluid::{DensityState, Fluid};
 use std::sync::Arc;
 
@@ -46,6 +53,10 @@ struct Node {
 pub struct ThermalEos {
     /// The start temperature T_start \[K\] (node 0).
     start: f64,
+    /// c0 and 1 / dc of the start table's upper segment: the grid position of density rho
+    /// at temperature T is x = (rho rho_0(T_start) / rho_0(T) - c0) / dc in every node's.
+    x0: f64,
+    inv_dx: f64,
     /// The nodes built so far, any order.
     nodes: Vec<Node>,
     /// The nodes below and above the current temperature (indices into `nodes`), and the
@@ -55,23 +66,30 @@ pub struct ThermalEos {
     weight: f64,
     /// s_k and s_k+1 at the current temperature.
     scale: [f64; 2],
+    /// rho_0(T_start) / rho_0(T) at the current temperature (s_0).
+    reduce: f64,
 }
 
 impl ThermalEos {
     /// The law of `fluid` at its temperature (node 0).
     pub fn new(fluid: &Fluid) -> Self {
+        let table = PressureTable::shared(fluid);
+        let (x0, inv_dx) = table.upper_grid();
         let node = Node {
             index: 0,
             fluid: fluid.clone(),
-            table: PressureTable::shared(fluid),
+            table,
         };
         Self {
             start: fluid.temperature,
+            x0,
+            inv_dx,
             nodes: vec![node],
             lower: 0,
             upper: None,
             weight: 0.0,
             scale: [1.0, 1.0],
+            reduce: 1.0,
         }
     }
 
@@ -80,16 +98,22 @@ impl ThermalEos {
         &self.nodes[0].table
     }
 
-    /// The node of `index`, built if it is new (`fluid` gives the laws).
+    /// The node of `index`, built if it is new (`fluid` gives the laws) on the start
+    /// table's grid scaled by the node's rho_0.
     fn node(&mut self, fluid: &Fluid, index: i32) -> usize {
         if let Some(i) = self.nodes.iter().position(|n| n.index == index) {
             return i;
         }
         let t = self.start + f64::from(index) * NODE_SPACING;
         let node_fluid = fluid.at_temperature(t);
+        let start = &self.nodes[0];
+        let grid: Grid = start
+            .table
+            .grid()
+            .scaled(node_fluid.rho_0 / start.fluid.rho_0);
         self.nodes.push(Node {
             index,
-            table: PressureTable::shared(&node_fluid),
+            table: PressureTable::shared_on_grid(&node_fluid, grid),
             fluid: node_fluid,
         });
         self.nodes.len() - 1
@@ -122,9 +146,11 @@ impl ThermalEos {
         };
         let scale = |i: usize| self.nodes[i].fluid.rho_0 / fluid.rho_0;
         self.scale = [scale(self.lower), self.upper.map_or(1.0, scale)];
+        self.reduce = scale(0);
         if k == 0 && w == 0.0 {
             // Node 0 itself: the start table unscaled (s = 1 exactly).
             self.scale = [1.0, 1.0];
+            self.reduce = 1.0;
         }
     }
 
@@ -138,7 +164,23 @@ impl ThermalEos {
             }
             return Self::scaled(lower, rho, self.scale[0]);
         };
-        self.blend(lower, &self.nodes[upper], rho)
+        let upper = &self.nodes[upper];
+        // The common case: both tables answer on the interval of rho's grid position.
+        let x = (rho * self.reduce - self.x0) * self.inv_dx;
+        if let Some((p, dpdx)) = lower.table.blend_upper(&upper.table, self.weight, x) {
+            // dp/d rho = dp/dx dx/d rho, x = (rho s_0 - c0) / dc.
+            let dpdrho = dpdx * (self.inv_dx * self.reduce);
+            if dpdrho > 0.0 {
+                return (
+                    p,
+                    DensityState {
+                        rho,
+                        drho_dp: 1.0 / dpdrho,
+                    },
+                );
+            }
+        }
+        self.blend(lower, upper, rho)
     }
 
     /// Node `node`'s pressure at rho s and the state at rho (d rho / dp = (dp/d rho)^-1 with
@@ -154,6 +196,9 @@ impl ThermalEos {
         )
     }
 
+    /// The blend of both tables' full answers (densities outside the upper segment, the
+    /// intervals Newton's method polishes).
+    #[cold]
     #[inline(never)]
     fn blend(&self, lower: &Node, upper: &Node, rho: f64) -> (f64, DensityState) {
         let w = self.weight;
@@ -184,7 +229,8 @@ mod tests {
     }
 
     /// Between two nodes the blended law agrees with the exact inverse of the density law at
-    /// that temperature, and at a node it is that node's table.
+    /// that temperature, its one-lookup form with the blend of both tables' full answers,
+    /// and at the start temperature it is the start table.
     #[test]
     fn the_blend_follows_the_exact_law_between_nodes() {
         let base = fluid();
@@ -209,6 +255,14 @@ mod tests {
                 // Within 1e-5 of the pressure plus 100 Pa (the chamber pressures' own error
                 // is rtol x beta, some 1 kPa).
                 assert!(error < 1e-5 * p + 100.0, "dT {dt} p {p_bar} bar: {q}");
+                // The one-lookup blend is the blend of both tables' full answers.
+                let upper = &law.nodes[law.upper.unwrap()];
+                let (full, e) = law.blend(&law.nodes[law.lower], upper, rho);
+                assert!(
+                    (q - full).abs() <= 1e-12 * p,
+                    "dT {dt} p {p_bar} bar: {q} vs {full}"
+                );
+                assert!((d.drho_dp / e.drho_dp - 1.0).abs() < 1e-12);
                 let slope = d.drho_dp / exact.density(p).drho_dp;
                 assert!(
                     (slope - 1.0).abs() < 1e-3,

@@ -174,6 +174,66 @@ impl InputRamp {
     }
 }
 
+/// The fluid temperature over a step \[K\]: held, or varying linearly from `start` at `t0` to
+/// `end` at `t1` (and held after). A master samples its fluid temperature at the
+/// communication points; between them the fluid's temperature is the straight line through
+/// the samples, continuous in time, so a warm-up is no discontinuity of the right-hand side
+/// at each communication point (with the temperature held over each step and jumping at its
+/// end, BDF took some 9 % more steps after every jump).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub(super) struct TemperatureRamp {
+    pub(super) t0: f64,
+    pub(super) t1: f64,
+    pub(super) start: f64,
+    pub(super) end: f64,
+}
+
+impl TemperatureRamp {
+    pub(super) fn held(t: f64, temperature: f64) -> Self {
+        Self {
+            t0: t,
+            t1: t,
+            start: temperature,
+            end: temperature,
+        }
+    }
+
+    /// The temperature at time `t` (exactly `end` when held: start = end).
+    #[inline]
+    pub(super) fn at(&self, t: f64) -> f64 {
+        if self.t1 <= self.t0 || t >= self.t1 {
+            return self.end;
+        }
+        let s = ((t - self.t0) / (self.t1 - self.t0)).clamp(0.0, 1.0);
+        self.start + s * (self.end - self.start)
+    }
+
+    /// Check a ramp of a deserialized state: finite times, temperatures in range.
+    pub(super) fn validate(&self) -> Result<(), ModelError> {
+        if !(self.t0.is_finite() && self.t1.is_finite()) {
+            return Err(ModelError::State(
+                "non-finite times of the fluid-temperature ramp".into(),
+            ));
+        }
+        check_temperature(self.start)?;
+        check_temperature(self.end)
+    }
+}
+
+/// `fluid.T` within [`TEMPERATURE_RANGE_K`].
+fn check_temperature(t: f64) -> Result<(), ModelError> {
+    let (lo, hi) = TEMPERATURE_RANGE_K;
+    if t.is_finite() && t >= lo && t <= hi {
+        Ok(())
+    } else {
+        Err(ModelError::InvalidInput {
+            name: "fluid.T",
+            value: t,
+            allowed: "a fluid temperature in [233.15, 473.15] K (-40 to 200 deg C)",
+        })
+    }
+}
+
 impl PumpModel {
     /// The inputs at the current time.
     pub fn inputs(&self) -> Inputs {
@@ -252,35 +312,60 @@ impl PumpModel {
         Ok(())
     }
 
-    /// The fluid temperature \[K\].
+    /// The fluid temperature \[K\] at the current time.
     pub fn temperature(&self) -> f64 {
-        self.network.fluid.temperature
+        lock(&self.shared).temperature.at(self.time())
     }
 
-    /// Set the fluid temperature \[K\], held until the next call: viscosity, density and
-    /// bulk modulus follow (`Network::set_temperature`). The states are masses, so the
-    /// chamber pressures move with the density law and the integrator is not restarted.
+    /// Set the fluid temperature \[K\], held from now on until the next call: viscosity,
+    /// density and bulk modulus follow (`Network::set_temperature`). The states are masses,
+    /// so the chamber pressures move with the density law and the integrator is not
+    /// restarted.
     pub fn set_temperature(&mut self, t: f64) -> Result<(), ModelError> {
-        let (lo, hi) = TEMPERATURE_RANGE_K;
-        if !(t.is_finite() && t >= lo && t <= hi) {
-            return Err(ModelError::InvalidInput {
-                name: "fluid.T",
-                value: t,
-                allowed: "a fluid temperature in [233.15, 473.15] K (-40 to 200 deg C)",
-            });
-        }
-        if t == self.network.fluid.temperature {
+        check_temperature(t)?;
+        let now = self.time();
+        let mut s = lock(&self.shared);
+        if s.temperature.at(now) == t && s.temperature.t1 <= now {
             return Ok(());
         }
-        let mut network = (*self.network).clone();
-        network.set_temperature(t);
-        self.network = Arc::new(network);
-        let mut s = lock(&self.shared);
-        s.network = self.network.clone();
+        s.temperature = TemperatureRamp::held(now, t);
+        // The linearisation at the current (t, y) was at the old temperature.
         s.linearised_at = None;
-        s.scratch.forget_boundary_densities();
-        s.output_scratch.forget_boundary_densities();
+        drop(s);
+        self.move_network_to(t);
         Ok(())
+    }
+
+    /// Let the fluid temperature vary linearly from its present value to `end` \[K\] at
+    /// `t_end` (and hold it after): the temperature of every evaluation of the right-hand
+    /// side is that of its time (`Shared::follow_temperature`), continuous, no restart.
+    pub fn ramp_temperature(&mut self, end: f64, t_end: f64) -> Result<(), ModelError> {
+        check_temperature(end)?;
+        let now = self.time();
+        let mut s = lock(&self.shared);
+        if s.temperature.t1 <= now && s.temperature.end == end {
+            // Held at `end` already: nothing changes (a run at a fixed temperature).
+            return Ok(());
+        }
+        s.temperature = TemperatureRamp {
+            t0: now,
+            t1: t_end.max(now),
+            start: s.temperature.at(now),
+            end,
+        };
+        drop(s);
+        // The model's own network (outputs, loads, the revolution's samples) is at the
+        // temperature the step ends at; the solver's follows the ramp.
+        self.move_network_to(end);
+        Ok(())
+    }
+
+    /// The model's network at temperature `t` (cloned only while it is shared with the
+    /// solver's).
+    pub(super) fn move_network_to(&mut self, t: f64) {
+        if t != self.network.fluid.temperature {
+            Arc::make_mut(&mut self.network).set_temperature(t);
+        }
     }
 
     pub(super) fn inputs_at(&self, t: f64) -> Inputs {

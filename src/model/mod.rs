@@ -86,7 +86,7 @@ use crate::mechanics::loads::{LoadModel, PumpLoads, ShaftLosses};
 use crate::mechanics::mesh_friction::MeshFriction;
 use crate::mechanics::micromotion::Bearings;
 use crate::solver::{JvpFn, RhsFn, SolverError, SolverSettings, StiffIntegrator};
-use inputs::InputRamp;
+use inputs::{InputRamp, TemperatureRamp};
 use revolution::RevolutionTracker;
 use rhs::{lock, BoundaryRates, Shared};
 use std::sync::{Arc, Mutex};
@@ -201,6 +201,7 @@ impl PumpModel {
         let shared = Arc::new(Mutex::new(Shared {
             network: network.clone(),
             ramp: InputRamp::held(0.0, inputs),
+            temperature: TemperatureRamp::held(0.0, network.fluid.temperature),
             scratch: network.scratch(),
             linearised_at: None,
             flows: FlowSummary::default(),

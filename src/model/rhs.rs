@@ -1,15 +1,19 @@
 //! The right-hand side of the model and its Jacobian-vector product, with the scratch the
 //! solver's closures share with the model.
 
-use super::inputs::InputRamp;
+use super::inputs::{InputRamp, TemperatureRamp};
 use crate::hydraulics::outlet_tlm::OutletTlm;
 use crate::hydraulics::{FlowSummary, Network, Scratch};
 use std::sync::{Arc, Mutex};
 
 /// What the solver's closures share with the model.
 pub(super) struct Shared {
+    /// The network at the fluid temperature of the last evaluation (its own copy once the
+    /// temperature moved: the model's is at the temperature its step ends at).
     pub(super) network: Arc<Network>,
     pub(super) ramp: InputRamp,
+    /// The fluid temperature over the step.
+    pub(super) temperature: TemperatureRamp,
     pub(super) scratch: Scratch,
     /// The (t, y) at which `scratch` holds the linearisation.
     pub(super) linearised_at: Option<(f64, Vec<f64>)>,
@@ -69,6 +73,17 @@ impl Shared {
         std::mem::swap(&mut self.volumes_phi, &mut self.output_volumes_phi);
     }
 
+    /// Move the network to the fluid temperature of time `t` (nothing at a fixed
+    /// temperature). The flow laws read the viscosity from the fluid, the boundary densities
+    /// are memoised with the temperature, and the volumes do not depend on it.
+    #[inline]
+    pub(super) fn follow_temperature(&mut self, t: f64) {
+        let temperature = self.temperature.at(t);
+        if temperature != self.network.fluid.temperature {
+            Arc::make_mut(&mut self.network).set_temperature(temperature);
+        }
+    }
+
     /// Index of the first quadrature in the state vector.
     pub(super) fn quadrature_start(&self) -> usize {
         1 + self.network.chambers() + usize::from(self.tlm.is_some())
@@ -78,6 +93,7 @@ impl Shared {
     /// state (t, y), without the connection flows: the part of [`Shared::evaluate`] that
     /// the loads need, with the same operations so that the values are identical.
     pub(super) fn pressures(&mut self, y: &[f64], t: f64) -> f64 {
+        self.follow_temperature(t);
         self.prepare_volumes(y[0]);
         let n = self.network.chambers();
         let network = &self.network;
@@ -89,6 +105,7 @@ impl Shared {
     }
 
     pub(super) fn evaluate(&mut self, y: &[f64], t: f64, dy: &mut [f64]) {
+        self.follow_temperature(t);
         self.prepare_volumes(y[0]);
         let n = self.network.chambers();
         let q0 = self.quadrature_start();
@@ -152,6 +169,10 @@ impl Shared {
             dy.resize(y.len(), 0.0);
             self.evaluate(y, t, &mut dy);
             self.dy_buffer = dy;
+        } else {
+            // The boundary densities below at the linearisation's temperature (a call of
+            // `pressures` at another time may have moved the network since).
+            self.follow_temperature(t);
         }
         out[0] = 0.0;
         let q0 = self.quadrature_start();

@@ -1,6 +1,6 @@
 //! Saved states: in memory (exact) and serialized (JSON, checked before it is installed).
 
-use super::inputs::InputRamp;
+use super::inputs::{InputRamp, TemperatureRamp};
 use super::revolution::{RevolutionStats, RevolutionTrace, RevolutionTracker};
 use super::{lock, ModelError, OutletTlm, PumpModel, StepOutputs};
 use crate::config::{number, readable};
@@ -28,6 +28,10 @@ struct Bookkeeping {
     step_start: [f64; 2],
     #[serde(default)]
     centre_offsets: [[f64; 2]; 2],
+    /// The fluid temperature over the step (None in a state of a model without it: the
+    /// temperature stays the model's).
+    #[serde(default)]
+    temperature: Option<TemperatureRamp>,
 }
 
 /// Format of [`PortablePumpState`]: 2 holds the whole BDF state (1 held only its solution).
@@ -46,9 +50,9 @@ impl PumpModel {
     fn bookkeeping(&self) -> Bookkeeping {
         // One lock for both: a guard lives to the end of its statement, and the mutex is not
         // re-entrant.
-        let (ramp, tlm) = {
+        let (ramp, tlm, temperature) = {
             let s = lock(&self.shared);
-            (s.ramp, s.tlm)
+            (s.ramp, s.tlm, s.temperature)
         };
         Bookkeeping {
             ramp,
@@ -59,6 +63,7 @@ impl PumpModel {
             outputs: self.outputs,
             step_start: self.step_start,
             centre_offsets: self.network.centre_offsets,
+            temperature: Some(temperature),
         }
     }
 
@@ -69,7 +74,13 @@ impl PumpModel {
             let mut s = lock(&self.shared);
             s.ramp = rest.ramp;
             s.tlm = rest.tlm;
+            if let Some(temperature) = rest.temperature {
+                s.temperature = temperature;
+            }
             s.linearised_at = None;
+        }
+        if let Some(temperature) = rest.temperature {
+            self.move_network_to(temperature.end);
         }
         self.tracker = rest.tracker;
         self.last = rest.last;
@@ -201,6 +212,9 @@ impl PumpModel {
         }
         r.start.validate().map_err(|e| e.to_string())?;
         r.end.validate().map_err(|e| e.to_string())?;
+        if let Some(t) = &p.rest.temperature {
+            t.validate().map_err(|e| e.to_string())?;
+        }
         if let Some(t) = &p.rest.tlm {
             let sound = t.volume.is_finite() && t.c.is_finite() && t.zc.is_finite();
             if !(sound && t.volume > 0.0 && t.zc > 0.0) {

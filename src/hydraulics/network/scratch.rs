@@ -41,26 +41,28 @@ pub struct Scratch {
     pub(super) incidence_built: bool,
     /// The extended nodes (chambers, then inlet, outlet, drain) at the last evaluation.
     pub(super) ext: Vec<NodeState>,
-    /// Densities of the boundaries (inlet, outlet, drain) at the pressures they were last
-    /// evaluated at: the boundary pressures change only with the inputs, and the density law
-    /// costs two `powf`.
-    pub(super) boundary_density: [(f64, DensityState); 3],
+    /// Densities of the boundaries (inlet, outlet, drain) at the pressures and fluid
+    /// temperatures they were last evaluated at: the boundary pressures change only with the
+    /// inputs, and the density law costs two `powf`.
+    pub(super) boundary_density: [([f64; 2], DensityState); 3],
 }
 
 impl Scratch {
-    /// Forget the memoised boundary densities (after the fluid changed temperature).
+    /// Forget the memoised boundary densities.
     pub fn forget_boundary_densities(&mut self) {
-        for (p, _) in &mut self.boundary_density {
-            *p = f64::NAN;
+        for (key, _) in &mut self.boundary_density {
+            *key = [f64::NAN; 2];
         }
     }
 
-    /// Density of boundary `slot` (0 inlet, 1 outlet, 2 drain) at pressure `p`, memoised.
+    /// Density of boundary `slot` (0 inlet, 1 outlet, 2 drain) at pressure `p`, memoised
+    /// with the fluid's temperature (which a warm-up moves at every evaluation).
     #[inline]
     pub fn boundary_density(&mut self, fluid: &Fluid, slot: usize, p: f64) -> DensityState {
-        let (p_memo, d) = &mut self.boundary_density[slot];
-        if *p_memo != p {
-            *p_memo = p;
+        let (key, d) = &mut self.boundary_density[slot];
+        let now = [p, fluid.temperature];
+        if *key != now {
+            *key = now;
             *d = fluid.density(p);
         }
         *d
@@ -90,7 +92,7 @@ impl Network {
             incidence_built: false,
             ext: vec![NodeState::default(); n + 3],
             boundary_density: [(
-                f64::NAN,
+                [f64::NAN; 2],
                 DensityState {
                     rho: f64::NAN,
                     drho_dp: f64::NAN,
