@@ -151,6 +151,14 @@ fn release_ramp(x: f64) -> (f64, f64) {
     }
 }
 
+/// The entrained air's volume per unit mixture volume at p_ref at one pressure, and -dv/dp
+/// of it: a function of the pressure alone (the polytropic law of the module docs).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AirVolume {
+    pub volume: f64,
+    pub derivative: f64,
+}
+
 /// The mixture's specific volume split by phase (per unit volume at p_ref), with dv/dp.
 #[derive(Debug, Clone, Copy)]
 struct Volumes {
@@ -277,6 +285,32 @@ impl Fluid {
     /// v(p) of the module docs: liquid, entrained air and released gas.
     #[inline]
     fn volumes(&self, p: f64) -> Volumes {
+        self.volumes_with_air(p, self.air_volume(p))
+    }
+
+    /// The entrained air's part of v(p) and of dv/dp, [`AirVolume`].
+    #[inline]
+    pub fn air_volume(&self, p: f64) -> AirVolume {
+        let a = self.alpha_0;
+        if a > 0.0 {
+            let pg = (p - self.vapour_pressure).max(f64::MIN_POSITIVE);
+            let m = 1.0 / AIR_POLYTROPIC_EXPONENT;
+            let air = a * ((P_REF - self.vapour_pressure) / pg).powf(m);
+            AirVolume {
+                volume: air,
+                derivative: m * air / pg,
+            }
+        } else {
+            AirVolume {
+                volume: 0.0,
+                derivative: 0.0,
+            }
+        }
+    }
+
+    /// [`Fluid::volumes`] with the air's part given (it is the same at every temperature).
+    #[inline]
+    fn volumes_with_air(&self, p: f64, air: AirVolume) -> Volumes {
         let (lr, dlr) = self.liquid_volume_ratio(p);
         let a = self.alpha_0;
         let mut total = (1.0 - a) * lr;
@@ -284,10 +318,8 @@ impl Fluid {
         // Gas partial pressure (the bubbles hold vapour at p_v).
         let pg = (p - self.vapour_pressure).max(f64::MIN_POSITIVE);
         if a > 0.0 {
-            let m = 1.0 / AIR_POLYTROPIC_EXPONENT;
-            let air = a * ((P_REF - self.vapour_pressure) / pg).powf(m);
-            total += air;
-            derivative -= m * air / pg;
+            total += air.volume;
+            derivative -= air.derivative;
         }
         let mut released = 0.0;
         let p_sat = self.gas_saturation_pressure;
@@ -312,7 +344,15 @@ impl Fluid {
     /// Mixture density and its pressure derivative.
     #[inline]
     pub fn density(&self, p: f64) -> DensityState {
-        let v = self.volumes(p);
+        self.density_with_air(p, self.air_volume(p))
+    }
+
+    /// [`Fluid::density`] with the entrained air's part `air` = [`Fluid::air_volume`] at p
+    /// (the same at every temperature: a caller that evaluates one pressure at a moving
+    /// temperature keeps it), to the bit.
+    #[inline]
+    pub fn density_with_air(&self, p: f64, air: AirVolume) -> DensityState {
+        let v = self.volumes_with_air(p, air);
         let mass = self.liquid_mass();
         DensityState {
             rho: mass / v.total,

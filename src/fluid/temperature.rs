@@ -35,6 +35,9 @@ pub struct ThermalLaw {
     bulk_coefficient: f64,
     /// The viscosity's Walther line; None for a viscosity that does not change.
     walther: Option<Walther>,
+    /// The line's kinematic viscosity at 40 deg C (the anchor of the ratio; computed once,
+    /// the viscosity is evaluated at every step of a warm-up).
+    nu_40: f64,
 }
 
 impl ThermalLaw {
@@ -72,6 +75,7 @@ impl ThermalLaw {
             } else {
                 0.0
             },
+            nu_40: walther.map_or(0.0, |w| w.nu(T40)),
             walther,
         }
     }
@@ -91,7 +95,7 @@ impl ThermalLaw {
     pub fn viscosity(&self, t: f64) -> f64 {
         match &self.walther {
             None => self.mu_40 * (self.density(t) / self.rho_40),
-            Some(w) => self.mu_40 * ((self.density(t) * w.nu(t)) / (self.rho_40 * w.nu(T40))),
+            Some(w) => self.mu_40 * ((self.density(t) * w.nu(t)) / (self.rho_40 * self.nu_40)),
         }
     }
 

@@ -4,7 +4,7 @@
 
 use super::flows::{NodeState, OpenConnection};
 use super::Network;
-use crate::fluid::{DensityState, Fluid};
+use crate::fluid::{AirVolume, DensityState, Fluid};
 
 /// Scratch space reused by every evaluation (no allocation in the right-hand side).
 #[derive(Debug, Clone)]
@@ -43,29 +43,61 @@ pub struct Scratch {
     pub(super) ext: Vec<NodeState>,
     /// Densities of the boundaries (inlet, outlet, drain) at the pressures and fluid
     /// temperatures they were last evaluated at: the boundary pressures change only with the
-    /// inputs, and the density law costs two `powf`.
-    pub(super) boundary_density: [([f64; 2], DensityState); 3],
+    /// inputs, and the density law costs a `powf`, an `exp` and a `ln_1p`; and the entrained
+    /// air's part at that pressure (the `powf`), which does not change with the temperature
+    /// (a warm-up moves the temperature at every evaluation).
+    pub(super) boundary_density: [BoundaryDensity; 3],
+}
+
+/// A memoised boundary density, see [`Scratch::boundary_density`].
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct BoundaryDensity {
+    /// (p, T) of `density`.
+    key: [f64; 2],
+    density: DensityState,
+    /// p of `air`.
+    air_at: f64,
+    air: AirVolume,
+}
+
+impl Default for BoundaryDensity {
+    fn default() -> Self {
+        Self {
+            key: [f64::NAN; 2],
+            density: DensityState {
+                rho: f64::NAN,
+                drho_dp: f64::NAN,
+            },
+            air_at: f64::NAN,
+            air: AirVolume {
+                volume: f64::NAN,
+                derivative: f64::NAN,
+            },
+        }
+    }
 }
 
 impl Scratch {
     /// Forget the memoised boundary densities.
     pub fn forget_boundary_densities(&mut self) {
-        for (key, _) in &mut self.boundary_density {
-            *key = [f64::NAN; 2];
-        }
+        self.boundary_density = Default::default();
     }
 
     /// Density of boundary `slot` (0 inlet, 1 outlet, 2 drain) at pressure `p`, memoised
     /// with the fluid's temperature (which a warm-up moves at every evaluation).
     #[inline]
     pub fn boundary_density(&mut self, fluid: &Fluid, slot: usize, p: f64) -> DensityState {
-        let (key, d) = &mut self.boundary_density[slot];
+        let b = &mut self.boundary_density[slot];
         let now = [p, fluid.temperature];
-        if *key != now {
-            *key = now;
-            *d = fluid.density(p);
+        if b.key != now {
+            if b.air_at != p {
+                b.air_at = p;
+                b.air = fluid.air_volume(p);
+            }
+            b.key = now;
+            b.density = fluid.density_with_air(p, b.air);
         }
-        *d
+        b.density
     }
 }
 
@@ -91,13 +123,7 @@ impl Network {
             incident: Vec::with_capacity(2 * self.connections.len()),
             incidence_built: false,
             ext: vec![NodeState::default(); n + 3],
-            boundary_density: [(
-                [f64::NAN; 2],
-                DensityState {
-                    rho: f64::NAN,
-                    drho_dp: f64::NAN,
-                },
-            ); 3],
+            boundary_density: Default::default(),
         }
     }
 }
