@@ -151,6 +151,40 @@ fn release_ramp(x: f64) -> (f64, f64) {
     }
 }
 
+/// The fluid temperature T \[K\] and the liquid's properties at atmospheric pressure that
+/// follow it (rho_0, mu_0, beta_0).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ThermalState {
+    pub temperature: f64,
+    pub rho_0: f64,
+    pub mu_0: f64,
+    pub beta_0: f64,
+}
+
+impl ThermalState {
+    /// The state a fraction `s` of the way from `self` to `end`, each quantity on a straight
+    /// line: `self` at s <= 0, `end` at s >= 1 (to the bit). Within a communication step
+    /// the model moves the fluid so (its laws are evaluated at the step's ends only; for
+    /// the 0.003 K of a step of 1e-4 s in a 30 K/s warm-up the lines are within 1e-9 of
+    /// the laws).
+    #[inline]
+    pub fn between(&self, end: &Self, s: f64) -> Self {
+        if s <= 0.0 {
+            return *self;
+        }
+        if s >= 1.0 {
+            return *end;
+        }
+        let mix = |a: f64, b: f64| a + s * (b - a);
+        Self {
+            temperature: mix(self.temperature, end.temperature),
+            rho_0: mix(self.rho_0, end.rho_0),
+            mu_0: mix(self.mu_0, end.mu_0),
+            beta_0: mix(self.beta_0, end.beta_0),
+        }
+    }
+}
+
 /// The entrained air's volume per unit mixture volume at p_ref at one pressure, and -dv/dp
 /// of it: a function of the pressure alone (the polytropic law of the module docs).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -208,6 +242,36 @@ impl Fluid {
         self.mu_0 = self.law.viscosity(t);
         self.beta_0 = self.law.bulk_modulus(t);
         self.temperature = t;
+    }
+
+    /// The temperature and the properties that follow it.
+    pub fn thermal_state(&self) -> ThermalState {
+        ThermalState {
+            temperature: self.temperature,
+            rho_0: self.rho_0,
+            mu_0: self.mu_0,
+            beta_0: self.beta_0,
+        }
+    }
+
+    /// The [`ThermalState`] of this fluid's laws at `t` \[K\] ([`Fluid::set_temperature`]'s
+    /// values).
+    pub fn thermal_state_at(&self, t: f64) -> ThermalState {
+        ThermalState {
+            temperature: t,
+            rho_0: self.law.density(t),
+            mu_0: self.law.viscosity(t),
+            beta_0: self.law.bulk_modulus(t),
+        }
+    }
+
+    /// Install a temperature and its properties (one of [`Fluid::thermal_state_at`], or
+    /// [`ThermalState::between`] two of them).
+    pub fn set_thermal_state(&mut self, s: ThermalState) {
+        self.temperature = s.temperature;
+        self.rho_0 = s.rho_0;
+        self.mu_0 = s.mu_0;
+        self.beta_0 = s.beta_0;
     }
 
     /// ln v on the starting-guess grid of the inversion (see `inverse_table`).

@@ -105,7 +105,10 @@ impl ThermalEos {
             return i;
         }
         let t = self.start + f64::from(index) * NODE_SPACING;
-        let node_fluid = fluid.at_temperature(t);
+        // Its laws at t; the starting-guess table of the Newton inversion is `fluid`'s
+        // (only a guess: Newton converges from it), not computed again for each node.
+        let mut node_fluid = fluid.clone();
+        node_fluid.set_temperature(t);
         let start = &self.nodes[0];
         let grid: Grid = start
             .table

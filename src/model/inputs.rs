@@ -198,13 +198,22 @@ impl TemperatureRamp {
         }
     }
 
+    /// The fraction of the ramp done at time `t`, in [0, 1] (1 when held).
+    #[inline]
+    pub(super) fn fraction(&self, t: f64) -> f64 {
+        if self.t1 <= self.t0 || t >= self.t1 {
+            return 1.0;
+        }
+        ((t - self.t0) / (self.t1 - self.t0)).clamp(0.0, 1.0)
+    }
+
     /// The temperature at time `t` (exactly `end` when held: start = end).
     #[inline]
     pub(super) fn at(&self, t: f64) -> f64 {
-        if self.t1 <= self.t0 || t >= self.t1 {
+        let s = self.fraction(t);
+        if s >= 1.0 {
             return self.end;
         }
-        let s = ((t - self.t0) / (self.t1 - self.t0)).clamp(0.0, 1.0);
         self.start + s * (self.end - self.start)
     }
 

@@ -202,6 +202,7 @@ impl PumpModel {
             network: network.clone(),
             ramp: InputRamp::held(0.0, inputs),
             temperature: TemperatureRamp::held(0.0, network.fluid.temperature),
+            thermal_ends: None,
             scratch: network.scratch(),
             linearised_at: None,
             flows: FlowSummary::default(),

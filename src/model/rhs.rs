@@ -2,6 +2,7 @@
 //! solver's closures share with the model.
 
 use super::inputs::{InputRamp, TemperatureRamp};
+use crate::fluid::ThermalState;
 use crate::hydraulics::outlet_tlm::OutletTlm;
 use crate::hydraulics::{FlowSummary, Network, Scratch};
 use std::sync::{Arc, Mutex};
@@ -14,6 +15,9 @@ pub(super) struct Shared {
     pub(super) ramp: InputRamp,
     /// The fluid temperature over the step.
     pub(super) temperature: TemperatureRamp,
+    /// The fluid's state at the start and the end of `temperature` (by its laws), for the
+    /// ramp they were computed for.
+    pub(super) thermal_ends: Option<(TemperatureRamp, [ThermalState; 2])>,
     pub(super) scratch: Scratch,
     /// The (t, y) at which `scratch` holds the linearisation.
     pub(super) linearised_at: Option<(f64, Vec<f64>)>,
@@ -74,14 +78,44 @@ impl Shared {
     }
 
     /// Move the network to the fluid temperature of time `t` (nothing at a fixed
-    /// temperature). The flow laws read the viscosity from the fluid, the boundary densities
+    /// temperature): temperature, density, viscosity and bulk modulus each on a straight
+    /// line in time from their values at the ramp's start to those at its end (the laws are
+    /// evaluated there only, not at every evaluation), and the inverse equation of state at
+    /// that state. The flow laws read the viscosity from the fluid, the boundary densities
     /// are memoised with the temperature, and the volumes do not depend on it.
-    #[inline]
+    #[inline(always)]
     pub(super) fn follow_temperature(&mut self, t: f64) {
-        let temperature = self.temperature.at(t);
-        if temperature != self.network.fluid.temperature {
-            Arc::make_mut(&mut self.network).set_temperature(temperature);
+        let ramp = &self.temperature;
+        // Held (every run at a fixed temperature): only this test.
+        if ramp.t1 <= ramp.t0 && ramp.end == self.network.fluid.temperature {
+            return;
         }
+        if ramp.at(t) != self.network.fluid.temperature {
+            self.move_temperature(t);
+        }
+    }
+
+    /// [`Shared::follow_temperature`]'s move.
+    #[inline(never)]
+    fn move_temperature(&mut self, t: f64) {
+        let ramp = self.temperature;
+        let [start, end] = match self.thermal_ends {
+            Some((r, ends)) if r == ramp => ends,
+            _ => {
+                let fluid = &self.network.fluid;
+                let ends = [
+                    fluid.thermal_state_at(ramp.start),
+                    fluid.thermal_state_at(ramp.end),
+                ];
+                self.thermal_ends = Some((ramp, ends));
+                ends
+            }
+        };
+        let network = Arc::make_mut(&mut self.network);
+        network
+            .fluid
+            .set_thermal_state(start.between(&end, ramp.fraction(t)));
+        network.eos.set_temperature(&network.fluid);
     }
 
     /// Index of the first quadrature in the state vector.
