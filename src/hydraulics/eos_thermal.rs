@@ -265,7 +265,13 @@ mod tests {
                     (q - full).abs() <= 1e-12 * p,
                     "dT {dt} p {p_bar} bar: {q} vs {full}"
                 );
-                assert!((d.drho_dp / e.drho_dp - 1.0).abs() < 1e-12);
+                // The slopes to the Jacobian's accuracy (eos::SLOPE_ACCURACY is 1e-7): the two
+                // forms round differently where the Hermite derivative's terms cancel.
+                let slopes = (d.drho_dp / e.drho_dp - 1.0).abs();
+                assert!(
+                    slopes < 1e-9,
+                    "dT {dt} p {p_bar} bar: slopes differ by {slopes:e}"
+                );
                 let slope = d.drho_dp / exact.density(p).drho_dp;
                 assert!(
                     (slope - 1.0).abs() < 1e-3,
