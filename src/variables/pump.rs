@@ -39,7 +39,7 @@ pub mod vr {
     /// line at the pump's outlet, used when `outlet.tlm` is true.
     pub const OUTLET_C: u32 = 4;
     pub const OUTLET_ZC: u32 = 5;
-    /// Real input `fluid.T`: the fluid temperature, read at every step.
+    /// Real input `fluid.T`: the fluid temperature, reached on a straight line across each step.
     pub const FLUID_T: u32 = 6;
     /// Boolean parameter `inputs.linear`.
     pub const INPUTS_LINEAR: u32 = 1;
@@ -278,8 +278,9 @@ pub fn pump_model_info(pump: &PumpDefinition) -> ModelInfo {
         "K",
         None,
         pump.fluid.temperature_c + crate::model::ZERO_CELSIUS,
-        "Fluid temperature, read at every step: viscosity, density and bulk modulus follow \
-         (no heat balance of the pump is modelled)",
+        "Fluid temperature, reached at the end of each step on a straight line from the \
+         previous value (a one-step lag): viscosity, density and bulk modulus follow (no heat \
+         balance of the pump is modelled)",
     ));
     v.extend(pump_outputs(z).into_iter().map(|o| o.variable));
     for p in PUMP_PARAMETERS {
