@@ -77,7 +77,7 @@
     <ScalarVariable name="outlet.Zc" valueReference="5" description="TLM characteristic impedance of the line at the outlet (used when outlet.tlm), &gt; 0" causality="input" variability="continuous">
       <Real unit="Pa.s/m3" start="12000000000.0"/>
     </ScalarVariable>
-    <ScalarVariable name="fluid.T" valueReference="6" description="Fluid temperature, read at every step: viscosity, density and bulk modulus follow (no heat balance of the pump is modelled)" causality="input" variability="continuous">
+    <ScalarVariable name="fluid.T" valueReference="6" description="Fluid temperature, reached at the end of each step on a straight line from the previous value (a one-step lag): viscosity, density and bulk modulus follow (no heat balance of the pump is modelled)" causality="input" variability="continuous">
       <Real unit="K" start="313.15"/>
     </ScalarVariable>
     <ScalarVariable name="outlet.Q" valueReference="10" description="Delivery flow into the outlet port at the communication point: volume delivered since the latest table sample at least one table step (solver.table_step of rotation) back, over that time (robust to the solver tolerance; the orifice flow itself with the shaft stopped)" causality="output" variability="continuous" initial="calculated">

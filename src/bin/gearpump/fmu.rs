@@ -121,10 +121,12 @@ pub fn run(args: FmuArgs) -> Result<(), String> {
     if let Some(path) = &args.description {
         std::fs::write(path, gearpump::fmu::pump_model_description(&pump))
             .map_err(|e| format!("cannot write `{}`: {e}", path.display()))?;
+        println!("wrote {}", path.display());
     }
     if let Some(path) = &args.line_description {
         std::fs::write(path, gearpump::fmu::line_model_description())
             .map_err(|e| format!("cannot write `{}`: {e}", path.display()))?;
+        println!("wrote {}", path.display());
     }
     let table = match (args.fidelity.as_str(), &args.source_table) {
         ("full", _) => None,
