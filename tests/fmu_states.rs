@@ -8,13 +8,13 @@
 mod common;
 
 use common::log_capture::{assert_logged, capture_logs, messages as logged};
+use common::{first_difference, real_outputs};
 
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 use fmi::fmi2::Fmi2Error;
 use fmi::traits::FmiStatus;
-use gearpump::variables::{line_vr, pump_model_info, vr, Causality, VarType};
-use gearpump::PumpDefinition;
+use gearpump::variables::{line_vr, vr};
 use serde_json::Value;
 
 const H: f64 = 1e-4;
@@ -28,16 +28,6 @@ fn line() -> Fmi2Import {
 }
 
 // ---- helpers -----------------------------------------------------------------------------
-
-/// The value references of every Real output of GearPump.
-fn real_outputs() -> Vec<u32> {
-    pump_model_info(&PumpDefinition::reference())
-        .variables
-        .iter()
-        .filter(|v| v.causality == Causality::Output && v.ty == VarType::Real)
-        .map(|v| v.vr)
-        .collect()
-}
 
 /// An initialised GearPump instance at shaft.w = `w` rad/s (other inputs their start).
 fn started(imp: &Fmi2Import, name: &str, w: f64) -> InstanceCS {
@@ -72,14 +62,6 @@ fn run(
             outputs(inst, refs)
         })
         .collect()
-}
-
-/// The first step at which two runs differ, and how many of the outputs differ there.
-fn first_difference(a: &[Vec<u64>], b: &[Vec<u64>]) -> Option<(usize, usize)> {
-    a.iter().zip(b).enumerate().find_map(|(k, (x, y))| {
-        let n = x.iter().zip(y).filter(|(p, q)| p != q).count();
-        (n > 0).then_some((k, n))
-    })
 }
 
 // ---- 1: a state of any instant restores --------------------------------------------------

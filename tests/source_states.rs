@@ -7,6 +7,9 @@
 //! The table: the reference pump at 1500 rev/min, 150 and 250 bar, 4 harmonics (identified
 //! once per process, a few seconds).
 
+mod common;
+
+use common::{first_difference, real_outputs};
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 use fmi::traits::FmiStatus;
@@ -14,7 +17,7 @@ use gearpump::fmu::package_pump_fmu_with_source;
 use gearpump::geometry::build_tables;
 use gearpump::model::ModelParameters;
 use gearpump::source::{identify_grid, IdentifySettings};
-use gearpump::variables::{pump_model_info, vr, Causality, VarType};
+use gearpump::variables::vr;
 use gearpump::PumpDefinition;
 use std::f64::consts::TAU;
 use std::ffi::CString;
@@ -56,16 +59,6 @@ fn fmu() -> &'static std::path::PathBuf {
     })
 }
 
-/// The value references of every Real output of GearPump.
-fn real_outputs() -> Vec<u32> {
-    pump_model_info(&PumpDefinition::reference())
-        .variables
-        .iter()
-        .filter(|v| v.causality == Causality::Output && v.ty == VarType::Real)
-        .map(|v| v.vr)
-        .collect()
-}
-
 /// The outlet pressure of step `k`: 200 bar and a 20 bar sine of 8 ms period, so that the
 /// operating-point pressure (a lag of one revolution, 40 ms) drifts by more than the
 /// refresh threshold of the interpolated coefficients between refreshes.
@@ -105,14 +98,6 @@ fn run(inst: &mut InstanceCS, refs: &[u32], k0: usize, n: usize) -> Vec<Vec<u64>
             v.iter().map(|x| x.to_bits()).collect()
         })
         .collect()
-}
-
-/// The first step at which two runs differ, and how many outputs differ there.
-fn first_difference(a: &[Vec<u64>], b: &[Vec<u64>]) -> Option<(usize, usize)> {
-    a.iter().zip(b).enumerate().find_map(|(k, (x, y))| {
-        let n = x.iter().zip(y).filter(|(p, q)| p != q).count();
-        (n > 0).then_some((k, n))
-    })
 }
 
 #[test]

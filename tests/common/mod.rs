@@ -394,3 +394,23 @@ pub fn balance(
     let (c, d) = (couette / q_th, drain / q_th);
     (1.0 - compression - c - d, compression, c, d)
 }
+
+/// The first step at which two runs (each step's outputs as bit patterns) differ, and how
+/// many of the outputs differ there.
+pub fn first_difference(a: &[Vec<u64>], b: &[Vec<u64>]) -> Option<(usize, usize)> {
+    a.iter().zip(b).enumerate().find_map(|(k, (x, y))| {
+        let n = x.iter().zip(y).filter(|(p, q)| p != q).count();
+        (n > 0).then_some((k, n))
+    })
+}
+
+/// The value references of every Real output of the reference GearPump.
+pub fn real_outputs() -> Vec<u32> {
+    use gearpump::variables::{pump_model_info, Causality, VarType};
+    pump_model_info(&gearpump::PumpDefinition::reference())
+        .variables
+        .iter()
+        .filter(|v| v.causality == Causality::Output && v.ty == VarType::Real)
+        .map(|v| v.vr)
+        .collect()
+}
