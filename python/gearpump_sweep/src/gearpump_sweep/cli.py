@@ -18,7 +18,8 @@ TABLE6_PRESSURES = [20.0, 50.0, 100.0, 150.0, 200.0, 240.0]  # bar absolute
 PRINTED_ROWS = 60
 
 
-def _floats(text: str) -> list[float]:
+def comma_floats(text: str) -> list[float]:
+    """An argparse type: numbers separated by commas (`1000,1500`), at least one."""
     try:
         values = [float(x) for x in text.split(",") if x.strip()]
     except ValueError:
@@ -69,9 +70,9 @@ def parser() -> argparse.ArgumentParser:
     m = sub.add_parser("map", help="a speed x pressure grid (x any FMU parameters)",
                        description="Every combination of --speeds, --pressures and --param "
                                    "values, each point to periodic steady state.")
-    m.add_argument("--speeds", type=_floats, default=TABLE6_SPEEDS,
+    m.add_argument("--speeds", type=comma_floats, default=TABLE6_SPEEDS,
                    help="rev/min, comma separated [default: thesis Table 6: 1000,1500,1800,2200]")
-    m.add_argument("--pressures", type=_floats, default=TABLE6_PRESSURES,
+    m.add_argument("--pressures", type=comma_floats, default=TABLE6_PRESSURES,
                    help="outlet pressures, bar absolute [default: Table 6: 20,50,100,150,200,240]")
     m.add_argument("--p-in", type=float, default=worker.DEFAULT_P_IN_BAR,
                    help="inlet pressure, bar absolute [default: %(default)s]")

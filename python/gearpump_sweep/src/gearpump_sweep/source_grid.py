@@ -163,14 +163,7 @@ def main(argv: list[str] | None = None) -> int:
     import sys
     import time
 
-    def floats(text: str) -> list[float]:
-        try:
-            values = [float(x) for x in text.split(",") if x.strip()]
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"`{text}`: expected numbers separated by commas")
-        if not values:
-            raise argparse.ArgumentTypeError("expected at least one number")
-        return values
+    from .cli import comma_floats as floats
 
     p = argparse.ArgumentParser(
         prog="python -m gearpump_sweep.source_grid",
