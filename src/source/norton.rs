@@ -27,7 +27,7 @@
 //! cosine of the angle and the sums of [`harmonics`]; the sums at a step's start are the
 //! previous step's end.
 
-use super::harmonics::{self, Row, SERIES};
+use super::harmonics::{self, Row, Sums, WithSums, SERIES};
 use super::table::{SourceAt, SourceError, SourceTable};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::TAU;
@@ -53,7 +53,28 @@ pub struct NortonState {
     /// Volumes delivered and sucked since the start \[m3\].
     pub delivered: f64,
     pub sucked: f64,
+    /// e^{j z phi} as the evaluator carries it: the exact sine and cosine of z phi every
+    /// [`RESEED`] steps, the previous value turned by the step's angle in between (see
+    /// [`NortonSource::step`]). Absent from an older saved state: computed afresh.
+    #[serde(default)]
+    pub phasor: [f64; 2],
+    /// Steps since `phasor` was last the exact sine and cosine.
+    #[serde(default)]
+    pub turns: u32,
 }
+
+/// Steps after which the phasor e^{j z phi} is computed exactly again instead of turned on
+/// from the last step's. A turn is two complex products, each off by at most a few units of
+/// the last place in modulus and angle, so after `RESEED - 1` turns e^{j z phi} is off by
+/// at most about 64 x 2.2e-16 relative to the exact value of z phi and harmonic k by k times
+/// that, 1.4e-13 at k = 10 (in practice the errors are not all of one sign and stay near
+/// 1e-15; `the_ripple_matches_the_direct_formula_over_a_million_steps`).
+pub const RESEED: u32 = 64;
+
+/// Largest angle [rad] of the correction turn e^{j x} of [`NortonSource::step`] that its
+/// two-term series (1 - x^2 / 2, x) gives to rounding; beyond it (z phi above about 1e9
+/// rad) the phasor is computed exactly.
+const SMALL_TURN: f64 = 1e-6;
 
 /// Outputs at the end of a step, SI.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
@@ -75,9 +96,11 @@ struct Cache {
     omega: f64,
     h: f64,
     zc: f64,
-    /// The pressure rise the table was read at, and its cell [lo, hi].
+    /// The pressure rise the table was read at, its cell [lo, hi], and the pressure rises
+    /// it serves ([`keep_range`]).
     anchor: f64,
     cell: (f64, f64),
+    keep: (f64, f64),
     at: SourceAt,
     /// Slopes in dp of the mean suction flow and torque within the cell.
     suction_slope: f64,
@@ -92,23 +115,33 @@ struct Cache {
     /// The harmonics at rest over a step (omega_k h below 1e-12: their mean over the step is
     /// their value), with A_k and S_k in the average slots; empty when none is.
     frozen: Vec<Row>,
-    /// With a line, the rate lambda = (G + 1/Zc) / C_tot and e^{-lambda h}.
-    lambda: f64,
+    /// With a line, the rate lambda = (G + 1/Zc) / C_tot, e^{-lambda h}, its mean over the
+    /// step (1 - e^{-lambda h}) / (lambda h), 1/Zc and 1 / (G + 1/Zc).
     decay: f64,
+    mean_decay: f64,
+    admittance: f64,
+    impedance: f64,
+    /// C / h, the source compliance over the step.
+    compliance_per_h: f64,
     /// e^{-h / tau} of the operating-point lag.
     lag: f64,
+    /// The turn of the phasor over a step: e^{j t}, t = z (omega h) rounded, and the
+    /// rounding z (omega h) - t (a fused multiply-add gives it exactly).
+    turn: [f64; 2],
+    turn_residual: f64,
+}
+
+/// The pressure rises the anchor `anchor` of cell `cell` serves: those of the cell within
+/// [`REFRESH_FRACTION`] of its width of the anchor.
+fn keep_range(cell: (f64, f64), anchor: f64) -> (f64, f64) {
+    let reach = REFRESH_FRACTION * (cell.1 - cell.0).max(1.0);
+    (cell.0.max(anchor - reach), cell.1.min(anchor + reach))
 }
 
 /// Whether the anchor `anchor` of cell `cell` serves the pressure rise `dp`.
 fn keeps(cell: (f64, f64), anchor: f64, dp: f64) -> bool {
-    let width = (cell.1 - cell.0).max(1.0);
-    dp >= cell.0 && dp <= cell.1 && (dp - anchor).abs() <= REFRESH_FRACTION * width
-}
-
-impl Cache {
-    fn keeps(&self, dp: f64) -> bool {
-        keeps(self.cell, self.anchor, dp)
-    }
+    let (lo, hi) = keep_range(cell, anchor);
+    dp >= lo && dp <= hi
 }
 
 /// Slots of the series in a [`Row`].
@@ -134,6 +167,9 @@ pub struct NortonSource {
     z: f64,
     state: NortonState,
     outputs: NortonOutputs,
+    /// How the harmonic sums are computed on this processor (fixed for the instance, so
+    /// that it replays bit for bit).
+    kernel: harmonics::Kernel,
     /// The table read at the state's anchor: a function of (omega, h, Zc, anchor) only, so
     /// a restored state finds the same coefficients whatever the instance did before.
     cache: Option<Cache>,
@@ -189,6 +225,7 @@ impl NortonSource {
                 ..Default::default()
             },
             outputs: NortonOutputs::default(),
+            kernel: harmonics::Kernel::detect(),
             cache: None,
             generation: 0,
             last: None,
@@ -211,8 +248,20 @@ impl NortonSource {
 
     /// Install a saved state. The cache of the table's coefficients stays: it is keyed by
     /// what it was read at, so it serves the restored state exactly as a fresh read would.
+    /// A phasor that is not of modulus 1 to rounding (a state saved by an older version,
+    /// or not by this source) is replaced by the exact e^{j z phi} of the state's angle.
     pub fn restore(&mut self, state: NortonState, outputs: NortonOutputs) {
-        self.state = state;
+        let [re, im] = state.phasor;
+        let unit = (re * re + im * im - 1.0).abs() <= 1e-12;
+        self.state = if unit {
+            state
+        } else {
+            NortonState {
+                phasor: self.phasor(state.phi),
+                turns: 0,
+                ..state
+            }
+        };
         self.outputs = outputs;
         self.last = None;
     }
@@ -305,6 +354,8 @@ impl NortonSource {
             }
         }
         let lambda = a / c_tot;
+        let lh = lambda * h;
+        let t = self.z * (omega * h);
         let tau = if omega > 0.0 {
             TAU / omega
         } else {
@@ -316,14 +367,27 @@ impl NortonSource {
             zc,
             anchor,
             cell,
+            keep: keep_range(cell, anchor),
+            compliance_per_h: at.compliance / h,
             at,
             suction_slope,
             torque_slope,
             rows,
             frozen,
-            lambda,
-            decay: (-lambda * h).exp(),
+            decay: (-lh).exp(),
+            mean_decay: if lh > 1e-12 {
+                (1.0 - (-lh).exp()) / lh
+            } else {
+                1.0
+            },
+            admittance: 1.0 / zc,
+            impedance: 1.0 / a,
             lag: (-h / tau).exp(),
+            turn: {
+                let (s, c) = t.sin_cos();
+                [c, s]
+            },
+            turn_residual: self.z.mul_add(omega * h, -t),
         });
         self.generation += 1;
         Ok(())
@@ -342,12 +406,14 @@ impl NortonSource {
         let anchor = self.state.dp_anchor;
         self.refresh(omega, anchor, 0.0, f64::INFINITY)?;
         let e = self.phasor(phi);
+        self.state.phasor = e;
+        self.state.turns = 0;
         let c = self.cache.as_ref().expect("cache just filled");
         let dpf = (p_f - p_inlet) - c.anchor;
         let mean_q = c.at.delivery_flow - c.at.conductance * dpf;
         let mean_s = c.at.suction_flow + c.suction_slope * dpf;
         let mean_t = c.at.torque + c.torque_slope * dpf;
-        let r = harmonics::sums(&c.rows, e);
+        let r = self.kernel.sums(&c.rows, e);
         let q = mean_q - c.at.conductance * (p - p_f) + r[A];
         let s = mean_s + r[S];
         Ok(NortonOutputs {
@@ -366,6 +432,7 @@ impl NortonSource {
     /// Advance by `h` > 0 at speed `omega` and inlet pressure `p_inlet` (held over the
     /// step) with the outlet as `outlet`. A step whose operating point leaves the table is
     /// refused before anything changes.
+    #[inline]
     pub fn step(
         &mut self,
         h: f64,
@@ -373,6 +440,44 @@ impl NortonSource {
         p_inlet: f64,
         outlet: OutletStep,
     ) -> Result<&NortonOutputs, SourceError> {
+        struct Step<'a> {
+            source: &'a mut NortonSource,
+            h: f64,
+            omega: f64,
+            p_inlet: f64,
+            outlet: OutletStep,
+        }
+        impl WithSums for Step<'_> {
+            type Output = Result<(), Box<SourceError>>;
+            #[inline(always)]
+            fn call<S: Sums>(self, sums: S) -> Self::Output {
+                self.source
+                    .step_with(sums, self.h, self.omega, self.p_inlet, self.outlet)
+            }
+        }
+        let kernel = self.kernel;
+        kernel
+            .run(Step {
+                source: self,
+                h,
+                omega,
+                p_inlet,
+                outlet,
+            })
+            .map_err(|e| *e)?;
+        Ok(&self.outputs)
+    }
+
+    /// [`Self::step`] with the sums of `sums`, inlined into the kernel's copy.
+    #[inline(always)]
+    fn step_with<S: Sums>(
+        &mut self,
+        sums: S,
+        h: f64,
+        omega: f64,
+        p_inlet: f64,
+        outlet: OutletStep,
+    ) -> Result<(), Box<SourceError>> {
         self.table.check_inlet(p_inlet)?;
         let zc = match outlet {
             OutletStep::Line { zc, .. } => zc,
@@ -388,7 +493,8 @@ impl NortonSource {
                     && c.omega == omega
                     && c.h == h
                     && c.zc == zc
-                    && c.keeps(dp)
+                    && dp >= c.keep.0
+                    && dp <= c.keep.1
             }
             None => false,
         };
@@ -399,26 +505,40 @@ impl NortonSource {
             self.refresh(omega, anchor, h, zc)?;
             anchor
         };
-        let phi1 = st.phi + omega * h;
+        let wh = omega * h;
+        let phi1 = st.phi + wh;
         let generation = self.generation;
         let c = self.cache.as_ref().expect("refreshed");
         let (mut r0, mut r1) = ([0.0; SERIES], [0.0; SERIES]);
         let (mut a_avg, mut s_avg) = (0.0, 0.0);
+        let (mut phasor, mut turns) = (st.phasor, st.turns);
         if !c.rows.is_empty() {
-            let e1 = self.phasor(phi1);
-            r1 = harmonics::sums(&c.rows, e1);
+            // e^{j z phi1}: the last step's turned by the step's angle z (phi1 - phi), which
+            // is t of the cache, plus its rounding, minus z times the rounding of phi1
+            // (exact: a two-sum), a small angle x; the exact value every RESEED steps.
+            let back = phi1 - st.phi;
+            let err = (st.phi - (phi1 - back)) + (wh - back);
+            let x = c.turn_residual - self.z * err;
+            turns += 1;
+            phasor = if turns < RESEED && x.abs() <= SMALL_TURN {
+                sums.cmul(st.phasor, sums.cmul(c.turn, [1.0 - 0.5 * x * x, x]))
+            } else {
+                turns = 0;
+                self.phasor(phi1)
+            };
+            r1 = sums.sums(&c.rows, phasor);
             // The series at the step's start: the last step's end, unless the coefficients
             // or the angle changed since (a refresh, a restored state), then summed again.
             r0 = match self.last {
                 Some(l) if l.phi == st.phi && l.generation == generation => l.sums,
-                _ => harmonics::sums(&c.rows, self.phasor(st.phi)),
+                _ => sums.sums(&c.rows, st.phasor),
             };
             // Means over the step: differences of the average series, plus the harmonics
             // at rest at their value.
             a_avg = r1[A_AVG] - r0[A_AVG];
             s_avg = r1[S_AVG] - r0[S_AVG];
             if !c.frozen.is_empty() {
-                let f = harmonics::sums(&c.frozen, e1);
+                let f = sums.sums(&c.frozen, phasor);
                 a_avg += f[A_AVG];
                 s_avg += f[S_AVG];
             }
@@ -434,50 +554,33 @@ impl NortonSource {
                 let p_avg = 0.5 * (start + end);
                 let jump = end - st.p_outlet;
                 let q_end =
-                    mean_q - g * (end - st.p_filtered) + r1[A] - at.compliance * (end - start) / h;
-                let q_avg = mean_q - g * (p_avg - st.p_filtered) + a_avg - at.compliance * jump / h;
+                    mean_q - g * (end - st.p_filtered) + r1[A] - c.compliance_per_h * (end - start);
+                let q_avg =
+                    mean_q - g * (p_avg - st.p_filtered) + a_avg - c.compliance_per_h * jump;
                 (end, p_avg, q_end, q_avg)
             }
-            OutletStep::Line { c: wave, zc } => {
-                let a = g + 1.0 / zc;
-                let p_eq = (mean_q + g * st.p_filtered + wave / zc) / a;
+            OutletStep::Line { c: wave, .. } => {
+                let p_eq = (mean_q + g * st.p_filtered + wave * c.admittance) * c.impedance;
                 let offset = st.p_outlet - (p_eq + r0[A]);
-                let lh = c.lambda * h;
-                let mean_decay = if lh > 1e-12 {
-                    (1.0 - c.decay) / lh
-                } else {
-                    1.0
-                };
                 let p1 = p_eq + r1[A] + offset * c.decay;
-                let p_avg = p_eq + a_avg + offset * mean_decay;
-                (p1, p_avg, (p1 - wave) / zc, (p_avg - wave) / zc)
+                let p_avg = p_eq + a_avg + offset * c.mean_decay;
+                (
+                    p1,
+                    p_avg,
+                    (p1 - wave) * c.admittance,
+                    (p_avg - wave) * c.admittance,
+                )
             }
         };
-        let outputs = NortonOutputs {
-            delivery_flow: q_end,
-            suction_flow: mean_s + r1[S],
-            delivery_flow_avg: q_avg,
-            suction_flow_avg: mean_s + s_avg,
-            torque: mean_t + r1[T],
-            outlet_pressure: p1,
-            mean_delivery_flow: mean_q,
-            mean_suction_flow: mean_s,
-            mean_torque: mean_t,
-        };
+        let suction_flow = mean_s + r1[S];
+        let suction_flow_avg = mean_s + s_avg;
+        let torque = mean_t + r1[T];
         let p_filtered = p_avg + (st.p_filtered - p_avg) * c.lag;
-        // x * 0 is 0 for a finite x and NaN for an infinite or NaN one: one test for all.
-        let finite = [p1, p_avg, q_end, q_avg, outputs.torque, p_filtered]
-            .iter()
-            .fold(0.0, |acc, v| acc + v * 0.0)
-            == 0.0;
-        if !finite {
-            return Err(SourceError::Invalid {
-                file: "the source table".into(),
-                reason: format!(
-                    "the step of {h:e} s from t = {} s gave a value that is not finite",
-                    st.time
-                ),
-            });
+        // A sum of finite values of the sizes of pressures and flows is finite, of any value
+        // that is not, not.
+        let sum = p1 + p_avg + q_end + q_avg + torque + p_filtered;
+        if (sum - sum) != 0.0 {
+            return Err(Box::new(not_finite(h, st.time)));
         }
         // The new operating point must lie in the table too (it does when it stays in the
         // anchor's cell, at the speed the cache was read at).
@@ -485,6 +588,17 @@ impl NortonSource {
         if !(dp1 >= c.cell.0 && dp1 <= c.cell.1) {
             self.table.check(omega, dp1)?;
         }
+        self.outputs = NortonOutputs {
+            delivery_flow: q_end,
+            suction_flow,
+            delivery_flow_avg: q_avg,
+            suction_flow_avg,
+            torque,
+            outlet_pressure: p1,
+            mean_delivery_flow: mean_q,
+            mean_suction_flow: mean_s,
+            mean_torque: mean_t,
+        };
         self.state = NortonState {
             time: st.time + h,
             phi: phi1,
@@ -492,15 +606,25 @@ impl NortonSource {
             p_filtered,
             dp_anchor: anchor,
             delivered: st.delivered + q_avg * h,
-            sucked: st.sucked + outputs.suction_flow_avg * h,
+            sucked: st.sucked + suction_flow_avg * h,
+            phasor,
+            turns,
         };
-        self.outputs = outputs;
         self.last = Some(Last {
             phi: phi1,
             generation,
             sums: r1,
         });
-        Ok(&self.outputs)
+        Ok(())
+    }
+}
+
+#[cold]
+#[inline(never)]
+fn not_finite(h: f64, time: f64) -> SourceError {
+    SourceError::Invalid {
+        file: "the source table".into(),
+        reason: format!("the step of {h:e} s from t = {time} s gave a value that is not finite"),
     }
 }
 
