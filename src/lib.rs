@@ -30,7 +30,8 @@
 //! concept lives.
 
 // Safe code everywhere: the exceptions are the C boundaries `fmi2::ffi` and `fmi3::ffi`,
-// which allow unsafe code for themselves (the only `allow(unsafe_code)` of the crate).
+// which allow unsafe code for themselves, and the two calls into the AVX2 and FMA copy of
+// `source::harmonics`, made only after the features were detected at run time.
 #![deny(unsafe_code)]
 
 pub mod cache;

@@ -5,16 +5,17 @@
 //! e^{j(k+2)x} = e^{j k x} e^{j 2 x}, half the dependency chain of one, with an error growing
 //! like k ulp (no cosine per harmonic). Each sum is two, of Re(c) cos(k x) and of Im(c)
 //! sin(k x), subtracted at the end. A row holds the (re, im) pairs of the series side by
-//! side, aligned and padded to three four-lane vectors, so that the accumulation is one
+//! side, aligned, three four-lane vectors, so that the accumulation is one
 //! vector multiply-add per two series and harmonic where the processor has AVX2 and FMA
 //! ([`Kernel`], chosen once at run time: the library is built for the baseline x86-64),
 //! and one two-lane multiply and add per series otherwise (SSE2, or any other target).
 
 /// Series evaluated together.
-pub const SERIES: usize = 5;
+pub const SERIES: usize = 6;
 
-/// Lanes of a row: (re, im) of each series, padded with zeros to a multiple of four.
-const LANES: usize = 12;
+/// Lanes of a row: (re, im) of each series, a whole number of four-lane vectors.
+const LANES: usize = 2 * SERIES;
+const _: () = assert!(LANES % 4 == 0);
 
 /// One harmonic's coefficients: (re, im) of each series.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

@@ -23,9 +23,12 @@
 //! anchor's cell or moves by more than [`REFRESH_FRACTION`] of its width; the mean flows and
 //! torque are linear in dp within a cell and follow p_f exactly. The coefficients read at
 //! (omega, anchor) for a step size and a line impedance are cached, and being a function of
-//! the state, a restored state replays bit for bit. Per step the ripple costs one sine and
-//! cosine of the angle and the sums of [`harmonics`]; the sums at a step's start are the
-//! previous step's end.
+//! the state, a restored state replays bit for bit. Per step the ripple costs a turn of the
+//! phasor e^{j z phi} (two complex products; its exact sine and cosine every [`RESEED`]
+//! steps) and one pass of [`harmonics`] over six series at the step's end: the values, the
+//! means over the step (each harmonic's value times the factor of [`step_mean`]) and the
+//! line's particular solution at the step's start, so nothing is carried from the last step
+//! but the state.
 
 use super::harmonics::{self, Row, Sums, WithSums, SERIES};
 use super::table::{SourceAt, SourceError, SourceTable};
@@ -66,9 +69,11 @@ pub struct NortonState {
 /// Steps after which the phasor e^{j z phi} is computed exactly again instead of turned on
 /// from the last step's. A turn is two complex products, each off by at most a few units of
 /// the last place in modulus and angle, so after `RESEED - 1` turns e^{j z phi} is off by
-/// at most about 64 x 2.2e-16 relative to the exact value of z phi and harmonic k by k times
-/// that, 1.4e-13 at k = 10 (in practice the errors are not all of one sign and stay near
-/// 1e-15; `the_ripple_matches_the_direct_formula_over_a_million_steps`).
+/// at most about 64 x 2 x 2.2e-16 = 2.8e-14 relative to the exact value of z phi, and
+/// harmonic k by k times that, 2.8e-13 at k = 10: below the 1e-12 of the amplitude sum the
+/// tests hold the ripple to. Measured: 5.5e-15 for the phasor over 10^6 steps at 1500
+/// rev/min (`the_carried_phasor_follows_the_angle_of_the_state`), 1.1e-14 of the amplitude
+/// sum for the ripple (`the_ripple_matches_the_direct_formula_over_a_million_steps`).
 pub const RESEED: u32 = 64;
 
 /// Largest angle [rad] of the correction turn e^{j x} of [`NortonSource::step`] that its
@@ -91,11 +96,15 @@ pub struct NortonOutputs {
     pub mean_torque: f64,
 }
 
+/// What a [`Cache`] was read for, (anchor, omega, h, Zc), bit for bit: one comparison of
+/// four words per step.
+fn key(anchor: f64, omega: f64, h: f64, zc: f64) -> [u64; 4] {
+    [anchor.to_bits(), omega.to_bits(), h.to_bits(), zc.to_bits()]
+}
+
 #[derive(Debug, Clone)]
 struct Cache {
-    omega: f64,
-    h: f64,
-    zc: f64,
+    key: [u64; 4],
     /// The pressure rise the table was read at, its cell [lo, hi], and the pressure rises
     /// it serves ([`keep_range`]).
     anchor: f64,
@@ -105,16 +114,14 @@ struct Cache {
     /// Slopes in dp of the mean suction flow and torque within the cell.
     suction_slope: f64,
     torque_slope: f64,
-    /// Per harmonic, the series evaluated at an angle ([`harmonics::sums`]), in the slots
-    /// [`A`], [`A_AVG`], [`S`], [`S_AVG`], [`T`]: A the delivery-flow ripple Q_k (prescribed
-    /// outlet pressure) or the port pressure's particular solution Q_k / (G + 1/Zc + j
-    /// omega_k C_tot) (transmission line); S the suction-flow ripple, T the torque ripple;
-    /// X_AVG = X_k / (j omega_k h), whose difference between the step's ends is the mean
-    /// over the step. Empty without ripple.
+    /// Per harmonic, the series summed at the step's end angle ([`harmonics`]), in the
+    /// slots [`A`], [`A_MEAN`], [`S`], [`S_MEAN`], [`T`], [`A_START`]: A the delivery-flow
+    /// ripple Q_k (prescribed outlet pressure) or the port pressure's particular solution
+    /// Q_k / (G + 1/Zc + j omega_k C_tot) (transmission line); S the suction-flow ripple, T
+    /// the torque ripple; X_MEAN = X_k M_k, whose sum at the end is the mean over the step
+    /// (see [`step_mean`]), and A_START = A_k e^{-j theta_k}, the value at the step's start,
+    /// theta_k = omega_k h the harmonic's angle over the step. Empty without ripple.
     rows: Vec<Row>,
-    /// The harmonics at rest over a step (omega_k h below 1e-12: their mean over the step is
-    /// their value), with A_k and S_k in the average slots; empty when none is.
-    frozen: Vec<Row>,
     /// With a line, the rate lambda = (G + 1/Zc) / C_tot, e^{-lambda h}, its mean over the
     /// step (1 - e^{-lambda h}) / (lambda h), 1/Zc and 1 / (G + 1/Zc).
     decay: f64,
@@ -146,17 +153,22 @@ fn keeps(cell: (f64, f64), anchor: f64, dp: f64) -> bool {
 
 /// Slots of the series in a [`Row`].
 const A: usize = 0;
-const A_AVG: usize = 1;
+const A_MEAN: usize = 1;
 const S: usize = 2;
-const S_AVG: usize = 3;
+const S_MEAN: usize = 3;
 const T: usize = 4;
+const A_START: usize = 5;
 
-/// The series' sums at the end of the last step, the start of the next one.
-#[derive(Debug, Clone, Copy)]
-struct Last {
-    phi: f64,
-    generation: u64,
-    sums: [f64; SERIES],
+/// M = (1 - e^{-j theta}) / (j theta), the factor that turns the value of a harmonic
+/// Re(c e^{j x}) at the end of a step over which x advances by theta into its mean over the
+/// step, Re(c M e^{j x}): sin(theta) / theta - j 2 sin^2(theta / 2) / theta, without the
+/// cancellation of 1 - cos, and 1 for a harmonic at rest.
+fn step_mean(theta: f64) -> [f64; 2] {
+    if theta == 0.0 {
+        return [1.0, 0.0];
+    }
+    let half = (0.5 * theta).sin();
+    [theta.sin() / theta, -2.0 * half * half / theta]
 }
 
 /// The Norton source.
@@ -173,9 +185,6 @@ pub struct NortonSource {
     /// The table read at the state's anchor: a function of (omega, h, Zc, anchor) only, so
     /// a restored state finds the same coefficients whatever the instance did before.
     cache: Option<Cache>,
-    /// Rebuilds of the cache, to tell whose coefficients `last` was summed with.
-    generation: u64,
-    last: Option<Last>,
 }
 
 fn cdiv(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
@@ -227,8 +236,6 @@ impl NortonSource {
             outputs: NortonOutputs::default(),
             kernel: harmonics::Kernel::detect(),
             cache: None,
-            generation: 0,
-            last: None,
         };
         s.outputs = s.instant(omega, p_inlet, p_outlet)?;
         Ok(s)
@@ -263,7 +270,6 @@ impl NortonSource {
             }
         };
         self.outputs = outputs;
-        self.last = None;
     }
 
     /// The cell [lo, hi] of the pressure-rise axis that holds `dp`.
@@ -283,7 +289,7 @@ impl NortonSource {
     fn anchor_for(&self, dp: f64, omega: f64, h: f64, zc: f64) -> f64 {
         let anchor = self.state.dp_anchor;
         let cell = match &self.cache {
-            Some(c) if c.anchor == anchor && c.omega == omega && c.h == h && c.zc == zc => c.cell,
+            Some(c) if c.key == key(anchor, omega, h, zc) => c.cell,
             _ => self.cell_of(anchor),
         };
         if keeps(cell, anchor, dp) {
@@ -298,7 +304,7 @@ impl NortonSource {
     #[inline(never)]
     fn refresh(&mut self, omega: f64, anchor: f64, h: f64, zc: f64) -> Result<(), SourceError> {
         let fresh = matches!(&self.cache, Some(c)
-            if c.anchor == anchor && c.omega == omega && c.h == h && c.zc == zc);
+            if c.key == key(anchor, omega, h, zc));
         if fresh {
             return Ok(());
         }
@@ -319,7 +325,7 @@ impl NortonSource {
         let c_tot = at.compliance + at.port_compliance;
         let a = at.conductance + 1.0 / zc;
         let line = zc.is_finite();
-        let (mut rows, mut frozen) = (Vec::new(), Vec::new());
+        let mut rows = Vec::new();
         if self.ripple {
             for k in 0..at.delivery_ripple.len() {
                 let wk = (k + 1) as f64 * self.z * omega;
@@ -329,28 +335,16 @@ impl NortonSource {
                     at.delivery_ripple[k]
                 };
                 let (s, t) = (at.suction_ripple[k], at.torque_ripple[k]);
-                let moving = wk * h > 1e-12;
-                let avg = if moving {
-                    [0.0, -1.0 / (wk * h)]
-                } else {
-                    [0.0, 0.0]
-                };
+                let theta = wk * h;
+                let mean = step_mean(theta);
                 let mut row = Row::default();
                 row.set(A, first);
-                row.set(A_AVG, cmul(first, avg));
+                row.set(A_MEAN, cmul(first, mean));
                 row.set(S, s);
-                row.set(S_AVG, cmul(s, avg));
+                row.set(S_MEAN, cmul(s, mean));
                 row.set(T, t);
+                row.set(A_START, cmul(first, [theta.cos(), -theta.sin()]));
                 rows.push(row);
-                let mut still = Row::default();
-                if !moving {
-                    still.set(A_AVG, first);
-                    still.set(S_AVG, s);
-                }
-                frozen.push(still);
-            }
-            if frozen.iter().all(|r| *r == Row::default()) {
-                frozen.clear();
             }
         }
         let lambda = a / c_tot;
@@ -362,9 +356,7 @@ impl NortonSource {
             f64::INFINITY
         };
         self.cache = Some(Cache {
-            omega,
-            h,
-            zc,
+            key: key(anchor, omega, h, zc),
             anchor,
             cell,
             keep: keep_range(cell, anchor),
@@ -373,7 +365,6 @@ impl NortonSource {
             suction_slope,
             torque_slope,
             rows,
-            frozen,
             decay: (-lh).exp(),
             mean_decay: if lh > 1e-12 {
                 (1.0 - (-lh).exp()) / lh
@@ -389,14 +380,16 @@ impl NortonSource {
             },
             turn_residual: self.z.mul_add(omega * h, -t),
         });
-        self.generation += 1;
         Ok(())
     }
 
-    /// e^{j z phi}.
+    /// e^{j z phi}, of z phi without its rounding: z phi = p + e exactly (a fused
+    /// multiply-add gives e), e^{j p} (1 + j e), e below an ulp of z phi.
     fn phasor(&self, phi: f64) -> [f64; 2] {
-        let (s, c) = (self.z * phi).sin_cos();
-        [c, s]
+        let p = self.z * phi;
+        let e = self.z.mul_add(phi, -p);
+        let (s, c) = p.sin_cos();
+        [c - e * s, s + e * c]
     }
 
     /// Outputs at the present state with the outlet at `p` (no step behind: averages are
@@ -488,14 +481,7 @@ impl NortonSource {
         // The common case first: the cache holds the state's anchor for these inputs, and
         // the operating point has not moved off it.
         let hit = match &self.cache {
-            Some(c) => {
-                c.anchor == st.dp_anchor
-                    && c.omega == omega
-                    && c.h == h
-                    && c.zc == zc
-                    && dp >= c.keep.0
-                    && dp <= c.keep.1
-            }
+            Some(c) => c.key == key(st.dp_anchor, omega, h, zc) && dp >= c.keep.0 && dp <= c.keep.1,
             None => false,
         };
         let anchor = if hit {
@@ -507,10 +493,8 @@ impl NortonSource {
         };
         let wh = omega * h;
         let phi1 = st.phi + wh;
-        let generation = self.generation;
         let c = self.cache.as_ref().expect("refreshed");
-        let (mut r0, mut r1) = ([0.0; SERIES], [0.0; SERIES]);
-        let (mut a_avg, mut s_avg) = (0.0, 0.0);
+        let mut r = [0.0; SERIES];
         let (mut phasor, mut turns) = (st.phasor, st.turns);
         if !c.rows.is_empty() {
             // e^{j z phi1}: the last step's turned by the step's angle z (phi1 - phi), which
@@ -526,22 +510,7 @@ impl NortonSource {
                 turns = 0;
                 self.phasor(phi1)
             };
-            r1 = sums.sums(&c.rows, phasor);
-            // The series at the step's start: the last step's end, unless the coefficients
-            // or the angle changed since (a refresh, a restored state), then summed again.
-            r0 = match self.last {
-                Some(l) if l.phi == st.phi && l.generation == generation => l.sums,
-                _ => sums.sums(&c.rows, st.phasor),
-            };
-            // Means over the step: differences of the average series, plus the harmonics
-            // at rest at their value.
-            a_avg = r1[A_AVG] - r0[A_AVG];
-            s_avg = r1[S_AVG] - r0[S_AVG];
-            if !c.frozen.is_empty() {
-                let f = sums.sums(&c.frozen, phasor);
-                a_avg += f[A_AVG];
-                s_avg += f[S_AVG];
-            }
+            r = sums.sums(&c.rows, phasor);
         }
         let dpf = dp - c.anchor;
         let at = &c.at;
@@ -554,16 +523,16 @@ impl NortonSource {
                 let p_avg = 0.5 * (start + end);
                 let jump = end - st.p_outlet;
                 let q_end =
-                    mean_q - g * (end - st.p_filtered) + r1[A] - c.compliance_per_h * (end - start);
+                    mean_q - g * (end - st.p_filtered) + r[A] - c.compliance_per_h * (end - start);
                 let q_avg =
-                    mean_q - g * (p_avg - st.p_filtered) + a_avg - c.compliance_per_h * jump;
+                    mean_q - g * (p_avg - st.p_filtered) + r[A_MEAN] - c.compliance_per_h * jump;
                 (end, p_avg, q_end, q_avg)
             }
             OutletStep::Line { c: wave, .. } => {
                 let p_eq = (mean_q + g * st.p_filtered + wave * c.admittance) * c.impedance;
-                let offset = st.p_outlet - (p_eq + r0[A]);
-                let p1 = p_eq + r1[A] + offset * c.decay;
-                let p_avg = p_eq + a_avg + offset * c.mean_decay;
+                let offset = st.p_outlet - (p_eq + r[A_START]);
+                let p1 = p_eq + r[A] + offset * c.decay;
+                let p_avg = p_eq + r[A_MEAN] + offset * c.mean_decay;
                 (
                     p1,
                     p_avg,
@@ -572,9 +541,9 @@ impl NortonSource {
                 )
             }
         };
-        let suction_flow = mean_s + r1[S];
-        let suction_flow_avg = mean_s + s_avg;
-        let torque = mean_t + r1[T];
+        let suction_flow = mean_s + r[S];
+        let suction_flow_avg = mean_s + r[S_MEAN];
+        let torque = mean_t + r[T];
         let p_filtered = p_avg + (st.p_filtered - p_avg) * c.lag;
         // A sum of finite values of the sizes of pressures and flows is finite, of any value
         // that is not, not.
@@ -610,11 +579,6 @@ impl NortonSource {
             phasor,
             turns,
         };
-        self.last = Some(Last {
-            phi: phi1,
-            generation,
-            sums: r1,
-        });
         Ok(())
     }
 }
@@ -755,5 +719,35 @@ mod tests {
             worst[0], worst[1], worst[2], worst[3], worst[4]
         );
         assert!(worst.iter().all(|&w| w < 1e-12), "{worst:?}");
+    }
+
+    /// The phasor the steps carry (turned from step to step, exact every [`RESEED`] steps)
+    /// against e^{j z phi} of the state's angle computed afresh, the rounding of z phi
+    /// removed: a million steps of 1e-4 s at 1500 rev/min (15 700 rad), where omega h is
+    /// not a binary fraction and each step's sum phi + omega h rounds. Without the two-sum
+    /// correction of the turn the phasor would drift off the state's angle by about the
+    /// rounding of phi each step, up to 7e-10 rad over 64 steps at this angle; with it the
+    /// two agree to 1e-14 (the turns' own rounding).
+    #[test]
+    fn the_carried_phasor_follows_the_angle_of_the_state() {
+        let omega = 1500.0 * TAU / 60.0;
+        let h = 1e-4;
+        let table = Arc::new(table(omega));
+        let (p_in, p) = (1e5, 1e5 + 150e5);
+        let mut s = NortonSource::new(table, true, p_in, p, omega).unwrap();
+        let outlet = OutletStep::Pressure { start: p, end: p };
+        let z = TEETH as f64;
+        let mut worst: f64 = 0.0;
+        for _ in 0..1_000_000 {
+            s.step(h, omega, p_in, outlet).unwrap();
+            let st = s.state();
+            let x = z * st.phi;
+            let e = z.mul_add(st.phi, -x);
+            let (sn, cs) = x.sin_cos();
+            let exact = [cs - e * sn, sn + e * cs];
+            worst = worst.max((st.phasor[0] - exact[0]).hypot(st.phasor[1] - exact[1]));
+        }
+        eprintln!("largest distance of the carried phasor from the exact one: {worst:.1e}");
+        assert!(worst < 1e-13, "{worst:e}");
     }
 }
