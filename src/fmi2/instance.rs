@@ -77,7 +77,17 @@ impl Instance {
         }
     }
 
+    /// Send the model's events (under logEvents); the common case, none, costs one call.
+    #[inline]
     pub(super) fn flush_events(&mut self) {
+        if self.model.has_events() {
+            self.send_events();
+        }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn send_events(&mut self) {
         for e in self.model.take_events() {
             self.log(Status::Ok, &e);
         }
@@ -91,21 +101,29 @@ impl Instance {
     }
 
     /// The state-machine check of every function (its mask of [`Function::mask`]).
+    #[inline]
     pub fn allowed(&self, function: Function) -> Result<(), Status> {
         if self.state as u32 & function.mask() != 0 {
             return Ok(());
         }
+        Err(self.not_allowed(function))
+    }
+
+    /// The refusal of a call in a state its mask does not have (logged).
+    #[cold]
+    #[inline(never)]
+    fn not_allowed(&self, function: Function) -> Status {
         if self.state == State::Fatal {
             self.log(
                 Status::Fatal,
                 &format!("{function}: the instance is in a fatal state"),
             );
-            return Err(Status::Fatal);
+            return Status::Fatal;
         }
-        Err(self.refuse(
+        self.refuse(
             function,
             format!("not allowed in state {}", self.state.name_for(function)),
-        ))
+        )
     }
 
     /// Called by the FFI boundary after a caught panic.
@@ -275,39 +293,16 @@ impl Instance {
         if let Err(s) = self.allowed(f) {
             return s;
         }
-        if !(h.is_finite() && h > 0.0) {
-            return self.refuse(
-                f,
-                format!("communicationStepSize = {h} must be finite and > 0"),
-            );
-        }
+        // The checks of the arguments, all at once (a master steps at every communication
+        // point); `refuse_step` finds which one failed and says so.
         let t = self.model.time();
-        // The master's time and ours are sums of the same step sizes in different orders.
-        let tolerance = 1e-9 * t.abs().max(h).max(1e-3);
-        if !current.is_finite() || (current - t).abs() > tolerance {
-            return self.refuse(
-                f,
-                format!("currentCommunicationPoint = {current} differs from the FMU's time {t}"),
-            );
-        }
-        // FMI 2.0 (fmi2SetupExperiment), FMI 3.0 (fmi3EnterInitializationMode): with
-        // stopTimeDefined, the FMU is not stepped past stopTime (within the rounding of the
-        // master's sum of steps).
-        if let Some(stop) = self.stop_time {
-            if current + h > stop + 1e-9 * stop.abs().max(h).max(1e-3) {
-                return self.refuse(
-                    f,
-                    format!(
-                        "the step from {current} by {h} ends at {}, past stopTime = {stop} of {}",
-                        current + h,
-                        if f.is_fmi3() {
-                            "fmi3EnterInitializationMode"
-                        } else {
-                            "fmi2SetupExperiment"
-                        }
-                    ),
-                );
-            }
+        if !Self::step_size_ok(h)
+            || !Self::at_time(current, t, h)
+            || self
+                .stop_time
+                .is_some_and(|stop| Self::past_stop(current, h, stop))
+        {
+            return self.refuse_step(f, current, h, t);
         }
         let outcome = self.model.do_step(h);
         self.flush_events();
@@ -319,17 +314,87 @@ impl Instance {
             Ok(StepOutcome::Discarded {
                 last_successful_time,
                 message,
-            }) => {
-                self.state = State::StepFailed;
-                self.last_successful_time = last_successful_time;
-                self.log(
-                    Status::Discard,
-                    &format!("{f}: step from {t} by {h} discarded at t = {last_successful_time}: {message}"),
-                );
-                Status::Discard
-            }
+            }) => self.discarded(f, t, h, last_successful_time, &message),
             Err(e) => self.fail(f, e),
         }
+    }
+
+    /// Whether `h` is finite and > 0. Written as float comparisons (`h - h` is 0 for a
+    /// finite `h`, NaN otherwise; every comparison with NaN is false): the compiler turns
+    /// `is_finite() && h > 0.0` into some thirty integer instructions on the bits.
+    #[inline]
+    fn step_size_ok(h: f64) -> bool {
+        h > 0.0 && h - h == 0.0
+    }
+
+    /// Whether the master's `current` is finite and the FMU's time `t`: the two are sums of
+    /// the same step sizes in different orders.
+    #[inline]
+    fn at_time(current: f64, t: f64, h: f64) -> bool {
+        let tolerance = 1e-9 * t.abs().max(h).max(1e-3);
+        current.abs() < f64::INFINITY && (current - t).abs() <= tolerance
+    }
+
+    /// FMI 2.0 (fmi2SetupExperiment), FMI 3.0 (fmi3EnterInitializationMode): with
+    /// stopTimeDefined, the FMU is not stepped past stopTime (within the rounding of the
+    /// master's sum of steps).
+    #[inline]
+    fn past_stop(current: f64, h: f64, stop: f64) -> bool {
+        current + h > stop + 1e-9 * stop.abs().max(h).max(1e-3)
+    }
+
+    /// The refusal of a step whose arguments [`Instance::do_step_as`] did not accept: the
+    /// first check that fails, in the order step size, communication point, stop time.
+    #[cold]
+    #[inline(never)]
+    fn refuse_step(&self, f: Function, current: f64, h: f64, t: f64) -> Status {
+        if !Self::step_size_ok(h) {
+            return self.refuse(
+                f,
+                format!("communicationStepSize = {h} must be finite and > 0"),
+            );
+        }
+        if !Self::at_time(current, t, h) {
+            return self.refuse(
+                f,
+                format!("currentCommunicationPoint = {current} differs from the FMU's time {t}"),
+            );
+        }
+        let stop = self.stop_time.unwrap_or(f64::INFINITY);
+        self.refuse(
+            f,
+            format!(
+                "the step from {current} by {h} ends at {}, past stopTime = {stop} of {}",
+                current + h,
+                if f.is_fmi3() {
+                    "fmi3EnterInitializationMode"
+                } else {
+                    "fmi2SetupExperiment"
+                }
+            ),
+        )
+    }
+
+    /// A step the model discarded at `last_successful_time`: the state, the time, the log.
+    #[cold]
+    #[inline(never)]
+    fn discarded(
+        &mut self,
+        f: Function,
+        t: f64,
+        h: f64,
+        last_successful_time: f64,
+        message: &str,
+    ) -> Status {
+        self.state = State::StepFailed;
+        self.last_successful_time = last_successful_time;
+        self.log(
+            Status::Discard,
+            &format!(
+                "{f}: step from {t} by {h} discarded at t = {last_successful_time}: {message}"
+            ),
+        );
+        Status::Discard
     }
 
     pub fn last_successful_time(&self) -> f64 {

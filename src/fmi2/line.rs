@@ -779,6 +779,10 @@ impl FmuModel for LineFmu {
         std::mem::take(&mut self.events)
     }
 
+    fn has_events(&self) -> bool {
+        !self.events.is_empty()
+    }
+
     fn save_settings(&self) -> Box<dyn Any> {
         Box::new(self.layer.clone())
     }

@@ -190,6 +190,9 @@ impl FmuModel for Mock {
     fn take_events(&mut self) -> Vec<String> {
         std::mem::take(&mut self.events)
     }
+    fn has_events(&self) -> bool {
+        !self.events.is_empty()
+    }
     fn save_settings(&self) -> Box<dyn Any> {
         Box::new((self.x, self.k))
     }

@@ -24,6 +24,13 @@ pub enum StepOutcome {
 pub trait FmuModel {
     fn info(&self) -> &ModelInfo;
     fn get_real(&mut self, vr: u32) -> Result<f64, FmiError>;
+    /// The value of the Real variable `vr` when it is there to be read, with nothing to
+    /// build and nothing that can fail (the outputs of a running model, which a master
+    /// reads at every step); `None` sends the read to [`FmuModel::get_real`], which is
+    /// the reference: where both answer, they give the same value.
+    fn ready_real(&self, _vr: u32) -> Option<f64> {
+        None
+    }
     fn set_real(&mut self, vr: u32, value: f64) -> Result<(), FmiError>;
     fn get_integer(&mut self, vr: u32) -> Result<i32, FmiError>;
     fn set_integer(&mut self, vr: u32, value: i32) -> Result<(), FmiError>;
@@ -64,6 +71,11 @@ pub trait FmuModel {
     /// Informational messages gathered since the last call (sent under logEvents).
     fn take_events(&mut self) -> Vec<String> {
         Vec::new()
+    }
+    /// Whether [`FmuModel::take_events`] has anything to give: the layer asks after every
+    /// step, and a model whose list is usually empty answers without handing over a list.
+    fn has_events(&self) -> bool {
+        true
     }
 }
 

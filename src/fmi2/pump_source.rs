@@ -20,7 +20,9 @@
 use super::FmiError;
 use crate::config::PumpDefinition;
 use crate::model::Inputs;
-use crate::source::{pump_hash, NortonOutputs, NortonSource, NortonState, OutletStep, SourceTable};
+use crate::source::{
+    pump_hash, NortonOutputs, NortonSource, NortonState, OutletStep, SourceError, SourceTable,
+};
 use crate::variables::vr;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::TAU;
@@ -102,14 +104,15 @@ impl SourceLevel {
     }
 
     /// One communication step of `h` from the inputs `previous` to `inputs`.
+    #[inline]
     pub fn step(
         &mut self,
         h: f64,
-        previous: Inputs,
-        inputs: Inputs,
+        previous: &Inputs,
+        inputs: &Inputs,
         linear: bool,
         tlm: Option<(f64, f64)>,
-    ) -> Result<(), FmiError> {
+    ) -> Result<(), SourceError> {
         let omega = if linear {
             0.5 * (previous.omega + inputs.omega)
         } else {
@@ -126,39 +129,37 @@ impl SourceLevel {
                 end: inputs.p_outlet,
             },
         };
-        self.source
-            .step(h, omega, inputs.p_inlet, outlet)
-            .map(|_| ())
-            .map_err(FmiError::Source)
+        self.source.step(h, omega, inputs.p_inlet, outlet)?;
+        Ok(())
     }
 
     /// A Real output (NaN for what the source does not model).
-    pub fn real(&self, vr: u32, inputs: Inputs) -> f64 {
+    pub fn real(&self, vr: u32, inputs: &Inputs) -> f64 {
         self.provided(vr, inputs).unwrap_or(f64::NAN)
     }
 
-    /// A Real output the source models, `None` for any other value reference.
-    pub fn provided(&self, vr: u32, inputs: Inputs) -> Option<f64> {
+    /// A Real output the source models, `None` for any other value reference. Each value
+    /// reads only what it needs: a master reads the flows and the torque at every step.
+    #[inline(always)]
+    pub fn provided(&self, vr: u32, inputs: &Inputs) -> Option<f64> {
         let o = self.source.outputs();
-        let s = self.source.state();
-        let table = self.source.table();
-        let d = table.displacement_m3;
-        let dp = s.p_filtered - inputs.p_inlet;
+        let d = || self.source.table().displacement_m3;
+        let dp = || self.source.state().p_filtered - inputs.p_inlet;
         Some(match vr {
             vr::OUTLET_Q => o.delivery_flow,
             vr::INLET_Q => o.suction_flow,
             vr::OUTLET_Q_AVG => o.delivery_flow_avg,
             vr::INLET_Q_AVG => o.suction_flow_avg,
-            vr::OUTLET_V => s.delivered,
+            vr::OUTLET_V => self.source.state().delivered,
             vr::SHAFT_TAU => o.torque,
-            vr::SHAFT_PHI => s.phi,
+            vr::SHAFT_PHI => self.source.state().phi,
             vr::Q_MEAN => o.mean_delivery_flow,
             vr::Q_SUCTION_MEAN => o.mean_suction_flow,
             vr::TAU_MEAN => o.mean_torque,
-            vr::ETA_V => o.mean_delivery_flow / (d * inputs.omega / TAU),
-            vr::ETA_HM => dp * d / (TAU * o.mean_torque),
-            vr::ETA_TOTAL => dp * o.mean_delivery_flow / (o.mean_torque * inputs.omega),
-            vr::DISPLACEMENT => d,
+            vr::ETA_V => o.mean_delivery_flow / (d() * inputs.omega / TAU),
+            vr::ETA_HM => dp() * d() / (TAU * o.mean_torque),
+            vr::ETA_TOTAL => dp() * o.mean_delivery_flow / (o.mean_torque * inputs.omega),
+            vr::DISPLACEMENT => d(),
             _ => return None,
         })
     }

@@ -67,9 +67,53 @@ impl Instance {
         out: &mut [T],
         get: impl Fn(&mut dyn FmuModel, u32) -> Result<T, FmiError>,
     ) -> Status {
+        self.get_each_ready(function, ty, vrs, out, |_, _| None, get)
+    }
+
+    /// [`Instance::get_each`], with `ready` the model's answer for values that are there to
+    /// be read ([`FmuModel::ready_real`]): the leading values it answers are read through it
+    /// (the same checks: the state, each value reference in the table), the rest by `get`.
+    pub(crate) fn get_each_ready<T>(
+        &mut self,
+        function: Function,
+        ty: VarType,
+        vrs: &[u32],
+        out: &mut [T],
+        ready: impl Fn(&dyn FmuModel, u32) -> Option<T>,
+        get: impl Fn(&mut dyn FmuModel, u32) -> Result<T, FmiError>,
+    ) -> Status {
         if let Err(s) = self.allowed(function) {
             return s;
         }
+        let model = self.model.as_ref();
+        let info = model.info();
+        let mut read = 0;
+        for (vr, slot) in vrs.iter().zip(out.iter_mut()) {
+            if info.find(ty, *vr).is_none() {
+                break;
+            }
+            match ready(model, *vr) {
+                Some(v) => *slot = v,
+                None => break,
+            }
+            read += 1;
+        }
+        if read == vrs.len().min(out.len()) {
+            return Status::Ok;
+        }
+        self.get_rest(function, ty, &vrs[read..], &mut out[read..], get)
+    }
+
+    /// The values `get_each_ready`'s `ready` did not answer, one by one through `get`.
+    #[inline(never)]
+    fn get_rest<T>(
+        &mut self,
+        function: Function,
+        ty: VarType,
+        vrs: &[u32],
+        out: &mut [T],
+        get: impl Fn(&mut dyn FmuModel, u32) -> Result<T, FmiError>,
+    ) -> Status {
         let mut status = Status::Ok;
         for (vr, slot) in vrs.iter().zip(out.iter_mut()) {
             // Only whether it exists: `variable` copies the name, and a master reads its
@@ -128,9 +172,14 @@ impl Instance {
     }
 
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Status {
-        self.get_each(Function::fmi2GetReal, VarType::Real, vrs, out, |m, vr| {
-            m.get_real(vr)
-        })
+        self.get_each_ready(
+            Function::fmi2GetReal,
+            VarType::Real,
+            vrs,
+            out,
+            |m, vr| m.ready_real(vr),
+            |m, vr| m.get_real(vr),
+        )
     }
     pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Status {
         self.get_each(

@@ -16,7 +16,7 @@ impl PumpFmu {
         // 1e-4 s steps the searches of the parameter and output tables below cost more
         // than the step itself.
         if let Some(level) = &self.source {
-            if let Some(x) = level.provided(vr, self.layer.inputs) {
+            if let Some(x) = level.provided(vr, &self.layer.inputs) {
                 return Ok(x);
             }
         }
@@ -168,7 +168,7 @@ impl PumpFmu {
         let inputs = self.layer.inputs;
         let level = self.ensure_source()?;
         Ok(match ty {
-            VarType::Real => Value::Real(level.real(vr, inputs)),
+            VarType::Real => Value::Real(level.real(vr, &inputs)),
             VarType::Integer => Value::Integer(level.integer(vr)),
             _ => Value::Boolean(false),
         })

@@ -209,6 +209,10 @@ impl FmuModel for PumpFmu {
         PumpFmu::get_real(self, vr)
     }
 
+    fn ready_real(&self, vr: u32) -> Option<f64> {
+        self.source.as_ref()?.provided(vr, &self.layer.inputs)
+    }
+
     fn set_real(&mut self, vr: u32, value: f64) -> Result<(), FmiError> {
         PumpFmu::set_real(self, vr, value)
     }
@@ -280,6 +284,10 @@ impl FmuModel for PumpFmu {
 
     fn take_events(&mut self) -> Vec<String> {
         std::mem::take(&mut self.events)
+    }
+
+    fn has_events(&self) -> bool {
+        !self.events.is_empty()
     }
 
     fn save_settings(&self) -> Box<dyn Any> {

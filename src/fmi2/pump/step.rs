@@ -6,6 +6,7 @@ use super::{PumpFmu, MICROMOTION_REVOLUTIONS, MICROMOTION_STEADY_TOLERANCE};
 use crate::fmi2::pump_source::Fidelity;
 use crate::fmi2::{FmiError, StepOutcome};
 use crate::model::{ModelParameters, PumpModel, SolverStatistics};
+use crate::source::SourceError;
 
 impl PumpFmu {
     pub(super) fn setup_experiment(
@@ -98,23 +99,29 @@ impl PumpFmu {
 
     pub(super) fn do_step(&mut self, h: f64) -> Result<StepOutcome, FmiError> {
         if let Some(level) = self.source.as_mut() {
-            let inputs = self.layer.inputs;
-            let previous = self.layer.previous_inputs.unwrap_or(inputs);
-            let tlm = self.layer.tlm.then_some(self.layer.wave);
+            // The inputs by reference, nothing of the layer copied: at 1e-4 s steps the
+            // layer's part of a source step is as large as the source's own.
+            let layer = &mut self.layer;
+            let previous = layer.previous_inputs.as_ref().unwrap_or(&layer.inputs);
+            let tlm = layer.tlm.then_some(layer.wave);
             return Ok(
-                match level.step(h, previous, inputs, self.layer.linear, tlm) {
+                match level.step(h, previous, &layer.inputs, layer.linear, tlm) {
                     Ok(()) => {
-                        self.layer.elapsed += h;
-                        self.layer.previous_inputs = Some(inputs);
+                        layer.elapsed += h;
+                        layer.previous_inputs = Some(layer.inputs);
                         StepOutcome::Completed
                     }
-                    Err(e) => StepOutcome::Discarded {
-                        last_successful_time: self.layer.start_time + self.layer.elapsed,
-                        message: e.to_string(),
-                    },
+                    Err(e) => Self::source_discarded(layer.start_time + layer.elapsed, e),
                 },
             );
         }
+        self.step_full(h)
+    }
+
+    /// A step of the tooth-resolved model (apart, so that the source step above does not
+    /// carry this one's frame).
+    #[inline(never)]
+    fn step_full(&mut self, h: f64) -> Result<StepOutcome, FmiError> {
         let start_time = self.layer.start_time;
         let target = self.layer.elapsed + h;
         let (inputs, linear) = (self.layer.inputs, self.layer.linear);
@@ -147,6 +154,17 @@ impl PumpFmu {
                 Ok(StepOutcome::Completed)
             }
             Err(e) => Ok(discard(model, e.to_string())),
+        }
+    }
+
+    /// A source-level step refused by the source (its operating point left the table):
+    /// discarded at the time it started from.
+    #[cold]
+    #[inline(never)]
+    fn source_discarded(last_successful_time: f64, e: SourceError) -> StepOutcome {
+        StepOutcome::Discarded {
+            last_successful_time,
+            message: FmiError::Source(e).to_string(),
         }
     }
 
