@@ -331,7 +331,10 @@ impl Instance {
     /// the same step sizes in different orders.
     #[inline]
     fn at_time(current: f64, t: f64, h: f64) -> bool {
-        let tolerance = 1e-9 * t.abs().max(h).max(1e-3);
+        // `t.abs().max(h).max(1e-3)` for a finite `h` (a NaN `t` gives `h`), as plain
+        // comparisons: `f64::max` compiles to a NaN-aware sequence of masks.
+        let larger = |a: f64, b: f64| if a > b { a } else { b };
+        let tolerance = 1e-9 * larger(larger(t.abs(), h), 1e-3);
         current.abs() < f64::INFINITY && (current - t).abs() <= tolerance
     }
 

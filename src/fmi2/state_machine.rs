@@ -140,7 +140,7 @@ macro_rules! functions {
             }
 
             /// The states in which it may be called ([`mask`]).
-            #[inline]
+            #[inline(always)]
             pub const fn mask(self) -> u32 {
                 match self {
                     $(Function::$id => mask::$mask),*

@@ -104,16 +104,12 @@ impl PumpFmu {
             let layer = &mut self.layer;
             let previous = layer.previous_inputs.as_ref().unwrap_or(&layer.inputs);
             let tlm = layer.tlm.then_some(layer.wave);
-            return Ok(
-                match level.step(h, previous, &layer.inputs, layer.linear, tlm) {
-                    Ok(()) => {
-                        layer.elapsed += h;
-                        layer.previous_inputs = Some(layer.inputs);
-                        StepOutcome::Completed
-                    }
-                    Err(e) => Self::source_discarded(layer.start_time + layer.elapsed, e),
-                },
-            );
+            if let Err(e) = level.step(h, previous, &layer.inputs, layer.linear, tlm) {
+                return Ok(Self::source_discarded(layer.start_time + layer.elapsed, e));
+            }
+            layer.elapsed += h;
+            layer.previous_inputs = Some(layer.inputs);
+            return Ok(StepOutcome::Completed);
         }
         self.step_full(h)
     }
