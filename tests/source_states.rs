@@ -9,9 +9,11 @@
 
 mod common;
 
+use common::log_capture::{assert_logged, capture_logs};
 use common::{first_difference, real_outputs};
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
+use fmi::fmi2::Fmi2Error;
 use fmi::traits::FmiStatus;
 use gearpump::fmu::package_pump_fmu_with_source;
 use gearpump::geometry::build_tables;
@@ -68,8 +70,13 @@ fn p_outlet(k: usize) -> f64 {
 
 /// An initialised instance at `fidelity = level`.
 fn started(imp: &Fmi2Import, name: &str, level: &str) -> InstanceCS {
+    started_until(imp, name, level, None)
+}
+
+/// The same with the experiment's stop time.
+fn started_until(imp: &Fmi2Import, name: &str, level: &str, stop: Option<f64>) -> InstanceCS {
     let mut inst = imp.instantiate_cs(name, false, true).unwrap();
-    inst.setup_experiment(None, 0.0, None).unwrap();
+    inst.setup_experiment(None, 0.0, stop).unwrap();
     inst.set_string(&[vr::FIDELITY], &[CString::new(level).unwrap()])
         .ok()
         .unwrap();
@@ -142,5 +149,75 @@ fn a_rollback_at_the_source_and_mean_levels_replays_bit_for_bit() {
                 "{level}: (step, outputs that differ) from bytes in a fresh instance, {back} back"
             );
         }
+    }
+}
+
+/// The FMI layer's checks at the source level, where a step and the reads of its outputs
+/// take the layer's fast path: every wrong call is still fmi2Error (a step the table cannot
+/// serve fmi2Discard) with its reason in the log, a refused step has no effect, and a read
+/// with an unknown value reference among known ones still delivers the known values.
+#[test]
+fn wrong_calls_at_the_source_level_are_refused_with_the_reason() {
+    capture_logs();
+    let imp: Fmi2Import = fmi::import::from_path(fmu()).unwrap();
+    let err = |r: Result<fmi::fmi2::Fmi2Res, Fmi2Error>| matches!(r, Err(Fmi2Error::Error));
+    for level in ["source", "mean"] {
+        let name = format!("{level}-wrong");
+        let mut inst = started_until(&imp, &name, level, Some(3.5 * H));
+        let mut reference = started(&imp, &format!("{level}-right"), level);
+        let refs = [vr::OUTLET_Q, vr::SHAFT_TAU];
+
+        // Step sizes, communication points, the stop time: refused, nothing stepped.
+        for (current, h, said) in [
+            (0.0, 0.0, "communicationStepSize = 0 must be finite and > 0"),
+            (0.0, -H, "communicationStepSize = -0.0001"),
+            (0.0, f64::NAN, "communicationStepSize = NaN"),
+            (0.0, f64::INFINITY, "communicationStepSize = inf"),
+            (
+                1.0,
+                H,
+                "currentCommunicationPoint = 1 differs from the FMU's time 0",
+            ),
+            (f64::NAN, H, "currentCommunicationPoint = NaN differs"),
+            (0.0, 4.0 * H, "past stopTime = 0.00035"),
+        ] {
+            assert!(err(inst.do_step(current, h, true)), "{level}: {said}");
+            assert_logged(&name, &["fmi2DoStep", said]);
+        }
+        for k in 0..3 {
+            inst.do_step(k as f64 * H, H, true).unwrap();
+            reference.do_step(k as f64 * H, H, true).unwrap();
+        }
+        let (mut y, mut y_ref) = ([0.0; 2], [0.0; 2]);
+        inst.get_real(&refs, &mut y).unwrap();
+        reference.get_real(&refs, &mut y_ref).unwrap();
+        assert_eq!(
+            y.map(f64::to_bits),
+            y_ref.map(f64::to_bits),
+            "{level}: the refused steps changed the run"
+        );
+        assert!(y[0] > 0.0 && y[1] > 0.0, "{level}: {y:?}");
+
+        // An unknown value reference among the outputs: fmi2Error, the others read.
+        for (vrs, known) in [([vr::OUTLET_Q, 9999], 0), ([9999, vr::SHAFT_TAU], 1)] {
+            let mut v = [f64::NAN; 2];
+            assert!(err(inst.get_real(&vrs, &mut v)), "{level}: {vrs:?}");
+            assert_eq!(v[known].to_bits(), y[known].to_bits(), "{level}: {vrs:?}");
+            assert_logged(
+                &name,
+                &["fmi2GetReal", "unknown value reference 9999 of type Real"],
+            );
+        }
+
+        // A speed the table does not hold: the step is discarded, naming the range, and
+        // the instance then refuses to step.
+        inst.set_real(&[vr::SHAFT_W], &[1.2 * OMEGA]).unwrap();
+        assert!(matches!(
+            inst.do_step(3.0 * H, 0.5 * H, true),
+            Err(Fmi2Error::Discard)
+        ));
+        assert_logged(&name, &["fmi2DoStep", "discarded", "shaft.w", "range"]);
+        assert!(err(inst.do_step(3.0 * H, 0.5 * H, true)));
+        assert_logged(&name, &["fmi2DoStep", "not allowed in state StepFailed"]);
     }
 }
