@@ -285,10 +285,12 @@ impl Instance {
         }
     }
 
+    #[inline]
     pub fn do_step(&mut self, current: f64, h: f64) -> Status {
         self.do_step_as(Function::fmi2DoStep, current, h)
     }
 
+    #[inline(always)]
     pub fn do_step_as(&mut self, f: Function, current: f64, h: f64) -> Status {
         if let Err(s) = self.allowed(f) {
             return s;

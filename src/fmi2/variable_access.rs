@@ -73,6 +73,7 @@ impl Instance {
     /// [`Instance::get_each`], with `ready` the model's answer for values that are there to
     /// be read ([`FmuModel::ready_real`]): the leading values it answers are read through it
     /// (the same checks: the state, each value reference in the table), the rest by `get`.
+    #[inline]
     pub(crate) fn get_each_ready<T>(
         &mut self,
         function: Function,
@@ -171,6 +172,7 @@ impl Instance {
         status
     }
 
+    #[inline]
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Status {
         self.get_each_ready(
             Function::fmi2GetReal,
