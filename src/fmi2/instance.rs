@@ -325,6 +325,7 @@ impl Instance {
     /// finite `h`, NaN otherwise; every comparison with NaN is false): the compiler turns
     /// `is_finite() && h > 0.0` into some thirty integer instructions on the bits.
     #[inline]
+    #[allow(clippy::eq_op)]
     fn step_size_ok(h: f64) -> bool {
         h > 0.0 && h - h == 0.0
     }
