@@ -15,7 +15,7 @@ pub const SERIES: usize = 6;
 
 /// Lanes of a row: (re, im) of each series, a whole number of four-lane vectors.
 const LANES: usize = 2 * SERIES;
-const _: () = assert!(LANES % 4 == 0);
+const _: () = assert!(LANES.is_multiple_of(4));
 
 /// One harmonic's coefficients: (re, im) of each series.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

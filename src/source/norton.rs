@@ -546,9 +546,9 @@ impl NortonSource {
         let torque = mean_t + r[T];
         let p_filtered = p_avg + (st.p_filtered - p_avg) * c.lag;
         // A sum of finite values of the sizes of pressures and flows is finite, of any value
-        // that is not, not.
+        // that is not, not; and x * 0 is NaN for an infinite or NaN x only.
         let sum = p1 + p_avg + q_end + q_avg + torque + p_filtered;
-        if (sum - sum) != 0.0 {
+        if (sum * 0.0).is_nan() {
             return Err(Box::new(not_finite(h, st.time)));
         }
         // The new operating point must lie in the table too (it does when it stays in the
