@@ -114,6 +114,9 @@ pub struct Fluid {
     /// the starting guess of the inversion. Only a guess: Newton converges from any start,
     /// so the table never decides the answer.
     inverse_table: InverseTable,
+    /// The two states the fluid is between and how far (set by [`Fluid::set_thermal_span`],
+    /// cleared by every other move of the temperature).
+    span: Option<ThermalSpan>,
 }
 
 /// Uniform grid in s = ln (p - p_v) of the mixture's ln(specific volume), decreasing in s.
@@ -185,6 +188,17 @@ impl ThermalState {
     }
 }
 
+/// A fluid on its way between two thermal states within a step: the states at the step's
+/// ends and the fraction of the way done (the fluid's own state is
+/// `ends[0].between(&ends[1], fraction)`). What depends on the temperature smoothly and is
+/// costly (the boundary densities: a `ln_1p` and an `exp` each) can then be evaluated at
+/// the two ends once and read on the same straight line.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ThermalSpan {
+    pub ends: [ThermalState; 2],
+    pub fraction: f64,
+}
+
 /// The entrained air's volume per unit mixture volume at p_ref at one pressure, and -dv/dp
 /// of it: a function of the pressure alone (the polytropic law of the module docs).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -220,6 +234,7 @@ impl Fluid {
             temperature: t,
             law,
             inverse_table: InverseTable::default(),
+            span: None,
         };
         fluid.tabulate_guess();
         fluid
@@ -242,6 +257,7 @@ impl Fluid {
         self.mu_0 = self.law.viscosity(t);
         self.beta_0 = self.law.bulk_modulus(t);
         self.temperature = t;
+        self.span = None;
     }
 
     /// The temperature and the properties that follow it.
@@ -268,6 +284,24 @@ impl Fluid {
     /// Install a temperature and its properties (one of [`Fluid::thermal_state_at`], or
     /// [`ThermalState::between`] two of them).
     pub fn set_thermal_state(&mut self, s: ThermalState) {
+        self.install(s);
+        self.span = None;
+    }
+
+    /// Install the state a fraction `s` of the way between `ends` ([`ThermalState::between`])
+    /// and remember the span ([`Fluid::span`]).
+    pub fn set_thermal_span(&mut self, ends: [ThermalState; 2], s: f64) {
+        self.install(ends[0].between(&ends[1], s));
+        self.span = Some(ThermalSpan { ends, fraction: s });
+    }
+
+    /// The span the fluid is on, if [`Fluid::set_thermal_span`] put it there.
+    #[inline]
+    pub fn span(&self) -> Option<&ThermalSpan> {
+        self.span.as_ref()
+    }
+
+    fn install(&mut self, s: ThermalState) {
         self.temperature = s.temperature;
         self.rho_0 = s.rho_0;
         self.mu_0 = s.mu_0;
@@ -325,9 +359,11 @@ impl Fluid {
     /// `ln_1p` keeps ln(1 + x) to full relative precision, and for |x| < 1e-8
     /// the series ln(1 + x) / x = 1 - x/2 + x^2/3 (truncation error below x^3/4 < 1e-24)
     /// joins the exponential law K_l = 0 continuously instead of dividing by a vanishing K_l.
-    #[inline]
-    fn liquid_volume_ratio(&self, p: f64) -> (f64, f64) {
-        let u = (p - P_REF) / self.beta_0;
+    /// With the bulk modulus `beta_0` at p_ref given (the fluid's own, or that of one end of
+    /// a [`ThermalSpan`]).
+    #[inline(always)]
+    fn liquid_volume_ratio_at(&self, beta_0: f64, p: f64) -> (f64, f64) {
+        let u = (p - P_REF) / beta_0;
         // beta_l / beta_0 = 1 + K_l u, kept above 1e-3 (trial iterates far below p_ref).
         let x = (self.k_l * u).max(-0.999);
         let s = if x.abs() < 1e-8 {
@@ -337,7 +373,13 @@ impl Fluid {
         };
         let r = (-s).exp();
         // d/dp: -r / beta_l, beta_l = beta_0 (1 + K_l u) (= beta_0 for K_l = 0).
-        (r, -r / (self.beta_0 * (1.0 + x)))
+        (r, -r / (beta_0 * (1.0 + x)))
+    }
+
+    /// [`Fluid::liquid_volume_ratio_at`] at the fluid's own bulk modulus.
+    #[cfg(test)]
+    fn liquid_volume_ratio(&self, p: f64) -> (f64, f64) {
+        self.liquid_volume_ratio_at(self.beta_0, p)
     }
 
     /// Liquid mass per unit mixture volume at p_ref, m_l = rho_0 (1 - alpha_0) [kg/m3].
@@ -375,7 +417,13 @@ impl Fluid {
     /// [`Fluid::volumes`] with the air's part given (it is the same at every temperature).
     #[inline]
     fn volumes_with_air(&self, p: f64, air: AirVolume) -> Volumes {
-        let (lr, dlr) = self.liquid_volume_ratio(p);
+        self.volumes_with_air_at(&self.thermal_state(), p, air)
+    }
+
+    /// [`Fluid::volumes_with_air`] in thermal state `s` (its rho_0, beta_0 and T).
+    #[inline(always)]
+    fn volumes_with_air_at(&self, s: &ThermalState, p: f64, air: AirVolume) -> Volumes {
+        let (lr, dlr) = self.liquid_volume_ratio_at(s.beta_0, p);
         let a = self.alpha_0;
         let mut total = (1.0 - a) * lr;
         let mut derivative = (1.0 - a) * dlr;
@@ -391,8 +439,7 @@ impl Fluid {
             let (g, dg) = release_ramp(1.0 - pg / p_sat);
             if g > 0.0 {
                 // m_l f_0 g R T / p_g: released mass over the gas density p_g / (R T).
-                let c =
-                    self.liquid_mass() * self.gas_mass_fraction * GAS_CONSTANT * self.temperature;
+                let c = s.rho_0 * (1.0 - a) * self.gas_mass_fraction * GAS_CONSTANT * s.temperature;
                 released = c * g / pg;
                 total += released;
                 derivative -= c * (dg / (p_sat * pg) + g / (pg * pg));
@@ -416,8 +463,15 @@ impl Fluid {
     /// temperature keeps it), to the bit.
     #[inline]
     pub fn density_with_air(&self, p: f64, air: AirVolume) -> DensityState {
-        let v = self.volumes_with_air(p, air);
-        let mass = self.liquid_mass();
+        self.density_with_air_at(&self.thermal_state(), p, air)
+    }
+
+    /// [`Fluid::density_with_air`] in thermal state `s` instead of the fluid's own (the
+    /// ends of a [`ThermalSpan`]); the same as moving the fluid there first, to the bit.
+    #[inline]
+    pub fn density_with_air_at(&self, s: &ThermalState, p: f64, air: AirVolume) -> DensityState {
+        let v = self.volumes_with_air_at(s, p, air);
+        let mass = s.rho_0 * (1.0 - self.alpha_0);
         DensityState {
             rho: mass / v.total,
             drho_dp: -mass * v.derivative / (v.total * v.total),

@@ -378,9 +378,36 @@ impl PressureTable {
         Some(hermite(mix(i), mix(i + 1), t))
     }
 
+    /// [`PressureTable::blend_upper`] on the lower (released-gas) segment, whose grid is in
+    /// u = ln rho: p and dp/dx at the grid position x; None outside that segment, on an
+    /// interval either table does not answer, or for a gas-free liquid (below its boiling
+    /// point the pressure is p_v, not the interpolant).
+    #[inline]
+    pub(crate) fn blend_lower(&self, b: &Self, w: f64, x: f64) -> Option<(f64, f64)> {
+        if self.boiling.is_some() || b.boiling.is_some() {
+            return None;
+        }
+        let (a, b) = (&self.low, &b.low);
+        let (i, t) = a.locate(x)?;
+        if !(a.accurate[i] && b.accurate[i]) {
+            return None;
+        }
+        let mix = |k: usize| {
+            let ([pa, ma], [pb, mb]) = (a.nodes[k], b.nodes[k]);
+            [pa + w * (pb - pa), ma + w * (mb - ma)]
+        };
+        Some(hermite(mix(i), mix(i + 1), t))
+    }
+
     /// The upper segment's c0 and 1 / dc (a blend's grid position is (rho - c0) / dc).
     pub(crate) fn upper_grid(&self) -> (f64, f64) {
         (self.high.c0, self.high.inv_dc)
+    }
+
+    /// The lower segment's c0 and 1 / dc (a blend's grid position there is
+    /// (ln rho - c0) / dc).
+    pub(crate) fn lower_grid(&self) -> (f64, f64) {
+        (self.low.c0, self.low.inv_dc)
     }
 
     /// Share of the intervals of the upper (liquid-air) segment on which the interpolant

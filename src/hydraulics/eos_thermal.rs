@@ -25,8 +25,11 @@
 //! grid in reduced density rho / rho_0 (its densities are the start table's times
 //! rho_0(T_k) / rho_0(T_start)), so rho s_k falls at the same grid position x in each, and
 //! the blend is the Hermite interpolant of the blended nodes at x: one lookup's arithmetic
-//! with twice its loads (where either table's interval is not answered by its interpolant,
-//! the two tables' full answers are blended instead).
+//! with twice its loads. The same holds for the lower segment (released gas), whose grid is
+//! in ln rho: there every node's grid is the start table's shifted by ln(rho_0(T_k) /
+//! rho_0(T_start)), so x = (ln rho + ln s_0 - c0) / dc in each (one logarithm, as one
+//! table's lookup there needs). Where either table's interval is not answered by its
+//! interpolant, the two tables' full answers are blended instead.
 //!
 //! At the start temperature (w = 0, s = 1) the answer is the start table's to the bit: a run
 //! at a fixed temperature is the run without this module. The masses are the states, so a
@@ -57,6 +60,9 @@ pub struct ThermalEos {
     /// at temperature T is x = (rho rho_0(T_start) / rho_0(T) - c0) / dc in every node's.
     x0: f64,
     inv_dx: f64,
+    /// The same of the lower segment, in ln rho.
+    low_x0: f64,
+    low_inv_dx: f64,
     /// The nodes built so far, any order.
     nodes: Vec<Node>,
     /// The nodes below and above the current temperature (indices into `nodes`), and the
@@ -66,8 +72,9 @@ pub struct ThermalEos {
     weight: f64,
     /// s_k and s_k+1 at the current temperature.
     scale: [f64; 2],
-    /// rho_0(T_start) / rho_0(T) at the current temperature (s_0).
+    /// rho_0(T_start) / rho_0(T) at the current temperature (s_0), and its logarithm.
     reduce: f64,
+    ln_reduce: f64,
 }
 
 impl ThermalEos {
@@ -75,6 +82,7 @@ impl ThermalEos {
     pub fn new(fluid: &Fluid) -> Self {
         let table = PressureTable::shared(fluid);
         let (x0, inv_dx) = table.upper_grid();
+        let (low_x0, low_inv_dx) = table.lower_grid();
         let node = Node {
             index: 0,
             fluid: fluid.clone(),
@@ -84,12 +92,15 @@ impl ThermalEos {
             start: fluid.temperature,
             x0,
             inv_dx,
+            low_x0,
+            low_inv_dx,
             nodes: vec![node],
             lower: 0,
             upper: None,
             weight: 0.0,
             scale: [1.0, 1.0],
             reduce: 1.0,
+            ln_reduce: 0.0,
         }
     }
 
@@ -150,10 +161,12 @@ impl ThermalEos {
         let scale = |i: usize| self.nodes[i].fluid.rho_0 / fluid.rho_0;
         self.scale = [scale(self.lower), self.upper.map_or(1.0, scale)];
         self.reduce = scale(0);
+        self.ln_reduce = self.reduce.ln();
         if k == 0 && w == 0.0 {
             // Node 0 itself: the start table unscaled (s = 1 exactly).
             self.scale = [1.0, 1.0];
             self.reduce = 1.0;
+            self.ln_reduce = 0.0;
         }
     }
 
@@ -181,6 +194,32 @@ impl ThermalEos {
                         drho_dp: 1.0 / dpdrho,
                     },
                 );
+            }
+        }
+        self.blend_beyond_upper(lower, upper, rho)
+    }
+
+    /// The blend where the upper segment does not answer: the lower segment's one-lookup
+    /// blend (released gas, the suction side's chambers), else the full answers' blend.
+    #[cold]
+    #[inline(never)]
+    fn blend_beyond_upper(&self, lower: &Node, upper: &Node, rho: f64) -> (f64, DensityState) {
+        if rho * self.reduce < self.x0 {
+            // x = (ln rho + ln s_0 - c0) / dc of the lower segment (ln of rho <= 0 is not a
+            // number or -inf, which no interval takes).
+            let x = (rho.ln() + self.ln_reduce - self.low_x0) * self.low_inv_dx;
+            if let Some((p, dpdx)) = lower.table.blend_lower(&upper.table, self.weight, x) {
+                // d rho / dp = rho / (dp/du), dp/du = dp/dx / dc.
+                let dpdu = dpdx * self.low_inv_dx;
+                if dpdu > 0.0 {
+                    return (
+                        p,
+                        DensityState {
+                            rho,
+                            drho_dp: rho / dpdu,
+                        },
+                    );
+                }
             }
         }
         self.blend(lower, upper, rho)
@@ -245,6 +284,7 @@ mod tests {
             assert_eq!(a, exact_start.pressure_at_density(&base, rho).0);
         }
         let mut worst = 0.0f64;
+        let mut worst_gas = 0.0f64;
         for dt in [2.5, 5.0, 7.5, 12.5, -5.0] {
             let mut f = base.clone();
             f.set_temperature(base.temperature + dt);
@@ -279,8 +319,36 @@ mod tests {
                 );
                 worst = worst.max(error / p);
             }
+            // Released gas (the lower segment, in ln rho): the one-lookup blend there against
+            // the blend of both tables' full answers and the exact law.
+            for p_bar in [0.003, 0.02, 0.1, 0.2] {
+                let p = p_bar * 1e5;
+                let rho = exact.density(p).rho;
+                assert!(
+                    rho * law.reduce < law.x0,
+                    "{p_bar} bar is on the lower segment"
+                );
+                let (q, d) = law.pressure_at_density(rho);
+                let upper = &law.nodes[law.upper.unwrap()];
+                let (full, e) = law.blend(&law.nodes[law.lower], upper, rho);
+                let apart = (q - full).abs() / p;
+                let slopes = (d.drho_dp / e.drho_dp - 1.0).abs();
+                let error = (q - p).abs() / p;
+                eprintln!(
+                    "dT {dt} p {p_bar} bar: one lookup vs full {apart:.1e}, slopes {slopes:.1e}, \
+                     vs the law {error:.1e}"
+                );
+                assert!(apart <= 1e-12, "dT {dt} p {p_bar} bar: {q} vs {full}");
+                assert!(slopes < 1e-9, "dT {dt} p {p_bar} bar: slopes {slopes:e}");
+                worst_gas = worst_gas.max(error);
+            }
         }
         eprintln!("worst relative pressure error between nodes: {worst:.2e}");
+        eprintln!("with released gas: {worst_gas:.2e}");
+        // The blend's approximation of the gas's part (the weight interpolates the liquid's
+        // bulk modulus exactly, not the gas's p ~ T at a fixed density): within the 0.05 %
+        // of the module docs.
+        assert!(worst_gas < 5e-4, "released gas: {worst_gas:e}");
         // Each node was built once: 40, 50, 60 and 30 C.
         assert_eq!(law.nodes.len(), 4);
     }

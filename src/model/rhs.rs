@@ -2,7 +2,7 @@
 //! solver's closures share with the model.
 
 use super::inputs::{InputRamp, TemperatureRamp};
-use crate::fluid::ThermalState;
+use crate::fluid::{DensityState, ThermalState};
 use crate::hydraulics::outlet_tlm::OutletTlm;
 use crate::hydraulics::{FlowSummary, Network, Scratch};
 use std::sync::{Arc, Mutex};
@@ -55,6 +55,12 @@ pub(super) struct BoundaryRates {
     pub(super) mass_drain: f64,
     /// Pressure at the outlet interface [Pa].
     pub(super) p_outlet: f64,
+    /// The boundary densities of the evaluation, and d rho / dp at the outlet: the
+    /// Jacobian-vector products at its linearisation read them here (n of them per
+    /// Jacobian) instead of asking the memo again.
+    pub(super) rho_in: f64,
+    pub(super) rho_out: f64,
+    pub(super) drho_dp_out: f64,
 }
 
 pub(super) fn lock(shared: &Mutex<Shared>) -> std::sync::MutexGuard<'_, Shared> {
@@ -82,7 +88,8 @@ impl Shared {
     /// line in time from their values at the ramp's start to those at its end (the laws are
     /// evaluated there only, not at every evaluation), and the inverse equation of state at
     /// that state. The flow laws read the viscosity from the fluid, the boundary densities
-    /// are memoised with the temperature, and the volumes do not depend on it.
+    /// are memoised at the ramp's ends and read on the same line (`Scratch::boundary_density`
+    /// on the fluid's `ThermalSpan`), and the volumes do not depend on it.
     #[inline(always)]
     pub(super) fn follow_temperature(&mut self, t: f64) {
         let ramp = &self.temperature;
@@ -114,7 +121,7 @@ impl Shared {
         let network = Arc::make_mut(&mut self.network);
         network
             .fluid
-            .set_thermal_state(start.between(&end, ramp.fraction(t)));
+            .set_thermal_span([start, end], ramp.fraction(t));
         network.eos.set_temperature(&network.fluid);
     }
 
@@ -146,7 +153,6 @@ impl Shared {
         let inputs = self.ramp.at(t);
         let mut op = inputs.operating();
         let network = &self.network;
-        let fluid = &network.fluid;
         // With TLM the outlet pressure is the port volume's, from its mass.
         let port = self.tlm.map(|tlm| {
             let (p, d) = network.pressure_at_density(y[1 + n] / tlm.volume);
@@ -158,9 +164,10 @@ impl Shared {
         network.pressures_from_masses(&y[1..1 + n], &mut self.scratch, &mut self.pressure);
         let flows = network.mass_rates(&self.pressure, &op, &mut self.scratch, &mut dy[1..1 + n]);
         dy[0] = inputs.omega;
-        // The boundary densities memoised by mass_rates at these pressures.
-        let rho_out = self.scratch.boundary_density(fluid, 1, op.p_outlet).rho;
-        let rho_in = self.scratch.boundary_density(fluid, 0, inputs.p_inlet).rho;
+        // The boundary densities mass_rates found at these pressures.
+        let outlet = self.scratch.boundary_state(1);
+        let rho_out = outlet.rho;
+        let rho_in = self.scratch.boundary_state(0).rho;
         let (delivery, mass_out) = match port {
             Some((tlm, p, d)) => {
                 let (q_line, mass_line, port_rate) = tlm.rates(p, d, flows.mass_to_outlet);
@@ -176,6 +183,9 @@ impl Shared {
             mass_in: flows.mass_from_inlet,
             mass_drain: flows.mass_to_drain,
             p_outlet: op.p_outlet,
+            rho_in,
+            rho_out,
+            drho_dp_out: outlet.drho_dp,
         };
         let b = &self.boundary;
         dy[q0..q0 + 5].copy_from_slice(&[
@@ -206,19 +216,20 @@ impl Shared {
             dy.resize(y.len(), 0.0);
             self.evaluate(y, t, &mut dy);
             self.dy_buffer = dy;
-        } else {
-            // The boundary densities below at the linearisation's temperature (a call of
-            // `pressures` at another time may have moved the network since).
-            self.follow_temperature(t);
         }
+        // Everything below is the linearisation's (its scratch and its boundary densities),
+        // whatever temperature a call of `pressures` at another time left the network at.
         out[0] = 0.0;
         let q0 = self.quadrature_start();
-        let fluid = &self.network.fluid;
+        let rates = self.boundary;
         // With TLM: the outlet pressure moves with the port mass, dp = dm / (rho' V).
         let port = match self.tlm {
             Some(tlm) => {
-                let p = self.boundary.p_outlet;
-                let d = self.scratch.boundary_density(fluid, 1, p);
+                let p = rates.p_outlet;
+                let d = DensityState {
+                    rho: rates.rho_out,
+                    drho_dp: rates.drho_dp_out,
+                };
                 Some((tlm, p, d, tlm.pressure_change(v[1 + n], d)))
             }
             None => None,
@@ -230,8 +241,7 @@ impl Shared {
             &mut out[1..1 + n],
             outlet_dp,
         );
-        let inputs = self.ramp.at(t);
-        let rho_in = self.scratch.boundary_density(fluid, 0, inputs.p_inlet).rho;
+        let rho_in = rates.rho_in;
         // The quadrature rows, so that the linear invariant (mass) holds for every Newton
         // iterate, not only at convergence.
         let (delivery, mass_out) = match port {
@@ -240,10 +250,7 @@ impl Shared {
                 out[1 + n] = dport_rate;
                 (dq_line, dm_line)
             }
-            None => (
-                b[0] / self.scratch.boundary_density(fluid, 1, inputs.p_outlet).rho,
-                b[0],
-            ),
+            None => (b[0] / rates.rho_out, b[0]),
         };
         out[q0..q0 + 5].copy_from_slice(&[delivery, b[1] / rho_in, mass_out, b[1], b[2]]);
     }

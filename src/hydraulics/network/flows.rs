@@ -144,10 +144,11 @@ impl Network {
         let mut flows = FlowSummary::default();
         let boundary = [op.p_inlet, op.p_outlet, self.drain_pressure];
         for (slot, &pb) in boundary.iter().enumerate() {
-            let rho = scratch.boundary_density(&self.fluid, slot, pb).rho;
+            let d = scratch.boundary_density(&self.fluid, slot, pb);
+            scratch.boundary_state[slot] = d;
             scratch.ext[n + slot] = NodeState {
                 p: pb,
-                rho,
+                rho: d.rho,
                 net: 0.0,
             };
         }

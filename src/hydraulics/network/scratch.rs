@@ -4,7 +4,7 @@
 
 use super::flows::{NodeState, OpenConnection};
 use super::Network;
-use crate::fluid::{AirVolume, DensityState, Fluid};
+use crate::fluid::{AirVolume, DensityState, Fluid, ThermalSpan};
 
 /// Scratch space reused by every evaluation (no allocation in the right-hand side).
 #[derive(Debug, Clone)]
@@ -45,8 +45,11 @@ pub struct Scratch {
     /// temperatures they were last evaluated at: the boundary pressures change only with the
     /// inputs, and the density law costs a `powf`, an `exp` and a `ln_1p`; and the entrained
     /// air's part at that pressure (the `powf`), which does not change with the temperature
-    /// (a warm-up moves the temperature at every evaluation).
+    /// (a warm-up moves the temperature at every evaluation); on a [`ThermalSpan`] the
+    /// densities at its two ends.
     pub(super) boundary_density: [BoundaryDensity; 3],
+    /// The boundary densities of the last [`Network::mass_rates`] (inlet, outlet, drain).
+    pub(super) boundary_state: [DensityState; 3],
 }
 
 /// A memoised boundary density, see [`Scratch::boundary_density`].
@@ -58,6 +61,9 @@ pub(crate) struct BoundaryDensity {
     /// p of `air`.
     air_at: f64,
     air: AirVolume,
+    /// (p, T at both ends) of `ends`: the densities at the ends of a [`ThermalSpan`].
+    ends_key: [f64; 3],
+    ends: [DensityState; 2],
 }
 
 impl Default for BoundaryDensity {
@@ -73,20 +79,40 @@ impl Default for BoundaryDensity {
                 volume: f64::NAN,
                 derivative: f64::NAN,
             },
+            ends_key: [f64::NAN; 3],
+            ends: [DensityState {
+                rho: f64::NAN,
+                drho_dp: f64::NAN,
+            }; 2],
         }
     }
 }
 
 impl Scratch {
+    /// The density of boundary `slot` (0 inlet, 1 outlet, 2 drain) at the last
+    /// [`Network::mass_rates`] in this scratch: [`Scratch::boundary_density`] at its
+    /// boundary pressures, without asking again.
+    #[inline]
+    pub fn boundary_state(&self, slot: usize) -> DensityState {
+        self.boundary_state[slot]
+    }
+
     /// Forget the memoised boundary densities.
     pub fn forget_boundary_densities(&mut self) {
         self.boundary_density = Default::default();
     }
 
     /// Density of boundary `slot` (0 inlet, 1 outlet, 2 drain) at pressure `p`, memoised
-    /// with the fluid's temperature (which a warm-up moves at every evaluation).
+    /// with the fluid's temperature. A warm-up moves the temperature at every evaluation,
+    /// on a [`ThermalSpan`] over each step: there the densities at the span's two ends are
+    /// memoised and the answer is read on the straight line between them, as the fluid's
+    /// own rho_0 and beta_0 are (within 1e-12 of the law over the 3 mK of a step of a
+    /// 30 K/s warm-up: the law's curvature in T is that of rho_0's thermal expansion).
     #[inline]
     pub fn boundary_density(&mut self, fluid: &Fluid, slot: usize, p: f64) -> DensityState {
+        if let Some(span) = fluid.span() {
+            return self.boundary_density_on_span(fluid, span, slot, p);
+        }
         let b = &mut self.boundary_density[slot];
         let now = [p, fluid.temperature];
         if b.key != now {
@@ -98,6 +124,40 @@ impl Scratch {
             b.density = fluid.density_with_air(p, b.air);
         }
         b.density
+    }
+
+    /// [`Scratch::boundary_density`] on a span.
+    #[inline(never)]
+    fn boundary_density_on_span(
+        &mut self,
+        fluid: &Fluid,
+        span: &ThermalSpan,
+        slot: usize,
+        p: f64,
+    ) -> DensityState {
+        let b = &mut self.boundary_density[slot];
+        let [a, z] = &span.ends;
+        let now = [p, a.temperature, z.temperature];
+        if b.ends_key != now {
+            if b.air_at != p {
+                b.air_at = p;
+                b.air = fluid.air_volume(p);
+            }
+            b.ends_key = now;
+            b.ends = [a, z].map(|s| fluid.density_with_air_at(s, p, b.air));
+        }
+        let s = span.fraction;
+        let [d0, d1] = b.ends;
+        if s <= 0.0 {
+            return d0;
+        }
+        if s >= 1.0 {
+            return d1;
+        }
+        DensityState {
+            rho: d0.rho + s * (d1.rho - d0.rho),
+            drho_dp: d0.drho_dp + s * (d1.drho_dp - d0.drho_dp),
+        }
     }
 }
 
@@ -124,6 +184,10 @@ impl Network {
             incidence_built: false,
             ext: vec![NodeState::default(); n + 3],
             boundary_density: Default::default(),
+            boundary_state: [DensityState {
+                rho: f64::NAN,
+                drho_dp: f64::NAN,
+            }; 3],
         }
     }
 }
