@@ -378,6 +378,21 @@ impl PressureTable {
         Some(hermite(mix(i), mix(i + 1), t))
     }
 
+    /// The upper segments of this table and `b` (on the same grid), for
+    /// [`UpperPair::blend`] over many densities: the loop's invariants (the node and flag
+    /// slices, their lengths) taken out of it.
+    #[inline]
+    pub(crate) fn upper_pair<'a>(&'a self, b: &'a Self) -> UpperPair<'a> {
+        let intervals = self.high.accurate.len();
+        UpperPair {
+            a: &self.high.nodes[..=intervals],
+            b: &b.high.nodes[..=intervals],
+            a_ok: &self.high.accurate[..intervals],
+            b_ok: &b.high.accurate[..intervals],
+            x_max: self.high.x_max,
+        }
+    }
+
     /// [`PressureTable::blend_upper`] on the lower (released-gas) segment, whose grid is in
     /// u = ln rho: p and dp/dx at the grid position x; None outside that segment, on an
     /// interval either table does not answer, or for a gas-free liquid (below its boiling
@@ -529,6 +544,35 @@ impl PressureTable {
             }
         }
         None
+    }
+}
+
+/// See [`PressureTable::upper_pair`].
+pub(crate) struct UpperPair<'a> {
+    a: &'a [[f64; 2]],
+    b: &'a [[f64; 2]],
+    a_ok: &'a [bool],
+    b_ok: &'a [bool],
+    x_max: f64,
+}
+
+impl UpperPair<'_> {
+    /// [`PressureTable::blend_upper`] (the same operations, so the same bits).
+    #[inline(always)]
+    pub(crate) fn blend(&self, w: f64, x: f64) -> Option<(f64, f64)> {
+        if !(x >= 0.0 && x <= self.x_max) {
+            return None;
+        }
+        let i = (x as i64 as usize).min(self.a_ok.len() - 1);
+        let t = x - i as i64 as f64;
+        if !(self.a_ok[i] && self.b_ok[i]) {
+            return None;
+        }
+        let mix = |k: usize| {
+            let ([pa, ma], [pb, mb]) = (self.a[k], self.b[k]);
+            [pa + w * (pb - pa), ma + w * (mb - ma)]
+        };
+        Some(hermite(mix(i), mix(i + 1), t))
     }
 }
 

@@ -225,6 +225,57 @@ impl ThermalEos {
         self.blend(lower, upper, rho)
     }
 
+    /// Whether the temperature is between two nodes (then [`ThermalEos::blended_pressures`]).
+    #[inline(always)]
+    pub fn is_blended(&self) -> bool {
+        self.upper.is_some()
+    }
+
+    /// Between two nodes: the pressure, density and d rho / dp at the density m / V of
+    /// every chamber, as [`ThermalEos::pressure_at_density`] gives them (the same operations),
+    /// with what does not change from chamber to chamber taken out of the loop. At a node
+    /// (not [`ThermalEos::is_blended`]) the single table's lookup is the loop; this one
+    /// then does the same through `pressure_at_density`.
+    #[inline(never)]
+    pub fn blended_pressures(
+        &self,
+        masses: &[f64],
+        volumes: &[f64],
+        pressure: &mut [f64],
+        rho: &mut [f64],
+        drho: &mut [f64],
+    ) {
+        let Some(upper) = self.upper else {
+            let chambers = masses.iter().zip(volumes).zip(pressure.iter_mut());
+            for (((m, v), p), (rho, drho)) in chambers.zip(rho.iter_mut().zip(drho.iter_mut())) {
+                let d;
+                (*p, d) = self.pressure_at_density(m / v);
+                (*rho, *drho) = (d.rho, d.drho_dp);
+            }
+            return;
+        };
+        let (lower, upper) = (&self.nodes[self.lower], &self.nodes[upper]);
+        let pair = lower.table.upper_pair(&upper.table);
+        let (w, reduce, x0, inv_dx) = (self.weight, self.reduce, self.x0, self.inv_dx);
+        let slope = inv_dx * reduce;
+        let chambers = masses.iter().zip(volumes).zip(pressure.iter_mut());
+        for (((m, v), p), (rho, drho)) in chambers.zip(rho.iter_mut().zip(drho.iter_mut())) {
+            let r = m / v;
+            let x = (r * reduce - x0) * inv_dx;
+            let blended = pair.blend(w, x).and_then(|(q, dpdx)| {
+                let dpdrho = dpdx * slope;
+                (dpdrho > 0.0).then_some((q, 1.0 / dpdrho))
+            });
+            (*p, *rho, *drho) = match blended {
+                Some((q, d)) => (q, r, d),
+                None => {
+                    let (q, d) = self.blend_beyond_upper(lower, upper, r);
+                    (q, d.rho, d.drho_dp)
+                }
+            };
+        }
+    }
+
     /// Node `node`'s pressure at rho s and the state at rho (d rho / dp = (dp/d rho)^-1 with
     /// dp/d rho = s dp_k / d rho').
     fn scaled(node: &Node, rho: f64, s: f64) -> (f64, DensityState) {

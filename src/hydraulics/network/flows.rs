@@ -121,6 +121,11 @@ impl Network {
         let n = self.chambers();
         assert!(masses.len() >= n && pressure.len() >= n);
         let (rho, drho) = (&mut scratch.rho, &mut scratch.drho);
+        if self.eos.is_blended() {
+            // Between two node temperatures of the equation of state (a warm-up): its loop.
+            let volumes = &scratch.volume;
+            return (self.eos).blended_pressures(masses, volumes, pressure, rho, drho);
+        }
         let chambers = masses.iter().zip(&scratch.volume).zip(pressure.iter_mut());
         for (((m, v), p), (rho, drho)) in chambers.zip(rho.iter_mut().zip(drho.iter_mut())) {
             let d;
