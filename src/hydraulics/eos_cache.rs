@@ -123,8 +123,11 @@ fn decode(bytes: &[u8]) -> Option<TableContent> {
             return None;
         }
         let raw = take(n.checked_mul(16)?)?;
-        let value = |k: usize| f64::from_le_bytes(raw[8 * k..8 * k + 8].try_into().unwrap());
-        let nodes = (0..n).map(|i| [value(2 * i), value(2 * i + 1)]).collect();
+        let value = |b: &[u8]| f64::from_le_bytes(b.try_into().unwrap());
+        let nodes = raw
+            .chunks_exact(16)
+            .map(|c| [value(&c[..8]), value(&c[8..])])
+            .collect();
         let flags = take(n - 1)?.iter().map(|&b| b == 1).collect();
         Some((nodes, flags))
     };

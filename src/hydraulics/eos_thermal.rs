@@ -27,7 +27,7 @@
 //! the blend is the Hermite interpolant of the blended nodes at x: one lookup's arithmetic
 //! with twice its loads. The same holds for the lower segment (released gas), whose grid is
 //! in ln rho: there every node's grid is the start table's shifted by ln(rho_0(T_k) /
-//! rho_0(T_start)), so x = (ln rho + ln s_0 - c0) / dc in each (one logarithm, as one
+//! rho_0(T_start)), so x = (ln (rho s_0) - c0) / dc in each (one logarithm, as one
 //! table's lookup there needs). Where either table's interval is not answered by its
 //! interpolant, the two tables' full answers are blended instead.
 //!
@@ -72,9 +72,8 @@ pub struct ThermalEos {
     weight: f64,
     /// s_k and s_k+1 at the current temperature.
     scale: [f64; 2],
-    /// rho_0(T_start) / rho_0(T) at the current temperature (s_0), and its logarithm.
+    /// rho_0(T_start) / rho_0(T) at the current temperature (s_0).
     reduce: f64,
-    ln_reduce: f64,
 }
 
 impl ThermalEos {
@@ -100,7 +99,6 @@ impl ThermalEos {
             weight: 0.0,
             scale: [1.0, 1.0],
             reduce: 1.0,
-            ln_reduce: 0.0,
         }
     }
 
@@ -139,8 +137,13 @@ impl ThermalEos {
         let k = x.floor();
         let w = x - k;
         let k = k as i32;
-        self.lower = self.node(fluid, k);
-        self.upper = (w > 0.0).then(|| self.node(fluid, k + 1));
+        // Within the interval of the last call (a warm-up moves at every evaluation, by
+        // some 1e-5 of the node spacing): the same nodes.
+        let same = w > 0.0 && self.upper.is_some() && self.nodes[self.lower].index == k;
+        if !same {
+            self.lower = self.node(fluid, k);
+            self.upper = (w > 0.0).then(|| self.node(fluid, k + 1));
+        }
         // The weight that interpolates the bulk modulus exactly: the liquid's p(rho) at a
         // fixed rho / rho_0 is linear in beta_0 (p = beta_0 ((rho / rho_0)^K - 1) / K), so
         // the liquid law is then exact between nodes, not only its thermal expansion.
@@ -161,12 +164,10 @@ impl ThermalEos {
         let scale = |i: usize| self.nodes[i].fluid.rho_0 / fluid.rho_0;
         self.scale = [scale(self.lower), self.upper.map_or(1.0, scale)];
         self.reduce = scale(0);
-        self.ln_reduce = self.reduce.ln();
         if k == 0 && w == 0.0 {
             // Node 0 itself: the start table unscaled (s = 1 exactly).
             self.scale = [1.0, 1.0];
             self.reduce = 1.0;
-            self.ln_reduce = 0.0;
         }
     }
 
@@ -204,10 +205,11 @@ impl ThermalEos {
     #[cold]
     #[inline(never)]
     fn blend_beyond_upper(&self, lower: &Node, upper: &Node, rho: f64) -> (f64, DensityState) {
-        if rho * self.reduce < self.x0 {
-            // x = (ln rho + ln s_0 - c0) / dc of the lower segment (ln of rho <= 0 is not a
+        let reduced = rho * self.reduce;
+        if reduced < self.x0 {
+            // x = (ln (rho s_0) - c0) / dc of the lower segment (ln of rho <= 0 is not a
             // number or -inf, which no interval takes).
-            let x = (rho.ln() + self.ln_reduce - self.low_x0) * self.low_inv_dx;
+            let x = (reduced.ln() - self.low_x0) * self.low_inv_dx;
             if let Some((p, dpdx)) = lower.table.blend_lower(&upper.table, self.weight, x) {
                 // d rho / dp = rho / (dp/du), dp/du = dp/dx / dc.
                 let dpdu = dpdx * self.low_inv_dx;

@@ -1,6 +1,7 @@
 //! Parameters of a simulation, the inputs at an instant and their ramps over a step, and
 //! the calls that set them.
 
+use super::rhs::thermal_ends;
 use super::{lock, ModelError, PumpModel};
 use crate::hydraulics::Operating;
 use crate::mechanics::micromotion::MicromotionMode;
@@ -351,7 +352,8 @@ impl PumpModel {
     pub fn ramp_temperature(&mut self, end: f64, t_end: f64) -> Result<(), ModelError> {
         check_temperature(end)?;
         let now = self.time();
-        let mut s = lock(&self.shared);
+        let mut guard = lock(&self.shared);
+        let s = &mut *guard;
         if s.temperature.t1 <= now && s.temperature.end == end {
             // Held at `end` already: nothing changes (a run at a fixed temperature).
             return Ok(());
@@ -362,10 +364,14 @@ impl PumpModel {
             start: s.temperature.at(now),
             end,
         };
-        drop(s);
+        let [_, end_state] = thermal_ends(&mut s.thermal_ends, s.temperature, &self.network.fluid);
+        drop(guard);
         // The model's own network (outputs, loads, the revolution's samples) is at the
-        // temperature the step ends at; the solver's follows the ramp.
-        self.move_network_to(end);
+        // temperature the step ends at (the laws' state there, as `move_network_to` gives
+        // it); the solver's follows the ramp.
+        if end != self.network.fluid.temperature {
+            Arc::make_mut(&mut self.network).set_thermal_state(end_state);
+        }
         Ok(())
     }
 

@@ -4,7 +4,7 @@
 
 use super::super::leakage::tip_leakage;
 use super::{FlowSummary, Kind, Network, Operating, Scratch};
-use crate::fluid::DensityState;
+use crate::fluid::{DensityState, ThermalState};
 use crate::geometry::PeriodicTable;
 
 /// A connection that can carry flow at the shaft angle of the scratch it is in: its ends
@@ -106,6 +106,16 @@ impl Network {
             return;
         }
         self.fluid.set_temperature(t);
+        self.eos.set_temperature(&self.fluid);
+    }
+
+    /// [`Network::set_temperature`] with the fluid's state at that temperature given (by
+    /// [`crate::fluid::Fluid::thermal_state_at`], so the same bits).
+    pub fn set_thermal_state(&mut self, s: ThermalState) {
+        if s.temperature == self.fluid.temperature {
+            return;
+        }
+        self.fluid.set_thermal_state(s);
         self.eos.set_temperature(&self.fluid);
     }
 

@@ -127,7 +127,7 @@ impl Scratch {
     }
 
     /// [`Scratch::boundary_density`] on a span.
-    #[inline(never)]
+    #[inline]
     fn boundary_density_on_span(
         &mut self,
         fluid: &Fluid,
@@ -143,8 +143,15 @@ impl Scratch {
                 b.air_at = p;
                 b.air = fluid.air_volume(p);
             }
+            // A span that starts where the last one ended (the next step of a warm-up)
+            // starts at that one's end density (a pure function of p and T: the same bits).
+            let start = if b.ends_key[0] == p && b.ends_key[2] == a.temperature {
+                b.ends[1]
+            } else {
+                fluid.density_with_air_at(a, p, b.air)
+            };
             b.ends_key = now;
-            b.ends = [a, z].map(|s| fluid.density_with_air_at(s, p, b.air));
+            b.ends = [start, fluid.density_with_air_at(z, p, b.air)];
         }
         let s = span.fraction;
         let [d0, d1] = b.ends;
