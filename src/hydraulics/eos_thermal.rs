@@ -25,8 +25,11 @@
 //! grid in reduced density rho / rho_0 (its densities are the start table's times
 //! rho_0(T_k) / rho_0(T_start)), so rho s_k falls at the same grid position x in each, and
 //! the blend is the Hermite interpolant of the blended nodes at x: one lookup's arithmetic
-//! with twice its loads (where either table's interval is not answered by its interpolant,
-//! the two tables' full answers are blended instead).
+//! with twice its loads. The same holds for the lower segment (released gas), whose grid is
+//! in ln rho: there every node's grid is the start table's shifted by ln(rho_0(T_k) /
+//! rho_0(T_start)), so x = (ln (rho s_0) - c0) / dc in each (one logarithm, as one
+//! table's lookup there needs). Where either table's interval is not answered by its
+//! interpolant, the two tables' full answers are blended instead.
 //!
 //! At the start temperature (w = 0, s = 1) the answer is the start table's to the bit: a run
 //! at a fixed temperature is the run without this module. The masses are the states, so a
@@ -57,6 +60,9 @@ pub struct ThermalEos {
     /// at temperature T is x = (rho rho_0(T_start) / rho_0(T) - c0) / dc in every node's.
     x0: f64,
     inv_dx: f64,
+    /// The same of the lower segment, in ln rho.
+    low_x0: f64,
+    low_inv_dx: f64,
     /// The nodes built so far, any order.
     nodes: Vec<Node>,
     /// The nodes below and above the current temperature (indices into `nodes`), and the
@@ -75,6 +81,7 @@ impl ThermalEos {
     pub fn new(fluid: &Fluid) -> Self {
         let table = PressureTable::shared(fluid);
         let (x0, inv_dx) = table.upper_grid();
+        let (low_x0, low_inv_dx) = table.lower_grid();
         let node = Node {
             index: 0,
             fluid: fluid.clone(),
@@ -84,6 +91,8 @@ impl ThermalEos {
             start: fluid.temperature,
             x0,
             inv_dx,
+            low_x0,
+            low_inv_dx,
             nodes: vec![node],
             lower: 0,
             upper: None,
@@ -128,8 +137,13 @@ impl ThermalEos {
         let k = x.floor();
         let w = x - k;
         let k = k as i32;
-        self.lower = self.node(fluid, k);
-        self.upper = (w > 0.0).then(|| self.node(fluid, k + 1));
+        // Within the interval of the last call (a warm-up moves at every evaluation, by
+        // some 1e-5 of the node spacing): the same nodes.
+        let same = w > 0.0 && self.upper.is_some() && self.nodes[self.lower].index == k;
+        if !same {
+            self.lower = self.node(fluid, k);
+            self.upper = (w > 0.0).then(|| self.node(fluid, k + 1));
+        }
         // The weight that interpolates the bulk modulus exactly: the liquid's p(rho) at a
         // fixed rho / rho_0 is linear in beta_0 (p = beta_0 ((rho / rho_0)^K - 1) / K), so
         // the liquid law is then exact between nodes, not only its thermal expansion.
@@ -183,7 +197,85 @@ impl ThermalEos {
                 );
             }
         }
+        self.blend_beyond_upper(lower, upper, rho)
+    }
+
+    /// The blend where the upper segment does not answer: the lower segment's one-lookup
+    /// blend (released gas, the suction side's chambers), else the full answers' blend.
+    #[cold]
+    #[inline(never)]
+    fn blend_beyond_upper(&self, lower: &Node, upper: &Node, rho: f64) -> (f64, DensityState) {
+        let reduced = rho * self.reduce;
+        if reduced < self.x0 {
+            // x = (ln (rho s_0) - c0) / dc of the lower segment (ln of rho <= 0 is not a
+            // number or -inf, which no interval takes).
+            let x = (reduced.ln() - self.low_x0) * self.low_inv_dx;
+            if let Some((p, dpdx)) = lower.table.blend_lower(&upper.table, self.weight, x) {
+                // d rho / dp = rho / (dp/du), dp/du = dp/dx / dc.
+                let dpdu = dpdx * self.low_inv_dx;
+                if dpdu > 0.0 {
+                    return (
+                        p,
+                        DensityState {
+                            rho,
+                            drho_dp: rho / dpdu,
+                        },
+                    );
+                }
+            }
+        }
         self.blend(lower, upper, rho)
+    }
+
+    /// Whether the temperature is between two nodes (then [`ThermalEos::blended_pressures`]).
+    #[inline(always)]
+    pub fn is_blended(&self) -> bool {
+        self.upper.is_some()
+    }
+
+    /// Between two nodes: the pressure, density and d rho / dp at the density m / V of
+    /// every chamber, as [`ThermalEos::pressure_at_density`] gives them (the same operations),
+    /// with what does not change from chamber to chamber taken out of the loop. At a node
+    /// (not [`ThermalEos::is_blended`]) the single table's lookup is the loop; this one
+    /// then does the same through `pressure_at_density`.
+    #[inline(never)]
+    pub fn blended_pressures(
+        &self,
+        masses: &[f64],
+        volumes: &[f64],
+        pressure: &mut [f64],
+        rho: &mut [f64],
+        drho: &mut [f64],
+    ) {
+        let Some(upper) = self.upper else {
+            let chambers = masses.iter().zip(volumes).zip(pressure.iter_mut());
+            for (((m, v), p), (rho, drho)) in chambers.zip(rho.iter_mut().zip(drho.iter_mut())) {
+                let d;
+                (*p, d) = self.pressure_at_density(m / v);
+                (*rho, *drho) = (d.rho, d.drho_dp);
+            }
+            return;
+        };
+        let (lower, upper) = (&self.nodes[self.lower], &self.nodes[upper]);
+        let pair = lower.table.upper_pair(&upper.table);
+        let (w, reduce, x0, inv_dx) = (self.weight, self.reduce, self.x0, self.inv_dx);
+        let slope = inv_dx * reduce;
+        let chambers = masses.iter().zip(volumes).zip(pressure.iter_mut());
+        for (((m, v), p), (rho, drho)) in chambers.zip(rho.iter_mut().zip(drho.iter_mut())) {
+            let r = m / v;
+            let x = (r * reduce - x0) * inv_dx;
+            let blended = pair.blend(w, x).and_then(|(q, dpdx)| {
+                let dpdrho = dpdx * slope;
+                (dpdrho > 0.0).then_some((q, 1.0 / dpdrho))
+            });
+            (*p, *rho, *drho) = match blended {
+                Some((q, d)) => (q, r, d),
+                None => {
+                    let (q, d) = self.blend_beyond_upper(lower, upper, r);
+                    (q, d.rho, d.drho_dp)
+                }
+            };
+        }
     }
 
     /// Node `node`'s pressure at rho s and the state at rho (d rho / dp = (dp/d rho)^-1 with
@@ -245,6 +337,7 @@ mod tests {
             assert_eq!(a, exact_start.pressure_at_density(&base, rho).0);
         }
         let mut worst = 0.0f64;
+        let mut worst_gas = 0.0f64;
         for dt in [2.5, 5.0, 7.5, 12.5, -5.0] {
             let mut f = base.clone();
             f.set_temperature(base.temperature + dt);
@@ -279,8 +372,36 @@ mod tests {
                 );
                 worst = worst.max(error / p);
             }
+            // Released gas (the lower segment, in ln rho): the one-lookup blend there against
+            // the blend of both tables' full answers and the exact law.
+            for p_bar in [0.003, 0.02, 0.1, 0.2] {
+                let p = p_bar * 1e5;
+                let rho = exact.density(p).rho;
+                assert!(
+                    rho * law.reduce < law.x0,
+                    "{p_bar} bar is on the lower segment"
+                );
+                let (q, d) = law.pressure_at_density(rho);
+                let upper = &law.nodes[law.upper.unwrap()];
+                let (full, e) = law.blend(&law.nodes[law.lower], upper, rho);
+                let apart = (q - full).abs() / p;
+                let slopes = (d.drho_dp / e.drho_dp - 1.0).abs();
+                let error = (q - p).abs() / p;
+                eprintln!(
+                    "dT {dt} p {p_bar} bar: one lookup vs full {apart:.1e}, slopes {slopes:.1e}, \
+                     vs the law {error:.1e}"
+                );
+                assert!(apart <= 1e-12, "dT {dt} p {p_bar} bar: {q} vs {full}");
+                assert!(slopes < 1e-9, "dT {dt} p {p_bar} bar: slopes {slopes:e}");
+                worst_gas = worst_gas.max(error);
+            }
         }
         eprintln!("worst relative pressure error between nodes: {worst:.2e}");
+        eprintln!("with released gas: {worst_gas:.2e}");
+        // The blend's approximation of the gas's part (the weight interpolates the liquid's
+        // bulk modulus exactly, not the gas's p ~ T at a fixed density): within the 0.05 %
+        // of the module docs.
+        assert!(worst_gas < 5e-4, "released gas: {worst_gas:e}");
         // Each node was built once: 40, 50, 60 and 30 C.
         assert_eq!(law.nodes.len(), 4);
     }

@@ -4,7 +4,7 @@
 
 use super::super::leakage::tip_leakage;
 use super::{FlowSummary, Kind, Network, Operating, Scratch};
-use crate::fluid::DensityState;
+use crate::fluid::{DensityState, ThermalState};
 use crate::geometry::PeriodicTable;
 
 /// A connection that can carry flow at the shaft angle of the scratch it is in: its ends
@@ -109,6 +109,16 @@ impl Network {
         self.eos.set_temperature(&self.fluid);
     }
 
+    /// [`Network::set_temperature`] with the fluid's state at that temperature given (by
+    /// [`crate::fluid::Fluid::thermal_state_at`], so the same bits).
+    pub fn set_thermal_state(&mut self, s: ThermalState) {
+        if s.temperature == self.fluid.temperature {
+            return;
+        }
+        self.fluid.set_thermal_state(s);
+        self.eos.set_temperature(&self.fluid);
+    }
+
     /// Chamber pressures from chamber masses at the volumes in `scratch`: p = rho^-1(m / V);
     /// the chamber densities and their pressure derivatives are left in `scratch` for
     /// [`Network::mass_rates`].
@@ -121,6 +131,11 @@ impl Network {
         let n = self.chambers();
         assert!(masses.len() >= n && pressure.len() >= n);
         let (rho, drho) = (&mut scratch.rho, &mut scratch.drho);
+        if self.eos.is_blended() {
+            // Between two node temperatures of the equation of state (a warm-up): its loop.
+            let volumes = &scratch.volume;
+            return (self.eos).blended_pressures(masses, volumes, pressure, rho, drho);
+        }
         let chambers = masses.iter().zip(&scratch.volume).zip(pressure.iter_mut());
         for (((m, v), p), (rho, drho)) in chambers.zip(rho.iter_mut().zip(drho.iter_mut())) {
             let d;
@@ -144,10 +159,11 @@ impl Network {
         let mut flows = FlowSummary::default();
         let boundary = [op.p_inlet, op.p_outlet, self.drain_pressure];
         for (slot, &pb) in boundary.iter().enumerate() {
-            let rho = scratch.boundary_density(&self.fluid, slot, pb).rho;
+            let d = scratch.boundary_density(&self.fluid, slot, pb);
+            scratch.boundary_state[slot] = d;
             scratch.ext[n + slot] = NodeState {
                 p: pb,
-                rho,
+                rho: d.rho,
                 net: 0.0,
             };
         }
