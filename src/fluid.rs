@@ -68,9 +68,7 @@
 //! Viscosity follows Barus: mu(p) = mu_0 exp(alpha (p - p_ref)), alpha = 0 by default
 //! (Table 4 gives one viscosity).
 
-mod d2270_table;
 pub mod temperature;
-pub mod viscosity;
 
 use crate::config;
 pub use temperature::ThermalLaw;

@@ -9,6 +9,8 @@
 //!
 //! * [`config`]: the pump definition file (TOML), validated with messages that name the
 //!   key, the value and the allowed range.
+//! * [`viscosity`]: the oil standards' formulas (ISO 3448 grades, ASTM D341, ASTM D2270),
+//!   which `config` checks a pump file with and `fluid` builds on.
 //! * [`geometry`]: the Surface Tool: involute gears, meshing, chambers and the surface
 //!   tables sampled in shaft angle.
 //! * [`fluid`], [`hydraulics`], [`solver`]: the control-volume network and its stiff
@@ -55,3 +57,4 @@ pub mod rig;
 pub mod solver;
 pub mod source;
 pub mod variables;
+pub mod viscosity;

@@ -14,7 +14,7 @@ use std::sync::Arc;
 
 const ZERO_C: f64 = 273.15;
 
-/// ASTM D341 (D341-09 and later), written out here independently of `fluid::viscosity`:
+/// ASTM D341 (D341-09 and later), written out here independently of `gearpump::viscosity`:
 /// log10 log10 Z = A - B log10 T through two points, Z = nu + 0.7 + exp(-1.47 - 1.84 nu -
 /// 0.51 nu^2), and back.
 fn d341(t1: f64, nu1: f64, t2: f64, nu2: f64, t: f64) -> f64 {

@@ -151,7 +151,7 @@ impl Fluid {
             return ViscositySpec::Kinematic { nu40, nu100 };
         }
         let nu40 = match &self.grade {
-            Some(g) => crate::fluid::viscosity::iso_vg(g).unwrap_or(f64::NAN),
+            Some(g) => crate::viscosity::iso_vg(g).unwrap_or(f64::NAN),
             None => self.viscosity_pa_s / self.density_40c() * 1e6,
         };
         ViscositySpec::Index {
@@ -180,7 +180,7 @@ impl Fluid {
             self.kinematic_viscosity_100c_mm2_s,
         );
         if let Some(g) = &self.grade {
-            if crate::fluid::viscosity::iso_vg(g).is_none() {
+            if crate::viscosity::iso_vg(g).is_none() {
                 return Err(conflict(
                     "fluid.grade",
                     format!("\"{g}\""),
@@ -222,7 +222,7 @@ impl Fluid {
             }
         }
         if let ViscositySpec::Index { nu40, vi } = self.viscosity_spec() {
-            if crate::fluid::viscosity::nu100_from_vi(nu40, vi).is_none() {
+            if crate::viscosity::nu100_from_vi(nu40, vi).is_none() {
                 return Err(conflict(
                     "fluid.viscosity_index",
                     crate::config::number(vi),

@@ -14,8 +14,8 @@
 //! so at 40 deg C every property is its anchor value to the bit (the thesis's Table 4 state
 //! for the reference pump) whatever rounding the laws carry.
 
-use super::viscosity::{nu100_from_vi, Walther, T100, T40};
 use crate::config::{self, ViscositySpec};
+use crate::viscosity::{nu100_from_vi, Walther, T100, T40};
 
 /// 15 deg C in kelvin, the reference temperature of the density.
 pub const T15: f64 = 288.15;

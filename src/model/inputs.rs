@@ -1,8 +1,8 @@
 //! Parameters of a simulation, the inputs at an instant and their ramps over a step, and
 //! the calls that set them.
 
-use super::rhs::thermal_ends;
 use super::{lock, ModelError, PumpModel};
+use crate::fluid::{Fluid, ThermalState};
 use crate::hydraulics::Operating;
 use crate::mechanics::micromotion::MicromotionMode;
 use serde::{Deserialize, Serialize};
@@ -218,6 +218,29 @@ impl TemperatureRamp {
         self.start + s * (self.end - self.start)
     }
 
+    /// The fluid's states at the start and the end of the ramp by the laws of `fluid`,
+    /// memoised in `memo` with the ramp (`Shared::thermal_ends`); the start of a ramp that
+    /// begins where the last one ended is that one's end (the laws are pure functions of the
+    /// temperature: the same bits, one evaluation of them fewer per step of a warm-up).
+    pub(super) fn thermal_ends(
+        self,
+        memo: &mut Option<(TemperatureRamp, [ThermalState; 2])>,
+        fluid: &Fluid,
+    ) -> [ThermalState; 2] {
+        match *memo {
+            Some((r, ends)) if r == self => ends,
+            last => {
+                let at = |t: f64| match last {
+                    Some((r, [_, e])) if r.end == t => e,
+                    _ => fluid.thermal_state_at(t),
+                };
+                let ends = [at(self.start), at(self.end)];
+                *memo = Some((self, ends));
+                ends
+            }
+        }
+    }
+
     /// Check a ramp of a deserialized state: finite times, temperatures in range.
     pub(super) fn validate(&self) -> Result<(), ModelError> {
         if !(self.t0.is_finite() && self.t1.is_finite()) {
@@ -364,7 +387,9 @@ impl PumpModel {
             start: s.temperature.at(now),
             end,
         };
-        let [_, end_state] = thermal_ends(&mut s.thermal_ends, s.temperature, &self.network.fluid);
+        let [_, end_state] = s
+            .temperature
+            .thermal_ends(&mut s.thermal_ends, &self.network.fluid);
         drop(guard);
         // The model's own network (outputs, loads, the revolution's samples) is at the
         // temperature the step ends at (the laws' state there, as `move_network_to` gives

@@ -2,7 +2,7 @@
 //! solver's closures share with the model.
 
 use super::inputs::{InputRamp, TemperatureRamp};
-use crate::fluid::{DensityState, Fluid, ThermalState};
+use crate::fluid::{DensityState, ThermalState};
 use crate::hydraulics::outlet_tlm::OutletTlm;
 use crate::hydraulics::{FlowSummary, Network, Scratch};
 use std::sync::{Arc, Mutex};
@@ -63,29 +63,6 @@ pub(super) struct BoundaryRates {
     pub(super) drho_dp_out: f64,
 }
 
-/// The fluid's states at the start and the end of `ramp` by the laws of `fluid`, memoised
-/// in `memo` with the ramp (`Shared::thermal_ends`); the start of a ramp that begins where
-/// the last one ended is that one's end (the laws are pure functions of the temperature: the
-/// same bits, one evaluation of them fewer per step of a warm-up).
-pub(super) fn thermal_ends(
-    memo: &mut Option<(TemperatureRamp, [ThermalState; 2])>,
-    ramp: TemperatureRamp,
-    fluid: &Fluid,
-) -> [ThermalState; 2] {
-    match *memo {
-        Some((r, ends)) if r == ramp => ends,
-        last => {
-            let at = |t: f64| match last {
-                Some((r, [_, e])) if r.end == t => e,
-                _ => fluid.thermal_state_at(t),
-            };
-            let ends = [at(ramp.start), at(ramp.end)];
-            *memo = Some((ramp, ends));
-            ends
-        }
-    }
-}
-
 pub(super) fn lock(shared: &Mutex<Shared>) -> std::sync::MutexGuard<'_, Shared> {
     // A panic inside the RHS poisons the lock; the data are plain numbers, still usable.
     shared.lock().unwrap_or_else(|e| e.into_inner())
@@ -129,7 +106,7 @@ impl Shared {
     #[inline(never)]
     fn move_temperature(&mut self, t: f64) {
         let ramp = self.temperature;
-        let [start, end] = thermal_ends(&mut self.thermal_ends, ramp, &self.network.fluid);
+        let [start, end] = ramp.thermal_ends(&mut self.thermal_ends, &self.network.fluid);
         let network = Arc::make_mut(&mut self.network);
         network
             .fluid

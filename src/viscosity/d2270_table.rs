@@ -1,7 +1,7 @@
 //! ASTM D2270 Table 1 (identical to ISO 2909 Table 1): for a kinematic viscosity Y at
 //! 100 deg C, the kinematic viscosities at 40 deg C of the oils of viscosity index 0 (L) and
 //! 100 (H) that have Y at 100 deg C. All in mm2/s; the standard interpolates linearly
-//! between rows, and above 70 mm2/s gives L and H by the equations in `viscosity.rs`.
+//! between rows, and above 70 mm2/s gives L and H by equations (written with the procedures).
 
 /// (Y, L, H) in mm2/s, Y from 2 to 70 mm2/s in the standard's steps (0.1 to 20, 0.2 to 30,
 /// 0.5 to 70).

@@ -1,5 +1,7 @@
 //! Kinematic viscosity against temperature: the Walther line of ASTM D341, the viscosity
-//! index of ASTM D2270 (ISO 2909), and the ISO 3448 viscosity grades.
+//! index of ASTM D2270 (ISO 2909), and the ISO 3448 viscosity grades. Formulas of the
+//! standards only, with nothing of the crate under them: `config` checks a grade and an
+//! index with them, `fluid` builds its temperature law on them.
 //!
 //! # ASTM D341 (Walther, Ubbelohde-Walther)
 //!
@@ -21,7 +23,9 @@
 //! 40 deg C. For an oil given by its grade (U) and VI, both are solved for Y: the index
 //! grows with Y at a fixed U, so bisection finds the one root.
 
-use super::d2270_table::TABLE_1;
+mod d2270_table;
+
+use d2270_table::TABLE_1;
 
 /// 40 deg C and 100 deg C in kelvin, the reference temperatures of D2270 and ISO 3448.
 pub const T40: f64 = 313.15;
