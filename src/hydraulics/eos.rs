@@ -195,6 +195,22 @@ impl Segment {
         let i = (x as i64 as usize).min(self.nodes.len() - 2);
         Some((i, x - i as i64 as f64))
     }
+
+    /// The blend (1 - w) p_a + w p_b of this segment's table and `b`'s (on the same grid)
+    /// at the grid position x: the interpolant of the blended nodes, located once; None
+    /// outside the segment or on an interval either table does not answer.
+    #[inline(always)]
+    fn blend(&self, b: &Self, w: f64, x: f64) -> Option<(f64, f64)> {
+        let (i, t) = self.locate(x)?;
+        if !(self.accurate[i] && b.accurate[i]) {
+            return None;
+        }
+        let mix = |k: usize| {
+            let ([pa, ma], [pb, mb]) = (self.nodes[k], b.nodes[k]);
+            [pa + w * (pb - pa), ma + w * (mb - ma)]
+        };
+        Some(hermite(mix(i), mix(i + 1), t))
+    }
 }
 
 /// The cubic Hermite interpolant between nodes (p, dp/dx) at t in [0, 1] of the interval
@@ -366,16 +382,7 @@ impl PressureTable {
     /// interval either table does not answer (then blend the tables' full answers).
     #[inline(always)]
     pub(crate) fn blend_upper(&self, b: &Self, w: f64, x: f64) -> Option<(f64, f64)> {
-        let (a, b) = (&self.high, &b.high);
-        let (i, t) = a.locate(x)?;
-        if !(a.accurate[i] && b.accurate[i]) {
-            return None;
-        }
-        let mix = |k: usize| {
-            let ([pa, ma], [pb, mb]) = (a.nodes[k], b.nodes[k]);
-            [pa + w * (pb - pa), ma + w * (mb - ma)]
-        };
-        Some(hermite(mix(i), mix(i + 1), t))
+        self.high.blend(&b.high, w, x)
     }
 
     /// The upper segments of this table and `b` (on the same grid), for
@@ -402,16 +409,7 @@ impl PressureTable {
         if self.boiling.is_some() || b.boiling.is_some() {
             return None;
         }
-        let (a, b) = (&self.low, &b.low);
-        let (i, t) = a.locate(x)?;
-        if !(a.accurate[i] && b.accurate[i]) {
-            return None;
-        }
-        let mix = |k: usize| {
-            let ([pa, ma], [pb, mb]) = (a.nodes[k], b.nodes[k]);
-            [pa + w * (pb - pa), ma + w * (mb - ma)]
-        };
-        Some(hermite(mix(i), mix(i + 1), t))
+        self.low.blend(&b.low, w, x)
     }
 
     /// The upper segment's c0 and 1 / dc (a blend's grid position is (rho - c0) / dc).
