@@ -205,12 +205,18 @@ impl Segment {
         if !(self.accurate[i] && b.accurate[i]) {
             return None;
         }
-        let mix = |k: usize| {
-            let ([pa, ma], [pb, mb]) = (self.nodes[k], b.nodes[k]);
-            [pa + w * (pb - pa), ma + w * (mb - ma)]
-        };
-        Some(hermite(mix(i), mix(i + 1), t))
+        Some(blend_nodes(&self.nodes, &b.nodes, i, t, w))
     }
+}
+
+/// The interpolant on interval i, at t, of the nodes (1 - w) a + w b (p and dp/dx each).
+#[inline(always)]
+fn blend_nodes(a: &[[f64; 2]], b: &[[f64; 2]], i: usize, t: f64, w: f64) -> (f64, f64) {
+    let mix = |k: usize| {
+        let ([pa, ma], [pb, mb]) = (a[k], b[k]);
+        [pa + w * (pb - pa), ma + w * (mb - ma)]
+    };
+    hermite(mix(i), mix(i + 1), t)
 }
 
 /// The cubic Hermite interpolant between nodes (p, dp/dx) at t in [0, 1] of the interval
@@ -566,11 +572,7 @@ impl UpperPair<'_> {
         if !(self.a_ok[i] && self.b_ok[i]) {
             return None;
         }
-        let mix = |k: usize| {
-            let ([pa, ma], [pb, mb]) = (self.a[k], self.b[k]);
-            [pa + w * (pb - pa), ma + w * (mb - ma)]
-        };
-        Some(hermite(mix(i), mix(i + 1), t))
+        Some(blend_nodes(self.a, self.b, i, t, w))
     }
 }
 
