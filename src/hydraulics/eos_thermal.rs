@@ -227,19 +227,12 @@ impl ThermalEos {
         self.blend(lower, upper, rho)
     }
 
-    /// Whether the temperature is between two nodes (then [`ThermalEos::blended_pressures`]).
+    /// The pressure, density and d rho / dp at the density m / V of every chamber, as
+    /// [`ThermalEos::pressure_at_density`] gives them (the same operations). Between two
+    /// nodes (a warm-up) what does not change from chamber to chamber is taken out of the
+    /// loop.
     #[inline(always)]
-    pub fn is_blended(&self) -> bool {
-        self.upper.is_some()
-    }
-
-    /// Between two nodes: the pressure, density and d rho / dp at the density m / V of
-    /// every chamber, as [`ThermalEos::pressure_at_density`] gives them (the same operations),
-    /// with what does not change from chamber to chamber taken out of the loop. At a node
-    /// (not [`ThermalEos::is_blended`]) the single table's lookup is the loop; this one
-    /// then does the same through `pressure_at_density`.
-    #[inline(never)]
-    pub fn blended_pressures(
+    pub fn pressures_at_densities(
         &self,
         masses: &[f64],
         volumes: &[f64],
@@ -256,6 +249,21 @@ impl ThermalEos {
             }
             return;
         };
+        self.blended_pressures(upper, masses, volumes, pressure, rho, drho);
+    }
+
+    /// [`ThermalEos::pressures_at_densities`] between the nodes `self.lower` and `upper`, out of
+    /// line (a run at a fixed temperature does not carry this loop).
+    #[inline(never)]
+    fn blended_pressures(
+        &self,
+        upper: usize,
+        masses: &[f64],
+        volumes: &[f64],
+        pressure: &mut [f64],
+        rho: &mut [f64],
+        drho: &mut [f64],
+    ) {
         let (lower, upper) = (&self.nodes[self.lower], &self.nodes[upper]);
         let pair = lower.table.upper_pair(&upper.table);
         let (w, reduce, x0, inv_dx) = (self.weight, self.reduce, self.x0, self.inv_dx);

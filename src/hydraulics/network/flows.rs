@@ -131,17 +131,7 @@ impl Network {
         let n = self.chambers();
         assert!(masses.len() >= n && pressure.len() >= n);
         let (rho, drho) = (&mut scratch.rho, &mut scratch.drho);
-        if self.eos.is_blended() {
-            // Between two node temperatures of the equation of state (a warm-up): its loop.
-            let volumes = &scratch.volume;
-            return (self.eos).blended_pressures(masses, volumes, pressure, rho, drho);
-        }
-        let chambers = masses.iter().zip(&scratch.volume).zip(pressure.iter_mut());
-        for (((m, v), p), (rho, drho)) in chambers.zip(rho.iter_mut().zip(drho.iter_mut())) {
-            let d;
-            (*p, d) = self.pressure_at_density(m / v);
-            (*rho, *drho) = (d.rho, d.drho_dp);
-        }
+        (self.eos).pressures_at_densities(masses, &scratch.volume, pressure, rho, drho);
     }
 
     /// dm/dt of every chamber (net mass inflow), the boundary flows, and (in `scratch`) the
